@@ -1,0 +1,18 @@
+# glassnav::core — Eigen only: planes, RANSAC, 2D polygons, glass surface type.
+glassnav_add_library(core
+  SOURCES plane.cpp ransac.cpp polygon.cpp glass_surface.cpp
+  PUBLIC Eigen3::Eigen
+  FIND "Eigen3 3.3 NO_MODULE")
+
+# glassnav::polygon — Boolean polygon operations (eq:union) behind polygon_ops.hpp. CGAL stays inside
+# this one translation unit.
+if(GLASSNAV_POLYGON_BACKEND STREQUAL "CGAL")
+  find_package(CGAL REQUIRED)
+  glassnav_add_library(polygon SOURCES polygon_ops_common.cpp polygon_cgal.cpp PARTS core PRIVATE CGAL::CGAL FIND "CGAL")
+elseif(GLASSNAV_POLYGON_BACKEND STREQUAL "Boost")
+  find_package(Boost 1.71 REQUIRED)
+  glassnav_add_library(polygon SOURCES polygon_ops_common.cpp polygon_boost.cpp PARTS core PRIVATE Boost::headers FIND "Boost 1.71")
+else()
+  message(FATAL_ERROR "GLASSNAV_POLYGON_BACKEND must be CGAL or Boost (got '${GLASSNAV_POLYGON_BACKEND}')")
+endif()
+target_compile_definitions(glassnav_polygon PRIVATE GLASSNAV_POLYGON_BACKEND_NAME="${GLASSNAV_POLYGON_BACKEND}")

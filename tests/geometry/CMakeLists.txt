@@ -1,0 +1,3 @@
+glassnav_add_test(geometry
+  SOURCES test_plane.cpp test_ransac.cpp test_polygon.cpp test_polygon_ops.cpp test_glass_surface.cpp
+  LINK glassnav::polygon)

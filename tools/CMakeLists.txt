@@ -1,0 +1,10 @@
+# One folder per tool (tools/<name>/CMakeLists.txt calls glassnav_add_tool).
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.2 REQUIRED)
+file(GLOB tool_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT tool_dirs)
+foreach(dir IN LISTS tool_dirs)
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,0 +1,9 @@
+# Stages live in bench_<part>.cpp files next to main.cpp; each links what it times.
+file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+glassnav_add_tool(glassnav-bench SOURCES main.cpp ${stage_sources}
+                  LINK glassnav::polygon CLI11::CLI11 nlohmann_json::nlohmann_json)
+foreach(part IN ITEMS core contact planning perception io map sim navigation)
+  if(TARGET glassnav_${part})
+    target_link_libraries(glassnav-bench PRIVATE glassnav::${part})
+  endif()
+endforeach()
