@@ -9,6 +9,10 @@ function(glassnav_target_defaults tgt)
     target_compile_options(${tgt} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
     target_link_options(${tgt} PRIVATE -fsanitize=address,undefined)
   endif()
+  if(GLASSNAV_FUZZ)
+    # Coverage feedback for libFuzzer in every target; only fuzz executables link the fuzzer main.
+    target_compile_options(${tgt} PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
 endfunction()
 
 # glassnav_add_library(<part> SOURCES <files> [PARTS <other parts>] [PUBLIC <libs>] [PRIVATE <libs>]

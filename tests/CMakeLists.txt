@@ -22,3 +22,7 @@ foreach(module IN ITEMS geometry contact planning perception io map sim navigati
     add_subdirectory(${module})
   endif()
 endforeach()
+
+if(GLASSNAV_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -1,0 +1,290 @@
+// The camera's ray tracer. Acceleration: every primitive's silhouette is clipped to the near plane and
+// projected once per frame; its image rectangle bins it into 16×16-pixel tiles, sorted by nearest depth,
+// so a pixel tests only the few primitives of its tile and stops at the first that cannot be nearer.
+#include "rgbd_trace.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace glassnav::sim_detail {
+
+namespace {
+constexpr int kTile = 16;
+constexpr double kNear = 1e-4;  // clip plane for binning [m]; depth validity uses min_range later
+constexpr std::array<int, 2> kBoxEdges[12] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
+                                              {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+
+struct Footprint {
+  bool visible = false;
+  double zmin = 0;
+  int u0 = 0, u1 = -1, v0 = 0, v1 = -1;  // pixel range, inclusive
+};
+
+// Silhouette rectangle of a convex polytope given by camera-frame vertices and edges.
+Footprint footprint(const std::vector<Eigen::Vector3d>& pc, const std::array<int, 2>* edges,
+                    std::size_t n_edges, const PinholeIntrinsics& K) {
+  Footprint f;
+  double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300, zmin = 1e300;
+  const auto add = [&](const Eigen::Vector3d& p) {
+    const double u = K.fx * p.x() / p.z() + K.cx, v = K.fy * p.y() / p.z() + K.cy;
+    umin = std::min(umin, u), umax = std::max(umax, u), vmin = std::min(vmin, v), vmax = std::max(vmax, v);
+    zmin = std::min(zmin, p.z());
+    f.visible = true;
+  };
+  for (const auto& p : pc)
+    if (p.z() >= kNear) add(p);
+  for (std::size_t e = 0; e < n_edges; ++e) {
+    const Eigen::Vector3d& a = pc[static_cast<std::size_t>(edges[e][0])];
+    const Eigen::Vector3d& b = pc[static_cast<std::size_t>(edges[e][1])];
+    if ((a.z() < kNear) != (b.z() < kNear)) add(a + (kNear - a.z()) / (b.z() - a.z()) * (b - a));
+  }
+  if (!f.visible) return f;
+  const auto clampTo = [](double x, int hi) { return static_cast<int>(std::clamp(x, -1.0, hi + 1.0)); };
+  f.u0 = std::max(0, clampTo(std::floor(umin), K.width));
+  f.u1 = std::min(K.width - 1, clampTo(std::ceil(umax), K.width));
+  f.v0 = std::max(0, clampTo(std::floor(vmin), K.height));
+  f.v1 = std::min(K.height - 1, clampTo(std::ceil(vmax), K.height));
+  f.zmin = zmin;
+  f.visible = f.u0 <= f.u1 && f.v0 <= f.v1;
+  return f;
+}
+
+// Compressed per-tile lists of item indices, in the order items are added (nearest first).
+struct TileBins {
+  int tiles_x = 0, tiles_y = 0;
+  std::vector<int> start, items;
+  void build(const std::vector<Footprint>& fp, const std::vector<int>& order, int w, int h) {
+    tiles_x = (w + kTile - 1) / kTile;
+    tiles_y = (h + kTile - 1) / kTile;
+    start.assign(static_cast<std::size_t>(tiles_x * tiles_y + 1), 0);
+    for (int pass = 0; pass < 2; ++pass) {
+      std::vector<int> fill(start.begin(), start.end() - 1);
+      for (int i : order) {
+        const Footprint& f = fp[static_cast<std::size_t>(i)];
+        for (int ty = f.v0 / kTile; ty <= f.v1 / kTile; ++ty)
+          for (int tx = f.u0 / kTile; tx <= f.u1 / kTile; ++tx) {
+            const auto tile = static_cast<std::size_t>(ty * tiles_x + tx);
+            if (pass == 0)
+              ++start[tile + 1];
+            else
+              items[static_cast<std::size_t>(fill[tile]++)] = i;
+          }
+      }
+      if (pass == 0) {
+        for (std::size_t t = 1; t < start.size(); ++t) start[t] += start[t - 1];
+        items.assign(static_cast<std::size_t>(start.back()), 0);
+      }
+    }
+  }
+};
+
+struct FrameSolid {                             // a solid relative to the camera origin, for this frame
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};  // axis-aligned: aabb − origin [m]
+  bool axis_aligned = false;
+  // Shaded colour per entered face (axis-aligned: index 2·axis + (entered from above)), and inside.
+  std::array<Eigen::Vector3f, 6> face_color;
+  Eigen::Vector3f inside_color;
+  std::array<double, 6> dist{};  // general: n·origin + offset per face [m]
+  const ConvexSolid* solid = nullptr;
+  double zmin = 0;
+};
+
+struct FramePane {
+  double dist = 0, ou = 0, ov = 0, zmin = 0;  // n·o + d; origin in the pane's 2D frame [m]
+  const PanePrimitive* pane = nullptr;
+};
+
+template <typename T, typename GetVerts, typename GetEdges>
+std::vector<int> binItems(const std::vector<T>& items, GetVerts verts, GetEdges edges,
+                          const Eigen::Matrix3d& Rt, const Eigen::Vector3d& o, const PinholeIntrinsics& K,
+                          std::vector<Footprint>& fp) {
+  fp.assign(items.size(), Footprint{});
+  std::vector<Eigen::Vector3d> pc;
+  std::vector<int> order;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    pc.clear();
+    for (const auto& v : verts(items[i])) pc.push_back(Rt * (v - o));
+    const auto [e, n] = edges(items[i]);
+    fp[i] = footprint(pc, e, n, K);
+    if (fp[i].visible) order.push_back(static_cast<int>(i));
+  }
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return fp[static_cast<std::size_t>(a)].zmin < fp[static_cast<std::size_t>(b)].zmin;
+  });
+  return order;
+}
+}  // namespace
+
+void traceScene(const SceneRaycaster& rc, const PinholeIntrinsics& K, const Eigen::Isometry3d& T,
+                const TraceStyle& style, TraceOutput& out) {
+  const Eigen::Matrix3d R = T.linear();
+  const Eigen::Matrix3d Rt = R.transpose();
+  const Eigen::Vector3d o = T.translation();
+  const int W = K.width, H = K.height;
+  out.depth.create(H, W, CV_32FC1);
+  out.glass.create(H, W, CV_8UC1);
+  out.labels.create(H, W, CV_16UC1);
+  out.rgb.create(H, W, CV_8UC3);
+
+  // Bin solids and panes into tiles.
+  const auto& solids = rc.solids();
+  const auto& panes = rc.panes();
+  std::vector<Footprint> sfp, pfp;
+  const auto solid_order = binItems(
+      solids, [](const ConvexSolid& s) { return s.vertices; },
+      [](const ConvexSolid&) { return std::make_pair(kBoxEdges, std::size_t{12}); }, Rt, o, K, sfp);
+  std::vector<std::vector<std::array<int, 2>>> rings(panes.size());
+  for (std::size_t i = 0; i < panes.size(); ++i) {
+    const int n = static_cast<int>(panes[i].vertices.size());
+    for (int k = 0; k < n; ++k) rings[i].push_back({k, (k + 1) % n});
+  }
+  const auto pane_order = binItems(
+      panes, [](const PanePrimitive& p) { return p.vertices; },
+      [&](const PanePrimitive& p) {
+        const auto& r = rings[static_cast<std::size_t>(&p - panes.data())];
+        return std::make_pair(r.data(), r.size());
+      },
+      Rt, o, K, pfp);
+  TileBins sbins, pbins;
+  sbins.build(sfp, solid_order, W, H);
+  pbins.build(pfp, pane_order, W, H);
+
+  const Eigen::Vector3d key = style.light.normalized(), fill = style.fill_light.normalized();
+  const auto shade = [&](const Eigen::Vector3d& n) {  // ambient + key + fill, Lambertian
+    return 0.35 + 0.5 * std::max(0.0, n.dot(key)) + 0.15 * std::max(0.0, n.dot(fill));
+  };
+  std::vector<FrameSolid> fs(solids.size());
+  for (std::size_t i = 0; i < solids.size(); ++i) {
+    const ConvexSolid& s = solids[i];
+    fs[i].solid = &s;
+    fs[i].zmin = sfp[i].zmin;
+    fs[i].axis_aligned = s.axis_aligned;
+    for (int k = 0; k < 6; ++k) {
+      const Eigen::Vector3d n = s.axis_aligned
+                                    ? Eigen::Vector3d((k % 2 ? 1.0 : -1.0) * Eigen::Vector3d::Unit(k / 2))
+                                    : s.normals[static_cast<std::size_t>(k)];
+      fs[i].face_color[static_cast<std::size_t>(k)] = (s.color * shade(n)).cast<float>();
+    }
+    fs[i].inside_color = (s.color * shade(Eigen::Vector3d::Zero())).cast<float>();
+    for (int a = 0; a < 3; ++a) fs[i].lo[a] = s.aabb.min()[a] - o[a], fs[i].hi[a] = s.aabb.max()[a] - o[a];
+    for (int k = 0; k < 6; ++k)
+      fs[i].dist[static_cast<std::size_t>(k)] =
+          s.normals[static_cast<std::size_t>(k)].dot(o) + s.offsets[static_cast<std::size_t>(k)];
+  }
+  std::vector<FramePane> fpn(panes.size());
+  for (std::size_t i = 0; i < panes.size(); ++i) {
+    const PanePrimitive& p = panes[i];
+    fpn[i].pane = &p;
+    fpn[i].zmin = pfp[i].zmin;
+    fpn[i].dist = p.normal.dot(o) + p.offset;
+    fpn[i].ou = (o - p.plane_frame.origin).dot(p.plane_frame.u);
+    fpn[i].ov = (o - p.plane_frame.origin).dot(p.plane_frame.v);
+  }
+
+  std::vector<double> xs(static_cast<std::size_t>(W)), ys(static_cast<std::size_t>(H));
+  for (int u = 0; u < W; ++u) xs[static_cast<std::size_t>(u)] = (u - K.cx) / K.fx;
+  for (int v = 0; v < H; ++v) ys[static_cast<std::size_t>(v)] = (v - K.cy) / K.fy;
+  const double inf = std::numeric_limits<double>::infinity();
+  const Eigen::Vector3f background = style.background.cast<float>();
+  const auto keep = static_cast<float>(1.0 - style.glass_tint);
+  const Eigen::Vector3f tint = (style.glass_tint * style.tint).cast<float>();
+
+  for (int ty = 0; ty < sbins.tiles_y; ++ty)
+    for (int tx = 0; tx < sbins.tiles_x; ++tx) {
+      const auto tile = static_cast<std::size_t>(ty * sbins.tiles_x + tx);
+      const int* sl = sbins.items.data() + sbins.start[tile];
+      const int ns = sbins.start[tile + 1] - sbins.start[tile];
+      const int* pl = pbins.items.data() + pbins.start[tile];
+      const int np = pbins.start[tile + 1] - pbins.start[tile];
+      for (int v = ty * kTile; v < std::min(H, (ty + 1) * kTile); ++v) {
+        auto* drow = out.depth.ptr<float>(v);
+        auto* grow = out.glass.ptr<std::uint8_t>(v);
+        auto* lrow = out.labels.ptr<std::uint16_t>(v);
+        auto* crow = out.rgb.ptr<cv::Vec3b>(v);
+        const Eigen::Vector3d row_dir = R.col(2) + R.col(1) * ys[static_cast<std::size_t>(v)];
+        for (int u = tx * kTile; u < std::min(W, (tx + 1) * kTile); ++u) {
+          const Eigen::Vector3d d = row_dir + R.col(0) * xs[static_cast<std::size_t>(u)];
+          // Inverse direction once per pixel; a zero component becomes a huge finite one, so the slab
+          // test still gives the right answer for rays parallel to a face.
+          const double inv[3] = {1.0 / (d.x() != 0.0 ? d.x() : 1e-300), 1.0 / (d.y() != 0.0 ? d.y() : 1e-300),
+                                 1.0 / (d.z() != 0.0 ? d.z() : 1e-300)};
+          double best = inf;
+          const FrameSolid* hit = nullptr;
+          int hit_face = -1;  // axis-aligned: 2·axis + (d[axis] < 0); general: face index; −1 inside
+          for (int k = 0; k < ns; ++k) {
+            const FrameSolid& f = fs[static_cast<std::size_t>(sl[k])];
+            if (f.zmin >= best) break;
+            if (f.axis_aligned) {
+              double tn = -inf, tf = inf;
+              int axis = -1;
+              for (int a = 0; a < 3; ++a) {
+                const double t1 = f.lo[a] * inv[a], t2 = f.hi[a] * inv[a];
+                const double near_t = std::min(t1, t2), far_t = std::max(t1, t2);
+                if (near_t > tn) tn = near_t, axis = a;
+                tf = std::min(tf, far_t);
+              }
+              if (tn > tf || tf <= 0) continue;
+              const double t = std::max(tn, 0.0);
+              if (t >= best) continue;
+              best = t;
+              hit = &f;
+              hit_face = tn > 0 ? 2 * axis + (d[axis] < 0 ? 1 : 0) : -1;
+            } else {
+              // General convex solid: clip the ray against its 6 faces (dist = n·o + offset per face).
+              double tn = 0.0, tf = best;
+              int face = -1;
+              bool miss = false;
+              for (std::size_t k2 = 0; k2 < 6 && !miss; ++k2) {
+                const double denom = f.solid->normals[k2].dot(d);
+                const double dist = f.dist[k2];
+                if (denom == 0.0) {
+                  miss = dist > 0;
+                } else if (denom < 0) {
+                  const double t = -dist / denom;
+                  if (t > tn) tn = t, face = static_cast<int>(k2);
+                } else {
+                  tf = std::min(tf, -dist / denom);
+                }
+                miss = miss || tn > tf;
+              }
+              if (miss || tn >= best) continue;
+              best = tn;
+              hit = &f;
+              hit_face = face;
+            }
+          }
+          double pane_t = best;
+          int label = 0, glass_crossed = 0;
+          for (int k = 0; k < np; ++k) {
+            const FramePane& p = fpn[static_cast<std::size_t>(pl[k])];
+            if (p.zmin >= best) break;
+            const double denom = p.pane->normal.dot(d);
+            if (denom == 0.0) continue;
+            const double t = -p.dist / denom;
+            if (!(t > 0 && t < best)) continue;
+            const double x = p.ou + t * d.dot(p.pane->plane_frame.u);
+            const double y = p.ov + t * d.dot(p.pane->plane_frame.v);
+            if (!p.pane->contains2d(x, y)) continue;
+            if (p.pane->glass) ++glass_crossed;
+            if (t < pane_t) pane_t = t, label = p.pane->index + 1;
+          }
+          drow[u] = best < inf ? static_cast<float>(best) : 0.0f;
+          grow[u] = glass_crossed > 0;
+          lrow[u] = static_cast<std::uint16_t>(label);
+          Eigen::Vector3f c = background;
+          if (hit) {
+            c = hit_face >= 0 ? hit->face_color[static_cast<std::size_t>(hit_face)] : hit->inside_color;
+            c *= static_cast<float>(1.0 / (1.0 + 0.04 * best));  // faint depth cue
+          }
+          for (int g = 0; g < glass_crossed; ++g) c = keep * c + tint;
+          const auto byte = [](float x) {
+            return static_cast<std::uint8_t>(std::clamp(x * 255.0f + 0.5f, 0.0f, 255.0f));
+          };
+          crow[u] = cv::Vec3b(byte(c.z()), byte(c.y()), byte(c.x()));
+        }
+      }
+    }
+}
+
+}  // namespace glassnav::sim_detail
