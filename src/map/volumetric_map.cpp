@@ -1,0 +1,271 @@
+#include "glassnav/map/volumetric_map.hpp"
+
+#include "glassnav/error.hpp"
+#include "volumetric_internal.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace glassnav {
+
+namespace {
+
+bool probability(double p) {
+  return std::isfinite(p) && p > 0.0 && p < 1.0;
+}
+
+octomap::point3d toOcto(const Eigen::Vector3d& p) {
+  return octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+}
+
+}  // namespace
+
+const char* toString(VoxelState state) {
+  switch (state) {
+    case VoxelState::Unknown:
+      return "unknown";
+    case VoxelState::Free:
+      return "free";
+    case VoxelState::Occupied:
+      return "occupied";
+  }
+  return "invalid";
+}
+
+void VolumetricMapConfig::validate() const {
+  require(std::isfinite(resolution) && resolution >= 0.01 && resolution <= 10.0,
+          "VolumetricMapConfig.resolution", resolution, "must be in [0.01, 10] m");
+  require(std::isfinite(collision_radius) && collision_radius >= 0 && collision_radius <= 50 * resolution,
+          "VolumetricMapConfig.collision_radius", collision_radius, "must be in [0, 50 resolution] m");
+  require(std::isfinite(max_range) && max_range > 0, "VolumetricMapConfig.max_range", max_range,
+          "must be finite and > 0 m");
+  require(std::isfinite(min_range) && min_range >= 0 && min_range < max_range,
+          "VolumetricMapConfig.min_range", min_range, "must be in [0, max_range) m");
+  require(pixel_stride >= 1, "VolumetricMapConfig.pixel_stride", pixel_stride, "must be >= 1");
+  require(probability(prob_hit) && prob_hit > 0.5, "VolumetricMapConfig.prob_hit", prob_hit,
+          "must be in (0.5, 1)");
+  require(probability(prob_miss) && prob_miss < 0.5, "VolumetricMapConfig.prob_miss", prob_miss,
+          "must be in (0, 0.5)");
+  require(probability(clamp_min), "VolumetricMapConfig.clamp_min", clamp_min, "must be in (0, 1)");
+  require(probability(clamp_max) && clamp_max > clamp_min, "VolumetricMapConfig.clamp_max", clamp_max,
+          "must be in (clamp_min, 1)");
+  require(
+      probability(occupancy_threshold) && occupancy_threshold > clamp_min && occupancy_threshold < clamp_max,
+      "VolumetricMapConfig.occupancy_threshold", occupancy_threshold, "must be in (clamp_min, clamp_max)");
+  require(!bounds.empty() && !bounds.min.hasNaN() && !bounds.max.hasNaN(), "VolumetricMapConfig.bounds",
+          "(box)", "must not be empty");
+}
+
+InflationCache::InflationCache(double resolution, double radius) {
+  // Voxel centres within radius + res/2: the sphere reaches the inscribed ball of the voxel.
+  const double reach = radius / resolution + 0.5;
+  const int r = static_cast<int>(std::ceil(reach));
+  for (int dz = -r; dz <= r; ++dz)
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; ++dx)
+        if (dx * dx + dy * dy + dz * dz <= reach * reach + 1e-9) offsets_.push_back({dx, dy, dz});
+}
+
+void InflationCache::stamp(const octomap::OcTreeKey& k, int delta) {
+  std::uint64_t last = ~std::uint64_t{0};
+  Brick* brick = nullptr;
+  for (const auto& o : offsets_) {
+    const int x = k[0] + o[0], y = k[1] + o[1], z = k[2] + o[2];
+    if (x < 0 || y < 0 || z < 0 || x > 0xffff || y > 0xffff || z > 0xffff) continue;
+    const std::uint64_t b = brickIndex(x, y, z);
+    if (b != last) {
+      last = b;
+      if (delta > 0) {
+        brick = &bricks_.try_emplace(b).first->second;  // value-initialised: all counts zero
+      } else {
+        const auto it = bricks_.find(b);
+        brick = it == bricks_.end() ? nullptr : &it->second;
+      }
+    }
+    if (brick == nullptr) continue;
+    auto& count = (*brick)[cellIndex(x, y, z)];
+    const bool was = count != 0;
+    count = static_cast<std::uint16_t>(delta > 0 ? count + 1 : (count > 0 ? count - 1 : 0));
+    if (dense_.empty() || was == (count != 0)) continue;
+    const long i = denseIndex(x, y, z);
+    if (i < 0) continue;
+    const std::uint64_t bit = std::uint64_t{1} << (i & 63);
+    if (count != 0)
+      dense_[static_cast<size_t>(i) >> 6] |= bit;
+    else
+      dense_[static_cast<size_t>(i) >> 6] &= ~bit;
+  }
+}
+
+void InflationCache::enableDense(const octomap::OcTreeKey& lo, const octomap::OcTreeKey& hi,
+                                 std::uint64_t max_bits) {
+  std::uint64_t bits = 1;
+  for (int a = 0; a < 3; ++a) {
+    lo_[a] = lo[a];
+    size_[a] = static_cast<int>(hi[a]) - static_cast<int>(lo[a]) + 1;
+    if (size_[a] <= 0) return;
+    bits *= static_cast<std::uint64_t>(size_[a]);
+  }
+  if (bits > max_bits) {
+    size_ = {0, 0, 0};
+    return;
+  }
+  dense_.assign(static_cast<size_t>((bits + 63) / 64), 0);
+}
+
+VolumetricMap::Impl::Impl(const VolumetricMapConfig& c)
+    : tree(c.resolution), cache(c.resolution, c.collision_radius) {
+  tree.setProbHit(c.prob_hit);
+  tree.setProbMiss(c.prob_miss);
+  tree.setClampingThresMin(c.clamp_min);
+  tree.setClampingThresMax(c.clamp_max);
+  tree.setOccupancyThres(c.occupancy_threshold);
+}
+
+bool VolumetricMap::Impl::refresh(std::uint64_t packed, bool tree_occupied) {
+  // One probe of `occupied` decides in the common case; the glass layer is consulted only when a
+  // voxel is about to be released.
+  if (tree_occupied) {
+    if (!occupied.insert(packed)) return false;
+    cache.add(unpackKey(packed));
+    return true;
+  }
+  if (!occupied.contains(packed) || glass.contains(packed)) return false;
+  occupied.erase(packed);
+  cache.remove(unpackKey(packed));
+  return true;
+}
+
+void VolumetricMap::Impl::rebuild() {
+  occupied.clear();
+  cache.clear();
+  const unsigned depth = tree.getTreeDepth();
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    // A pruned leaf stands for 2^(depth − d) voxels per axis.
+    const octomap::OcTreeKey base = it.getIndexKey();
+    const unsigned n = 1u << (depth - it.getDepth());
+    for (unsigned z = 0; z < n; ++z)
+      for (unsigned y = 0; y < n; ++y)
+        for (unsigned x = 0; x < n; ++x)
+          refresh(packKey(octomap::OcTreeKey(static_cast<octomap::key_type>(base[0] + x),
+                                             static_cast<octomap::key_type>(base[1] + y),
+                                             static_cast<octomap::key_type>(base[2] + z))),
+                  true);
+  }
+  glass.forEach([&](std::uint64_t g) {
+    if (occupied.insert(g)) cache.add(unpackKey(g));
+  });
+}
+
+VolumetricMap::VolumetricMap(VolumetricMapConfig config) : config_(std::move(config)) {
+  config_.validate();
+  impl_ = std::make_unique<Impl>(config_);
+  octomap::OcTreeKey lo, hi;
+  // 2^28 bits (32 MiB) covers e.g. 100 × 100 × 25 m at 0.1 m; larger bounds use the bricks alone.
+  if (config_.bounds.bounded() && impl_->tree.coordToKeyChecked(toOcto(config_.bounds.min), lo) &&
+      impl_->tree.coordToKeyChecked(toOcto(config_.bounds.max), hi))
+    impl_->cache.enableDense(lo, hi, std::uint64_t{1} << 28);
+}
+
+VolumetricMap::~VolumetricMap() = default;
+VolumetricMap::VolumetricMap(VolumetricMap&&) noexcept = default;
+VolumetricMap& VolumetricMap::operator=(VolumetricMap&&) noexcept = default;
+
+const octomap::OcTree& VolumetricMap::octree() const {
+  return impl_->tree;
+}
+size_t VolumetricMap::occupiedVoxelCount() const {
+  return impl_->occupied.size();
+}
+size_t VolumetricMap::glassVoxelCount() const {
+  return impl_->glass.size();
+}
+
+std::vector<Eigen::Vector3d> VolumetricMap::glassVoxels() const {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(impl_->glass.size());
+  impl_->glass.forEach([&](std::uint64_t g) {
+    const octomap::point3d c = impl_->tree.keyToCoord(unpackKey(g));
+    out.emplace_back(c.x(), c.y(), c.z());
+  });
+  return out;
+}
+
+long VolumetricMap::insertGlassPoints(const std::vector<Eigen::Vector3d>& points, long* skipped) {
+  long added = 0, outside = 0;
+  for (const auto& p : points) {
+    octomap::OcTreeKey k;
+    if (!p.allFinite() || !impl_->tree.coordToKeyChecked(toOcto(p), k)) {
+      ++outside;
+      continue;
+    }
+    const std::uint64_t packed = packKey(k);
+    if (!impl_->glass.insert(packed)) continue;
+    ++added;
+    if (impl_->occupied.insert(packed)) impl_->cache.add(k);
+  }
+  if (skipped) *skipped = outside;
+  return added;
+}
+
+long VolumetricMap::insertConfirmedGlass(const GlassSurface& surface, long* skipped) {
+  std::vector<Eigen::Vector3d> points;
+  if (!isDegenerate(surface.polygon))
+    points = samplePolygonCloud(surface.frame, surface.polygon, 0.5 * config_.resolution);
+  points.insert(points.end(), surface.cloud.begin(), surface.cloud.end());
+  if (points.empty())
+    fail("VolumetricMap::insertConfirmedGlass: surface ", surface.id, " has neither a polygon nor a cloud");
+  return insertGlassPoints(points, skipped);
+}
+
+VoxelState VolumetricMap::state(const Eigen::Vector3d& p) const {
+  octomap::OcTreeKey k;
+  if (!p.allFinite() || !impl_->tree.coordToKeyChecked(toOcto(p), k)) return VoxelState::Unknown;
+  if (impl_->glass.contains(packKey(k))) return VoxelState::Occupied;
+  const octomap::OcTreeNode* node = impl_->tree.search(k);
+  if (node == nullptr) return VoxelState::Unknown;
+  return impl_->tree.isNodeOccupied(node) ? VoxelState::Occupied : VoxelState::Free;
+}
+
+bool VolumetricMap::isGlass(const Eigen::Vector3d& p) const {
+  octomap::OcTreeKey k;
+  return p.allFinite() && impl_->tree.coordToKeyChecked(toOcto(p), k) && impl_->glass.contains(packKey(k));
+}
+
+bool VolumetricMap::isFree(const Eigen::Vector3d& p) const {
+  if (!p.allFinite() || !config_.bounds.contains(p)) return false;
+  octomap::OcTreeKey k;
+  if (!impl_->tree.coordToKeyChecked(toOcto(p), k)) return false;
+  if (impl_->cache.blocked(k)) return false;
+  if (config_.unknown_is_free) return true;
+  for (const auto& o : impl_->cache.offsets()) {
+    const int x = k[0] + o[0], y = k[1] + o[1], z = k[2] + o[2];
+    if (x < 0 || y < 0 || z < 0 || x > 0xffff || y > 0xffff || z > 0xffff) return false;
+    const octomap::OcTreeKey q(static_cast<octomap::key_type>(x), static_cast<octomap::key_type>(y),
+                               static_cast<octomap::key_type>(z));
+    if (impl_->tree.search(q) == nullptr) return false;
+  }
+  return true;
+}
+
+void VolumetricMap::save(const std::string& path) const {
+  octomap::OcTree copy(impl_->tree);
+  impl_->glass.forEach(
+      [&](std::uint64_t g) { copy.setNodeValue(unpackKey(g), copy.getClampingThresMaxLog()); });
+  copy.toMaxLikelihood();
+  copy.prune();
+  if (!copy.writeBinary(path)) fail(path, ": cannot write the OctoMap .bt file");
+}
+
+VolumetricMap VolumetricMap::load(const std::string& path, VolumetricMapConfig config) {
+  octomap::OcTree file_tree(config.resolution > 0 ? config.resolution : 0.1);
+  if (!file_tree.readBinary(path)) fail(path, ": cannot read an OctoMap .bt file");
+  config.resolution = file_tree.getResolution();
+  VolumetricMap map(std::move(config));
+  map.impl_->tree.swapContent(file_tree);
+  map.impl_->rebuild();
+  return map;
+}
+
+}  // namespace glassnav

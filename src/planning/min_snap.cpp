@@ -1,0 +1,292 @@
+#include "glassnav/planning/min_snap.hpp"
+
+#include "banded_cholesky.hpp"
+#include "glassnav/error.hpp"
+
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace glassnav {
+
+namespace {
+
+constexpr int kOrder = 8;  // coefficients per axis and segment (degree 7)
+
+// n!/(n−k)!, tabulated for the degrees used here (n, k < 8).
+const std::array<std::array<double, 8>, 8> kFalling = [] {
+  std::array<std::array<double, 8>, 8> t{};
+  for (int n = 0; n < 8; ++n)
+    for (int k = 0; k < 8; ++k) {
+      double f = 1.0;
+      for (int i = 0; i < k; ++i) f *= n - i;
+      t[n][k] = f;
+    }
+  return t;
+}();
+
+double fallingFactorial(int n, int k) {
+  return kFalling[n][k];
+}
+
+// Row of the map from unit-interval coefficients to the order-th derivative at τ.
+Eigen::Matrix<double, 1, 8> derivativeRow(int order, double tau) {
+  Eigen::Matrix<double, 1, 8> r = Eigen::Matrix<double, 1, 8>::Zero();
+  for (int n = order; n < kOrder; ++n) r(n) = fallingFactorial(n, order) * std::pow(tau, n - order);
+  return r;
+}
+
+bool finite(const Eigen::Vector3d& v) {
+  return v.allFinite();
+}
+
+}  // namespace
+
+namespace detail {
+
+const Eigen::Matrix<double, 8, 8>& unitHermiteInverse() {
+  static const Eigen::Matrix<double, 8, 8> inv = [] {
+    Eigen::Matrix<double, 8, 8> a;
+    for (int k = 0; k < 4; ++k) {
+      a.row(k) = derivativeRow(k, 0.0);
+      a.row(4 + k) = derivativeRow(k, 1.0);
+    }
+    return Eigen::Matrix<double, 8, 8>(a.fullPivLu().inverse());
+  }();
+  return inv;
+}
+
+const Eigen::Matrix<double, 8, 8>& unitHermiteSnapCost() {
+  static const Eigen::Matrix<double, 8, 8> h = [] {
+    Eigen::Matrix<double, 8, 8> q = Eigen::Matrix<double, 8, 8>::Zero();
+    for (int i = 4; i < kOrder; ++i)
+      for (int j = 4; j < kOrder; ++j)
+        q(i, j) = fallingFactorial(i, 4) * fallingFactorial(j, 4) / (i + j - 7);
+    const auto& inv = unitHermiteInverse();
+    Eigen::Matrix<double, 8, 8> r = inv.transpose() * q * inv;
+    return Eigen::Matrix<double, 8, 8>(0.5 * (r + r.transpose()));
+  }();
+  return h;
+}
+
+}  // namespace detail
+
+MinSnapTrajectory::MinSnapTrajectory(std::vector<PolynomialSegment> segments)
+    : segments_(std::move(segments)) {
+  starts_.reserve(segments_.size());
+  for (size_t i = 0; i < segments_.size(); ++i) {
+    const double t = segments_[i].duration;
+    if (!std::isfinite(t) || !(t > 0))
+      fail("MinSnapTrajectory: segment ", i, " duration must be finite and > 0 s (got ", t, ")");
+    if (!segments_[i].coefficients.allFinite())
+      fail("MinSnapTrajectory: segment ", i, " has non-finite coefficients");
+    starts_.push_back(total_duration_);
+    total_duration_ += t;
+  }
+}
+
+MinSnapTrajectory MinSnapTrajectory::solve(const std::vector<Eigen::Vector3d>& waypoints,
+                                           const std::vector<double>& durations,
+                                           const EndpointDerivatives& start, const EndpointDerivatives& end) {
+  if (waypoints.size() < 2)
+    fail("MinSnapTrajectory::solve: need at least 2 waypoints (got ", waypoints.size(), ")");
+  if (durations.size() + 1 != waypoints.size())
+    fail("MinSnapTrajectory::solve: ", waypoints.size(), " waypoints need ", waypoints.size() - 1,
+         " durations (got ", durations.size(), ")");
+  for (size_t i = 0; i < waypoints.size(); ++i)
+    if (!finite(waypoints[i])) fail("MinSnapTrajectory::solve: waypoint ", i, " is not finite");
+  for (size_t i = 0; i < durations.size(); ++i)
+    if (!std::isfinite(durations[i]) || !(durations[i] > 0))
+      fail("MinSnapTrajectory::solve: duration ", i, " must be finite and > 0 s (got ", durations[i], ")");
+  if (!finite(start.velocity) || !finite(start.acceleration) || !finite(end.velocity) ||
+      !finite(end.acceleration))
+    fail("MinSnapTrajectory::solve: start/end velocity and acceleration must be finite");
+
+  const int m = static_cast<int>(durations.size());
+  const int n = 3 * (m - 1) + 2;
+  // Unknowns, waypoint by waypoint: jerk at the start; velocity, acceleration, jerk at interior
+  // waypoints; jerk at the end. Neighbouring waypoints couple, so |i − j| ≤ 5.
+  auto index = [m](int k, int d) -> int {
+    if (k == 0) return d == 3 ? 0 : -1;
+    if (k == m) return d == 3 ? 1 + 3 * (m - 1) : -1;
+    return d >= 1 ? 1 + 3 * (k - 1) + (d - 1) : -1;
+  };
+  auto fixedValue = [&](int k, int d) -> Eigen::Vector3d {
+    if (d == 0) return waypoints[k];
+    const EndpointDerivatives& e = k == 0 ? start : end;
+    return d == 1 ? e.velocity : e.acceleration;
+  };
+
+  const auto& h1 = detail::unitHermiteSnapCost();
+  detail::BandedCholesky system(n, 5);
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> rhs = Eigen::MatrixXd::Zero(n, 3);
+  std::vector<std::array<double, 8>> scale(m);
+  for (int i = 0; i < m; ++i) {
+    const double t = durations[i];
+    const std::array<double, 4> powers{1.0, t, t * t, t * t * t};
+    const double t3 = t * t * t;
+    const double w = 1.0 / (t3 * t3 * t);
+    std::array<int, 8> g;
+    std::array<Eigen::Vector3d, 8> fixed;
+    for (int l = 0; l < 8; ++l) {
+      scale[i][l] = powers[l % 4];
+      g[l] = index(i + l / 4, l % 4);
+      if (g[l] < 0) fixed[l] = fixedValue(i + l / 4, l % 4);
+    }
+    for (int a = 0; a < 8; ++a) {
+      if (g[a] < 0) continue;
+      for (int b = 0; b < 8; ++b) {
+        const double hab = w * h1(a, b) * scale[i][a] * scale[i][b];
+        if (g[b] < 0)
+          rhs.row(g[a]) -= hab * fixed[b].transpose();
+        else if (g[b] <= g[a])
+          system.addLower(g[a], g[b], hab);
+      }
+    }
+  }
+  if (!system.factor())
+    fail("MinSnapTrajectory::solve: the snap system is not positive definite (durations too extreme?)");
+  system.solve(rhs);
+
+  const auto& inv = detail::unitHermiteInverse();
+  std::vector<PolynomialSegment> segments(m);
+  for (int i = 0; i < m; ++i) {
+    Eigen::Matrix<double, 8, 3> x;
+    for (int l = 0; l < 8; ++l) {
+      const int k = i + l / 4, d = l % 4, gi = index(k, d);
+      const Eigen::Vector3d value = gi < 0 ? fixedValue(k, d) : Eigen::Vector3d(rhs.row(gi).transpose());
+      x.row(l) = scale[i][l] * value.transpose();
+    }
+    Eigen::Matrix<double, 8, 3> unit = inv * x;  // coefficients in τ = t / T
+    // The low coefficients are the start derivatives over k!: set them exactly, so that p(0) is the
+    // waypoint to the last bit rather than up to the round-off of the inverse.
+    for (int k = 0; k < 4; ++k) unit.row(k) = x.row(k) / fallingFactorial(k, k);
+    segments[i].duration = durations[i];
+    double tk = 1.0;
+    for (int k = 0; k < kOrder; ++k) {
+      segments[i].coefficients.col(k) = unit.row(k).transpose() / tk;
+      tk *= durations[i];
+    }
+  }
+  return MinSnapTrajectory(std::move(segments));
+}
+
+MinSnapTrajectory MinSnapTrajectory::constantVelocity(const Eigen::Vector3d& from,
+                                                      const Eigen::Vector3d& velocity, double duration) {
+  PolynomialSegment s;
+  s.duration = duration;
+  s.coefficients.col(0) = from;
+  s.coefficients.col(1) = velocity;
+  return MinSnapTrajectory({s});
+}
+
+std::pair<size_t, double> MinSnapTrajectory::locate(double t) const {
+  if (segments_.empty()) fail("MinSnapTrajectory: the trajectory is empty");
+  if (!(t > 0)) return {0, 0.0};
+  if (t >= total_duration_) return {segments_.size() - 1, segments_.back().duration};
+  const auto it = std::upper_bound(starts_.begin(), starts_.end(), t);
+  const size_t i = static_cast<size_t>(it - starts_.begin()) - 1;
+  return {i, std::min(t - starts_[i], segments_[i].duration)};
+}
+
+Eigen::Vector3d MinSnapTrajectory::derivative(double t, int order) const {
+  if (order < 0 || order >= kOrder)
+    fail("MinSnapTrajectory::derivative: order must be in [0, 7] (got ", order, ")");
+  const auto [i, tl] = locate(t);
+  const auto& c = segments_[i].coefficients;
+  Eigen::Vector3d r = Eigen::Vector3d::Zero();
+  for (int k = kOrder - 1; k >= order; --k) r = r * tl + fallingFactorial(k, order) * c.col(k);
+  return r;
+}
+
+double MinSnapTrajectory::snapCost() const {
+  // ∫₀ᵀ snap² = Σ_{k,l ≥ 4} k!/(k−4)! · l!/(l−4)! · c_k·c_l · T^(k+l−7) / (k+l−7).
+  static const std::array<std::array<double, 4>, 4> w = [] {
+    std::array<std::array<double, 4>, 4> m{};
+    for (int k = 0; k < 4; ++k)
+      for (int l = 0; l < 4; ++l)
+        m[k][l] = fallingFactorial(k + 4, 4) * fallingFactorial(l + 4, 4) / (k + l + 1);
+    return m;
+  }();
+  double cost = 0.0;
+  for (const auto& s : segments_) {
+    std::array<double, 7> tp;  // T^1 … T^7
+    tp[0] = s.duration;
+    for (int i = 1; i < 7; ++i) tp[i] = tp[i - 1] * s.duration;
+    for (int k = 0; k < 4; ++k)
+      for (int l = 0; l < 4; ++l)
+        cost += w[k][l] * s.coefficients.col(k + 4).dot(s.coefficients.col(l + 4)) * tp[k + l];
+  }
+  return cost;
+}
+
+double MinSnapTrajectory::length() const {
+  static constexpr std::array<double, 8> x{-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
+                                           -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
+                                           0.7966664774136267,  0.9602898564975363};
+  static constexpr std::array<double, 8> w{0.1012285362903763, 0.2223810344533745, 0.3137066458778873,
+                                           0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
+                                           0.2223810344533745, 0.1012285362903763};
+  double total = 0.0;
+  for (size_t i = 0; i < segments_.size(); ++i) {
+    const double quarter = segments_[i].duration / 4.0;
+    for (int q = 0; q < 4; ++q)
+      for (int k = 0; k < 8; ++k) {
+        const double t = starts_[i] + quarter * (q + 0.5 * (x[k] + 1.0));
+        total += 0.5 * quarter * w[k] * velocity(t).norm();
+      }
+  }
+  return total;
+}
+
+double MinSnapTrajectory::maxNorm(int order, double interval) const {
+  if (!(interval > 0)) fail("MinSnapTrajectory: sampling interval must be > 0 s (got ", interval, ")");
+  double best = 0.0;
+  std::vector<double> values;
+  for (size_t i = 0; i < segments_.size(); ++i) {
+    const double t = segments_[i].duration;
+    const int n = std::max(2, static_cast<int>(std::ceil(t / interval)));
+    // Derivative coefficients once per segment, then Horner per sample.
+    Eigen::Matrix<double, 3, 8> d = Eigen::Matrix<double, 3, 8>::Zero();
+    for (int k = order; k < kOrder; ++k)
+      d.col(k - order) = fallingFactorial(k, order) * segments_[i].coefficients.col(k);
+    const int degree = kOrder - 1 - order;
+    auto norm2 = [&](double tl) {
+      Eigen::Vector3d r = d.col(degree);
+      for (int k = degree - 1; k >= 0; --k) r = r * tl + d.col(k);
+      return r.squaredNorm();
+    };
+    values.resize(n + 1);
+    for (int s = 0; s <= n; ++s) values[s] = norm2(t * s / n);
+    for (int s = 0; s <= n; ++s) {
+      best = std::max(best, values[s]);
+      // Refine interior local maxima by golden-section search, so that a peak between samples is not
+      // underestimated (the limit check must not pass a trajectory that exceeds the limit).
+      // A peak just inside a segment end shows as a maximum at the end sample: refine one-sided there.
+      if ((s > 0 && values[s] < values[s - 1]) || (s < n && values[s] < values[s + 1])) continue;
+      double a = t * std::max(0, s - 1) / n, b = t * std::min(n, s + 1) / n;
+      constexpr double g = 0.6180339887498949;
+      double x1 = b - g * (b - a), x2 = a + g * (b - a), f1 = norm2(x1), f2 = norm2(x2);
+      for (int it = 0; it < 40 && b - a > 1e-12 * (1 + t); ++it) {
+        if (f1 > f2) {
+          b = x2, x2 = x1, f2 = f1, x1 = b - g * (b - a), f1 = norm2(x1);
+        } else {
+          a = x1, x1 = x2, f1 = f2, x2 = a + g * (b - a), f2 = norm2(x2);
+        }
+      }
+      best = std::max({best, f1, f2});
+    }
+  }
+  return std::sqrt(best);
+}
+
+double MinSnapTrajectory::maxVelocity(double interval) const {
+  return maxNorm(1, interval);
+}
+double MinSnapTrajectory::maxAcceleration(double interval) const {
+  return maxNorm(2, interval);
+}
+
+}  // namespace glassnav

@@ -1,0 +1,116 @@
+#include "glassnav/planning/replanner.hpp"
+
+#include "glassnav/error.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace glassnav {
+
+namespace {
+
+// A waypoint of the min-snap problem and where it lies on the A* path (fractional between nodes).
+struct Anchor {
+  Eigen::Vector3d point;
+  double path_index;
+};
+
+}  // namespace
+
+Replanner::Replanner(const CollisionChecker& checker, PlanningConfig config)
+    : checker_(checker), config_(std::move(config)), search_((config_.validate(), config_.search)) {}
+
+ReplanResult Replanner::plan(const VehicleState& start, const Eigen::Vector3d& goal,
+                             const GoalOptions& options) {
+  return planThrough(start, {goal}, options);
+}
+
+std::optional<double> Replanner::firstCollision(const MinSnapTrajectory& trajectory, double t_begin) const {
+  if (trajectory.empty()) return std::nullopt;
+  const double dt = config_.search.check_step / config_.limits.max_velocity;
+  const double end = trajectory.duration();
+  for (double t = std::max(0.0, t_begin);; t += dt) {
+    const double ts = std::min(t, end);
+    if (!checker_.isFree(trajectory.position(ts))) return ts;
+    if (ts >= end) return std::nullopt;
+  }
+}
+
+ReplanResult Replanner::planThrough(const VehicleState& start, const std::vector<Eigen::Vector3d>& goals,
+                                    const GoalOptions& options) {
+  if (goals.empty()) fail("Replanner::planThrough: needs at least one goal");
+  if (!start.position.allFinite() || !start.velocity.allFinite() || !start.acceleration.allFinite() ||
+      !std::isfinite(start.yaw) || !std::isfinite(start.yaw_rate))
+    fail("Replanner: start state must be finite");
+  for (size_t i = 0; i < goals.size(); ++i)
+    if (!goals[i].allFinite()) fail("Replanner: goal ", i, " is not finite");
+  if (!options.velocity.allFinite() || (options.yaw && !std::isfinite(*options.yaw)))
+    fail("Replanner: goal velocity and yaw must be finite");
+
+  ReplanResult r;
+  std::vector<Anchor> anchors;
+  Eigen::Vector3d from = start.position;
+  const double step = config_.search.check_step;
+  for (size_t i = 0; i < goals.size(); ++i) {
+    const PathSearchResult s = search_.search(checker_, from, goals[i]);
+    r.expansions += s.expansions;
+    if (!s.ok()) {
+      // A blocked start of a later leg is the previous goal.
+      r.status = (i > 0 && s.status == PlanStatus::StartBlocked) ? PlanStatus::GoalBlocked : s.status;
+      r.message = goals.size() > 1 ? detail::concat("leg ", i, ": ", s.message) : s.message;
+      return r;
+    }
+    const size_t offset = r.path.empty() ? 0 : r.path.size() - 1;
+    r.path.insert(r.path.end(), s.path.begin() + (r.path.empty() ? 0 : 1), s.path.end());
+    for (size_t k : prunePath(checker_, s.path, step))
+      if (anchors.empty() || k > 0) anchors.push_back({s.path[k], static_cast<double>(offset + k)});
+    from = goals[i];
+  }
+
+  const EndpointDerivatives begin{start.velocity, start.acceleration};
+  const EndpointDerivatives finish{options.velocity, Eigen::Vector3d::Zero()};
+  for (int attempt = 0;; ++attempt) {
+    std::vector<Eigen::Vector3d> points;
+    for (const auto& a : anchors) points.push_back(a.point);
+    const TrajectoryResult tr =
+        generateTrajectory(points, begin, finish, config_.limits, config_.time_allocation);
+    r.evaluations += tr.evaluations;
+    if (!tr.ok()) {
+      r.status = PlanStatus::Infeasible;
+      r.message = tr.message;
+      return r;
+    }
+    r.trajectory = tr.trajectory;
+    r.waypoints = tr.waypoints;
+    r.max_velocity = tr.max_velocity;
+    r.max_acceleration = tr.max_acceleration;
+    const auto hit = firstCollision(tr.trajectory);
+    if (!hit) {
+      r.status = PlanStatus::Ok;
+      break;
+    }
+    if (attempt >= config_.search.max_insertions) {
+      r.status = PlanStatus::InCollision;
+      r.collision_time = hit;
+      r.message = detail::concat("trajectory still collides at t = ", *hit, " s after ", r.insertions,
+                                 " waypoint insertions");
+      break;
+    }
+    const size_t leg = static_cast<size_t>(tr.leg_of_segment.at(tr.trajectory.locate(*hit).first));
+    const Anchor& a = anchors[leg];
+    const Anchor& b = anchors[leg + 1];
+    Anchor mid;
+    if (b.path_index - a.path_index >= 2.0) {
+      const auto k = static_cast<size_t>(std::lround(0.5 * (a.path_index + b.path_index)));
+      mid = {r.path[k], static_cast<double>(k)};
+    } else {
+      mid = {0.5 * (a.point + b.point), 0.5 * (a.path_index + b.path_index)};
+    }
+    anchors.insert(anchors.begin() + static_cast<long>(leg) + 1, mid);
+    ++r.insertions;
+  }
+  r.trajectory.setYaw(planYaw(r.trajectory, start.yaw, start.yaw_rate, options.yaw, config_));
+  return r;
+}
+
+}  // namespace glassnav

@@ -1,0 +1,343 @@
+#include "glassnav/map/volumetric_map.hpp"
+
+#include "glassnav/error.hpp"
+#include "glassnav/planning/replanner.hpp"
+#include "glassnav/planning/touch_action.hpp"
+
+#include <octomap/OcTree.h>
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <limits>
+#include <random>
+#include <set>
+
+// The map's internal hash sets and cache, tested directly: their deletion logic is easy to get wrong
+// and the map-level tests only exercise it through a few voxels.
+#include "../../src/map/volumetric_internal.hpp"
+
+using namespace glassnav;
+
+namespace {
+
+struct Box {
+  Eigen::Vector3d min, max;
+};
+
+// Camera at `position` looking horizontally along `yaw` (body +x with the default camera mounting).
+Eigen::Isometry3d cameraPose(const Eigen::Vector3d& position, double yaw) {
+  Eigen::Isometry3d t = TouchActionPlanner::bodyPose(position, yaw) * TouchActionConfig::defaultBodyCamera();
+  t.translation() = position;
+  return t;
+}
+
+// Ray-cast depth (metres along the optical axis) of axis-aligned boxes, 16-bit at 1000 units/m.
+std::vector<std::uint16_t> renderDepth(const std::vector<Box>& boxes, const PinholeIntrinsics& k,
+                                       const Eigen::Isometry3d& T_world_camera) {
+  std::vector<std::uint16_t> depth(static_cast<size_t>(k.width * k.height), 0);
+  const Eigen::Vector3d o = T_world_camera.translation();
+  for (int v = 0; v < k.height; ++v)
+    for (int u = 0; u < k.width; ++u) {
+      const Eigen::Vector3d d =
+          T_world_camera.linear() * Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
+      double best = std::numeric_limits<double>::infinity();
+      for (const auto& b : boxes) {
+        double t0 = 0, t1 = best;
+        for (int a = 0; a < 3 && t0 <= t1; ++a) {
+          const double inv = 1.0 / d(a);
+          double ta = (b.min(a) - o(a)) * inv, tb = (b.max(a) - o(a)) * inv;
+          if (ta > tb) std::swap(ta, tb);
+          t0 = std::max(t0, ta);
+          t1 = std::min(t1, tb);
+        }
+        if (t0 <= t1 && t0 > 0) best = t0;
+      }
+      if (std::isfinite(best) && best < 60.0)
+        depth[static_cast<size_t>(v * k.width + u)] = static_cast<std::uint16_t>(std::lround(best * 1000.0));
+    }
+  return depth;
+}
+
+PinholeIntrinsics smallCamera() {
+  PinholeIntrinsics k;
+  k.width = 160;
+  k.height = 120;
+  k.fx = k.fy = 131.25;
+  k.cx = 79.5;
+  k.cy = 59.5;
+  return k;
+}
+
+const Box kWall{{3.0, -6, -4}, {3.2, 6, 4}};  // a wall 3 m ahead of a camera at the origin looking +x
+
+GlassSurface pane(double x, double half) {
+  GlassSurface s;
+  s.id = 5;
+  s.state = SurfaceState::Confirmed;
+  s.centroid = Eigen::Vector3d(x, 0, 0);
+  s.normal = Eigen::Vector3d::UnitX();
+  s.frame = PlaneFrame::fromPlane(Plane::fromPointNormal(s.centroid, s.normal), s.centroid);
+  s.polygon = counterClockwise(s.frame.to2d(
+      std::vector<Eigen::Vector3d>{{x, -half, -half}, {x, half, -half}, {x, half, half}, {x, -half, half}}));
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("VolumetricMap: a depth frame of a wall gives occupied, free and unknown space") {
+  VolumetricMap map;
+  const PinholeIntrinsics k = smallCamera();
+  const auto pose = cameraPose(Eigen::Vector3d::Zero(), 0.0);
+  const InsertStats st = map.insertDepth(renderDepth({kWall}, k, pose), 1000.0, k, pose);
+  CHECK(st.pixels_visited == 160 * 120);
+  CHECK(st.used + st.invalid + st.too_close + st.skipped_outside == st.pixels_visited);
+  CHECK(st.beyond_range == 0);
+  CHECK(st.hit_voxels > 100);
+  CHECK(st.changed_voxels >= st.hit_voxels);
+  CHECK(map.state({3.05, 0, 0}) == VoxelState::Occupied);
+  CHECK(map.state({1.5, 0.2, -0.1}) == VoxelState::Free);
+  CHECK(map.state({5.0, 0, 0}) == VoxelState::Unknown);
+  CHECK(map.state({-1.0, 0, 0}) == VoxelState::Unknown);
+  CHECK(map.isFree({1.5, 0, 0}));
+  CHECK_FALSE(map.isFree({2.9, 0, 0}));  // 0.15 m from the wall face
+  CHECK(map.isFree({2.55, 0, 0}));       // 0.45 m away
+  CHECK(map.isFree({5.0, 0, 0}));        // unknown is optimistic by default
+  CHECK(map.occupiedVoxelCount() == static_cast<size_t>(st.hit_voxels));
+  CHECK(std::string(toString(VoxelState::Free)) == "free");
+}
+
+TEST_CASE("VolumetricMap: sphere check matches the documented voxel-centre rule") {
+  VolumetricMapConfig c;
+  VolumetricMap map(c);
+  const Eigen::Vector3d obstacle(1.03, 0.02, 1.01);
+  map.insertPointCloud({obstacle}, {0.0, 0.0, 1.0});
+  const auto& tree = map.octree();
+  const octomap::point3d oc = tree.keyToCoord(tree.coordToKey(octomap::point3d(1.03f, 0.02f, 1.01f)));
+  const Eigen::Vector3d centre(oc.x(), oc.y(), oc.z());
+  for (double dx = -0.6; dx <= 0.6; dx += 0.013)
+    for (double dy : {0.0, 0.11, 0.27}) {
+      const Eigen::Vector3d p = centre + Eigen::Vector3d(dx, dy, 0.05);
+      const octomap::point3d pc = tree.keyToCoord(tree.coordToKey(octomap::point3d(p.x(), p.y(), p.z())));
+      const double d = (Eigen::Vector3d(pc.x(), pc.y(), pc.z()) - centre).norm();
+      INFO("p = " << p.transpose() << ", voxel-centre distance " << d);
+      CHECK(map.isFree(p) == (d > c.collision_radius + 0.5 * c.resolution + 1e-9));
+    }
+}
+
+TEST_CASE("VolumetricMap: confirmed glass survives later depth frames whose rays pass through it") {
+  VolumetricMap map;
+  const PinholeIntrinsics k = smallCamera();
+  const auto pose = cameraPose(Eigen::Vector3d::Zero(), 0.0);
+  const auto depth = renderDepth({kWall}, k, pose);  // glass is transparent: depth sees the wall behind
+  map.insertDepth(depth, 1000.0, k, pose);
+
+  // Control: a pane that only depth put into the octree is carved away by the next frames.
+  VolumetricMap control;
+  std::vector<Eigen::Vector3d> phantom;
+  for (double y = -0.5; y <= 0.5; y += 0.05)
+    for (double z = -0.5; z <= 0.5; z += 0.05) phantom.emplace_back(2.0, y, z);
+  control.insertPointCloud(phantom, Eigen::Vector3d::Zero());
+  REQUIRE_FALSE(control.isFree({2.0, 0, 0}));
+
+  // Confirm the pane, then fly the same frames through it.
+  const long added = map.insertConfirmedGlass(pane(2.0, 0.5));
+  CHECK(added > 50);
+  CHECK(map.glassVoxelCount() == static_cast<size_t>(added));
+  CHECK(map.isGlass({2.0, 0.1, 0.1}));
+  REQUIRE_FALSE(map.isFree({2.0, 0, 0}));
+  for (int frame = 0; frame < 6; ++frame) {
+    map.insertDepth(depth, 1000.0, k, pose);
+    control.insertDepth(depth, 1000.0, k, pose);
+  }
+  // The depth octree itself now holds the pane's voxels as free: the rays did pass through them ...
+  const octomap::OcTreeNode* node = map.octree().search(2.0, 0.0, 0.0);
+  REQUIRE(node != nullptr);
+  CHECK_FALSE(map.octree().isNodeOccupied(node));
+  CHECK(control.isFree({2.0, 0, 0}));
+  // ... but the glass layer keeps the pane blocked.
+  CHECK(map.state({2.0, 0, 0}) == VoxelState::Occupied);
+  CHECK_FALSE(map.isFree({2.0, 0, 0}));
+  CHECK_FALSE(map.isFree({1.85, 0.3, -0.2}));
+  CHECK(map.isFree({1.5, 0, 0}));
+  CHECK(map.isFree({2.0, 0.0, 0.9}));  // above the pane, 0.4 m clear of its top edge
+}
+
+TEST_CASE("VolumetricMap: a voxel that turns free is released by the cache") {
+  VolumetricMap map;
+  const Eigen::Vector3d origin(0, 0, 0);
+  map.insertPointCloud({{2.0, 0.0, 0.0}}, origin);
+  REQUIRE_FALSE(map.isFree({2.0, 0, 0}));
+  // Later rays go through to 4 m: the occupied voxel is observed free repeatedly.
+  for (int i = 0; i < 8; ++i) map.insertPointCloud({{4.0, 0.0, 0.0}}, origin);
+  CHECK(map.state({2.0, 0, 0}) == VoxelState::Free);
+  CHECK(map.isFree({2.0, 0, 0}));
+  CHECK_FALSE(map.isFree({4.0, 0, 0}));
+  CHECK(map.occupiedVoxelCount() == 1);
+}
+
+TEST_CASE("VolumetricMap: ranges, strides, float depth and pessimistic unknown space") {
+  VolumetricMapConfig c;
+  c.max_range = 2.0;
+  c.pixel_stride = 2;
+  VolumetricMap map(c);
+  const PinholeIntrinsics k = smallCamera();
+  const auto pose = cameraPose(Eigen::Vector3d::Zero(), 0.0);
+  const auto d16 = renderDepth({kWall}, k, pose);
+  std::vector<float> metres(d16.begin(), d16.end());
+  for (auto& m : metres) m = m / 1000.0f;
+  metres[0] = std::numeric_limits<float>::quiet_NaN();
+  const InsertStats st =
+      map.insertDepth(DepthImageView::fromFloat(metres.data(), k.width, k.height), k, pose);
+  CHECK(st.pixels_visited == 80 * 60);
+  CHECK(st.invalid == 1);
+  CHECK(st.beyond_range == st.used);  // the wall is beyond 2 m: only free space
+  CHECK(st.hit_voxels == 0);
+  CHECK(map.state({1.5, 0, 0}) == VoxelState::Free);
+  CHECK(map.state({3.05, 0, 0}) == VoxelState::Unknown);
+
+  VolumetricMapConfig pessimistic;
+  pessimistic.unknown_is_free = false;
+  VolumetricMap careful(pessimistic);
+  careful.insertDepth(d16, 1000.0, k, pose);
+  CHECK(careful.isFree({1.5, 0, 0}));       // inside the observed free frustum
+  CHECK_FALSE(careful.isFree({-1, 0, 0}));  // behind the camera: unknown
+  CHECK_FALSE(careful.isFree({5, 0, 0}));
+
+  VolumetricMapConfig bounded;
+  bounded.bounds = AxisAlignedBox{Eigen::Vector3d(-1, -1, -1), Eigen::Vector3d(1, 1, 1)};
+  VolumetricMap small(bounded);
+  CHECK(small.isFree({0.5, 0, 0}));
+  CHECK_FALSE(small.isFree({1.5, 0, 0}));
+  CHECK(small.bounds().max.isApprox(Eigen::Vector3d(1, 1, 1)));
+}
+
+TEST_CASE("VolumetricMap: .bt round trip keeps the glass layer as occupied") {
+  VolumetricMap map;
+  const PinholeIntrinsics k = smallCamera();
+  const auto pose = cameraPose(Eigen::Vector3d::Zero(), 0.0);
+  map.insertDepth(renderDepth({kWall}, k, pose), 1000.0, k, pose);
+  map.insertConfirmedGlass(pane(2.0, 0.5));
+  const auto dir = std::filesystem::temp_directory_path() / "glassnav_test_volumetric_map";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "map.bt").string();
+  map.save(path);
+  const VolumetricMap loaded = VolumetricMap::load(path);
+  CHECK(loaded.config().resolution == Approx(0.1));
+  CHECK(loaded.state({2.0, 0, 0}) == VoxelState::Occupied);
+  CHECK(loaded.state({3.05, 0, 0}) == VoxelState::Occupied);
+  CHECK(loaded.state({1.0, 0, 0}) == VoxelState::Free);
+  for (double x = 0.5; x < 3.5; x += 0.07) CHECK(loaded.isFree({x, 0.1, 0.0}) == map.isFree({x, 0.1, 0.0}));
+  CHECK(loaded.glassVoxelCount() == 0);  // .bt has no separate layer
+  std::filesystem::remove_all(dir);
+  CHECK_THROWS_WITH(VolumetricMap::load((dir / "missing.bt").string()),
+                    Catch::Contains("cannot read an OctoMap .bt file"));
+}
+
+TEST_CASE("VolumetricMap: invalid input and configuration name the problem") {
+  VolumetricMap map;
+  const PinholeIntrinsics k = smallCamera();
+  std::vector<std::uint16_t> depth(10, 0);
+  CHECK_THROWS_WITH(map.insertDepth(depth, 1000.0, k, Eigen::Isometry3d::Identity()),
+                    Catch::Contains("depth vector has 10 values, the intrinsics need 160x120 = 19200"));
+  depth.assign(160 * 120, 0);
+  Eigen::Isometry3d bad = Eigen::Isometry3d::Identity();
+  bad.translation().x() = NAN;
+  CHECK_THROWS_WITH(map.insertDepth(depth, 1000.0, k, bad), Catch::Contains("T_world_camera is not finite"));
+  CHECK_THROWS_WITH(map.insertDepth(depth, 0.0, k, Eigen::Isometry3d::Identity()),
+                    Catch::Contains("depth_scale must be finite and > 0 units/m (got 0)"));
+  VolumetricMapConfig c;
+  c.resolution = 0;
+  CHECK_THROWS_WITH(VolumetricMap{c},
+                    Catch::Contains("VolumetricMapConfig.resolution must be in [0.01, 10] m (got 0)"));
+  c = VolumetricMapConfig{};
+  c.min_range = 6;
+  CHECK_THROWS_WITH(VolumetricMap{c}, Catch::Contains("VolumetricMapConfig.min_range"));
+  GlassSurface empty;
+  CHECK_THROWS_WITH(map.insertConfirmedGlass(empty), Catch::Contains("neither a polygon nor a cloud"));
+}
+
+TEST_CASE("VolumetricMap: the replanner flies round a wall seen in depth frames") {
+  VolumetricMapConfig c;
+  c.bounds = AxisAlignedBox{Eigen::Vector3d(-1, -4, 0), Eigen::Vector3d(7, 4, 3)};
+  VolumetricMap map(c);
+  const Box wall{{3.0, -1.5, 0.0}, {3.2, 1.5, 3.0}};
+  const PinholeIntrinsics k = smallCamera();
+  for (double yaw : {-0.6, 0.0, 0.6}) {
+    const auto pose = cameraPose(Eigen::Vector3d(0, 0, 1.5), yaw);
+    map.insertDepth(renderDepth({wall}, k, pose), 1000.0, k, pose);
+  }
+  PlanningConfig pc;
+  pc.search.resolution = 0.2;
+  Replanner planner(map, pc);
+  VehicleState start;
+  start.position = {0, 0, 1.5};
+  const auto r = planner.plan(start, {6, 0, 1.5});
+  REQUIRE(r.ok());
+  for (double t = 0; t <= r.trajectory.duration(); t += 0.02) REQUIRE(map.isFree(r.trajectory.position(t)));
+  // Round the wall's end: it passes beyond |y| = 1.5.
+  double widest = 0;
+  for (double t = 0; t <= r.trajectory.duration(); t += 0.05)
+    widest = std::max(widest, std::abs(r.trajectory.position(t).y()));
+  CHECK(widest > 1.5);
+}
+
+TEST_CASE("FlatHashSet and FlatKeySet agree with std::set over a seeded sweep of inserts and erases") {
+  std::mt19937_64 rng(31);
+  std::uniform_int_distribution<std::uint64_t> key(0, 5000);  // small range: many collisions and re-inserts
+  FlatHashSet set;
+  std::set<std::uint64_t> reference;
+  for (int i = 0; i < 60000; ++i) {
+    const std::uint64_t k = key(rng) * 0x10001;
+    if (rng() % 3 == 0) {
+      CHECK(set.erase(k) == (reference.erase(k) == 1));
+    } else {
+      CHECK(set.insert(k) == reference.insert(k).second);
+    }
+    if (i % 997 == 0) {
+      REQUIRE(set.size() == reference.size());
+      for (std::uint64_t q = 0; q <= 5000; q += 7)
+        REQUIRE(set.contains(q * 0x10001) == (reference.count(q * 0x10001) == 1));
+    }
+  }
+  size_t seen = 0;
+  set.forEach([&](std::uint64_t k) {
+    ++seen;
+    CHECK(reference.count(k) == 1);
+  });
+  CHECK(seen == reference.size());
+
+  FlatKeySet frame;
+  for (int round = 0; round < 3; ++round) {
+    std::set<std::uint64_t> inserted;
+    for (int i = 0; i < 3000; ++i) {
+      const std::uint64_t k = key(rng);
+      CHECK(frame.insert(k) == inserted.insert(k).second);
+    }
+    CHECK(frame.size() == inserted.size());
+    for (std::uint64_t q = 0; q <= 5000; ++q) REQUIRE(frame.contains(q) == (inserted.count(q) == 1));
+    frame.clear();
+    CHECK(frame.size() == 0);
+    CHECK_FALSE(frame.contains(*inserted.begin()));
+  }
+}
+
+TEST_CASE("InflationCache: counts release exactly, dense mirror agrees with the bricks") {
+  InflationCache sparse(0.1, 0.25), dense(0.1, 0.25);
+  dense.enableDense(octomap::OcTreeKey(32700, 32700, 32700), octomap::OcTreeKey(32800, 32800, 32800),
+                    1u << 24);
+  const octomap::OcTreeKey a(32750, 32750, 32750), b(32752, 32750, 32751);
+  for (auto* c : {&sparse, &dense}) {
+    c->add(a);
+    c->add(b);
+    c->remove(a);
+  }
+  for (int dx = -5; dx <= 5; ++dx)
+    for (int dz = -4; dz <= 4; ++dz) {
+      const octomap::OcTreeKey q(static_cast<octomap::key_type>(32751 + dx), 32750,
+                                 static_cast<octomap::key_type>(32751 + dz));
+      const int ox = q[0] - b[0], oz = q[2] - b[2];
+      const bool expect = (ox * ox + oz * oz) <= 3.0 * 3.0 + 1e-9;  // radius/res + 1/2 = 3 voxels
+      CHECK(sparse.blocked(q) == expect);
+      CHECK(dense.blocked(q) == expect);
+    }
+}

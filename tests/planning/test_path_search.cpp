@@ -1,0 +1,104 @@
+#include "glassnav/planning/path_search.hpp"
+
+#include "glassnav/error.hpp"
+#include "planning_helpers.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace glassnav;
+using glassnav::test::wallWorld;
+
+namespace {
+
+double pathLength(const std::vector<Eigen::Vector3d>& p) {
+  double l = 0;
+  for (size_t i = 1; i < p.size(); ++i) l += (p[i] - p[i - 1]).norm();
+  return l;
+}
+
+PathSearchConfig fastConfig() {
+  PathSearchConfig c;
+  c.resolution = 0.2;
+  c.region_margin = 20;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("PathSearch: finds the way round a wall, every step free") {
+  const BoxWorld world = wallWorld();
+  PathSearch search(fastConfig());
+  const Eigen::Vector3d start(5, 10, 1.5), goal(15, 10, 1.5);
+  const auto r = search.search(world, start, goal);
+  REQUIRE(r.ok());
+  CHECK(r.path.front() == start);
+  CHECK(r.path.back() == goal);
+  CHECK(pathLength(r.path) > 12.0);  // straight would be 10 m through the wall
+  for (size_t i = 1; i < r.path.size(); ++i) CHECK(world.isSegmentFree(r.path[i - 1], r.path[i], 0.02));
+  // Round the end of the wall: some point lies beyond y = 18 or below y = 2.
+  bool round = false;
+  for (const auto& p : r.path) round = round || p.y() > 18.0 || p.y() < 2.0;
+  CHECK(round);
+  // Reused buffers give the same answer.
+  const auto again = search.search(world, start, goal);
+  CHECK(again.path == r.path);
+}
+
+TEST_CASE("PathSearch: says no path when a wall closes the bounds") {
+  BoxWorld world({Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(20, 20, 3)});
+  world.addBox({9.9, -1, -1}, {10.1, 21, 4});
+  PathSearch search(fastConfig());
+  const auto r = search.search(world, {5, 10, 1.5}, {15, 10, 1.5});
+  CHECK(r.status == PlanStatus::NoPath);
+  CHECK(r.path.empty());
+  CHECK_THAT(r.message, Catch::Contains("no collision-free path"));
+  CHECK(r.expansions > 0);
+}
+
+TEST_CASE("PathSearch: blocked or out-of-bounds ends are results") {
+  const BoxWorld world = wallWorld();
+  PathSearch search(fastConfig());
+  CHECK(search.search(world, {10, 10, 1.5}, {15, 10, 1.5}).status == PlanStatus::StartBlocked);
+  CHECK(search.search(world, {5, 10, 1.5}, {10, 5, 1.5}).status == PlanStatus::GoalBlocked);
+  const auto out = search.search(world, {5, 10, 1.5}, {25, 10, 1.5});
+  CHECK(out.status == PlanStatus::OutOfBounds);
+  CHECK_THAT(out.message, Catch::Contains("goal lies outside"));
+  PathSearchConfig tiny = fastConfig();
+  tiny.max_expansions = 10;
+  const auto budget = PathSearch(tiny).search(world, {5, 10, 1.5}, {15, 10, 1.5});
+  CHECK(budget.status == PlanStatus::NoPath);
+  CHECK_THAT(budget.message, Catch::Contains("max_expansions = 10"));
+  PathSearchConfig bad;
+  bad.heuristic_weight = 0.5;
+  CHECK_THROWS_WITH(PathSearch{bad},
+                    Catch::Contains("PathSearchConfig.heuristic_weight must be finite and >= 1 (got 0.5)"));
+}
+
+TEST_CASE("PathSearch: optimal weight finds the shortest grid path in open space") {
+  const BoxWorld world({Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(4, 4, 2)}, 0.1);
+  PathSearchConfig c;
+  c.resolution = 0.25;
+  c.heuristic_weight = 1.0;
+  c.coarse_factor = 1;
+  const auto r = PathSearch(c).search(world, {0.5, 0.5, 1.0}, {3.5, 2.0, 1.0});
+  REQUIRE(r.ok());
+  // Octile length: 6 diagonal + 6 straight cells of 0.25 m.
+  CHECK(pathLength(r.path) == Approx(0.25 * (6 * std::sqrt(2.0) + 6)).epsilon(1e-9));
+}
+
+TEST_CASE("prunePath: keeps few points, each kept segment free") {
+  const BoxWorld world = wallWorld();
+  PathSearch search(fastConfig());
+  const auto r = search.search(world, {5, 10, 1.5}, {15, 10, 1.5});
+  REQUIRE(r.ok());
+  const auto keep = prunePath(world, r.path, 0.05);
+  REQUIRE(keep.size() >= 3);
+  CHECK(keep.size() <= 6);
+  CHECK(keep.front() == 0);
+  CHECK(keep.back() == r.path.size() - 1);
+  for (size_t i = 1; i < keep.size(); ++i)
+    CHECK(world.isSegmentFree(r.path[keep[i - 1]], r.path[keep[i]], 0.05));
+  const std::vector<Eigen::Vector3d> straight{{1, 1, 1}, {2, 1, 1}, {3, 1, 1}, {4, 1, 1}};
+  CHECK(prunePath(world, straight, 0.05) == std::vector<size_t>{0, 3});
+  CHECK(prunePath(world, {}, 0.05).empty());
+}
