@@ -112,15 +112,19 @@ TEST_CASE("VolumetricMap: sphere check matches the documented voxel-centre rule"
   const Eigen::Vector3d obstacle(1.03, 0.02, 1.01);
   map.insertPointCloud({obstacle}, {0.0, 0.0, 1.0});
   const auto& tree = map.octree();
-  const octomap::point3d oc = tree.keyToCoord(tree.coordToKey(octomap::point3d(1.03f, 0.02f, 1.01f)));
+  const octomap::OcTreeKey ok = tree.coordToKey(octomap::point3d(1.03f, 0.02f, 1.01f));
+  const octomap::point3d oc = tree.keyToCoord(ok);
   const Eigen::Vector3d centre(oc.x(), oc.y(), oc.z());
+  // Voxel-centre distances in whole voxels, so the comparison is exact (no float round-off at 0.3 m).
+  const double reach = c.collision_radius / c.resolution + 0.5;
   for (double dx = -0.6; dx <= 0.6; dx += 0.013)
     for (double dy : {0.0, 0.11, 0.27}) {
       const Eigen::Vector3d p = centre + Eigen::Vector3d(dx, dy, 0.05);
-      const octomap::point3d pc = tree.keyToCoord(tree.coordToKey(octomap::point3d(p.x(), p.y(), p.z())));
-      const double d = (Eigen::Vector3d(pc.x(), pc.y(), pc.z()) - centre).norm();
-      INFO("p = " << p.transpose() << ", voxel-centre distance " << d);
-      CHECK(map.isFree(p) == (d > c.collision_radius + 0.5 * c.resolution + 1e-9));
+      const octomap::OcTreeKey pk = tree.coordToKey(octomap::point3d(p.x(), p.y(), p.z()));
+      const int ex = pk[0] - ok[0], ey = pk[1] - ok[1], ez = pk[2] - ok[2];
+      const int d2 = ex * ex + ey * ey + ez * ez;
+      INFO("p = " << p.transpose() << ", voxel-centre distance " << std::sqrt(d2) << " voxels");
+      CHECK(map.isFree(p) == (d2 > reach * reach + 1e-9));
     }
 }
 
