@@ -116,12 +116,29 @@ double distanceToPolygon(const Polygon2& polygon, const Eigen::Vector2d& p) {
 
 Polygon2 simplify(const Polygon2& polygon, double tolerance) {
   if (polygon.size() <= 3 || !(tolerance > 0)) return polygon;
-  // Pass 1: merge vertices closer than the tolerance.
-  Polygon2 merged;
-  for (const auto& p : polygon)
-    if (merged.empty() || (p - merged.back()).norm() >= tolerance) merged.push_back(p);
-  while (merged.size() > 3 && (merged.front() - merged.back()).norm() < tolerance) merged.pop_back();
-  if (merged.size() < 3) return polygon;
+  // Pass 1: merge vertices closer than the tolerance. Of the two ends of a short edge, the one nearer its
+  // neighbours' chord goes: dropping the later one blindly can cut a real corner off behind a vertex that
+  // lies on the edge just before it.
+  Polygon2 merged = polygon;
+  const auto chordDistance = [&merged](size_t i) {
+    const size_t n = merged.size();
+    return segmentDistance(merged[i], merged[(i + n - 1) % n], merged[(i + 1) % n]);
+  };
+  while (merged.size() > 3) {
+    const size_t n = merged.size();
+    size_t shortest = 0;
+    double shortest_length = tolerance;
+    for (size_t i = 0; i < n; ++i) {
+      const double length = (merged[(i + 1) % n] - merged[i]).norm();
+      if (length < shortest_length) {
+        shortest_length = length;
+        shortest = i;
+      }
+    }
+    if (shortest_length >= tolerance) break;
+    const size_t next = (shortest + 1) % n;
+    merged.erase(merged.begin() + static_cast<long>(chordDistance(shortest) <= chordDistance(next) ? shortest : next));
+  }
   // Pass 2: repeatedly drop the vertex nearest to its neighbours' chord while it is within tolerance.
   for (bool changed = true; changed && merged.size() > 3;) {
     changed = false;

@@ -72,6 +72,20 @@ TEST_CASE("simplify drops near-duplicate and near-collinear vertices, keeps shap
   CHECK(simplify(tri, 10.0).size() == 3);  // never below 3 vertices
 }
 
+TEST_CASE("simplify keeps a corner that a vertex on the edge just before it is close to") {
+  // The vertex at (0.95, 0) lies on the edge 5 cm before the corner (1, 0): it goes, the corner stays,
+  // in every rotation of the vertex order.
+  const Polygon2 base = {{0, 0}, {0.5, 0}, {0.95, 0}, {1, 0}, {1, 1}, {0, 1}};
+  for (size_t r = 0; r < base.size(); ++r) {
+    Polygon2 p(base.begin() + static_cast<long>(r), base.end());
+    p.insert(p.end(), base.begin(), base.begin() + static_cast<long>(r));
+    INFO("rotation " << r);
+    const Polygon2 s = simplify(p, 0.1);
+    CHECK(s.size() == 4);
+    CHECK(area(s) == Approx(1.0).margin(1e-12));
+  }
+}
+
 TEST_CASE("clipConvex gives exact overlap areas, also for a non-convex subject") {
   CHECK(area(clipConvex(rect(0, 0, 2, 2), rect(1, 1, 3, 3))) == Approx(1.0));
   CHECK(clipConvex(rect(0, 0, 1, 1), rect(2, 2, 3, 3)).empty());

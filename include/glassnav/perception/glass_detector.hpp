@@ -1,0 +1,126 @@
+#pragma once
+/// @file
+/// GlassDetector: the detection part of alg:window_detection (subsec:glass_detection) for one frame.
+/// Mask s_i → dilated boundary ring H_i → depth lookup (invalid depth skipped) → back-projection into
+/// the world with T_world_camera (Q_i) → RANSAC plane π_i → inliers projected (Q̄_i) → polygon P_i →
+/// area centroid c_i, normal n_i → cloud C_i sampled inside P_i.
+///
+/// Two deliberate refinements over the paper (docs/PERCEPTION.md): (1) the ring lies on the frame
+/// around the glass, so the hull of Q̄_i overestimates the glass by the ring's width; by default P_i is
+/// the mask's own outline cast onto π_i instead (OutlineSource::MaskOutline), which compensates the
+/// frame width exactly; (2) c_i is the polygon's area centroid, not the mean of its vertices.
+
+#include "glassnav/geometry/camera.hpp"
+#include "glassnav/geometry/glass_surface.hpp"
+#include "glassnav/geometry/ransac.hpp"
+#include "glassnav/io/rgbd_frame.hpp"
+#include "glassnav/perception/glass_segmenter.hpp"
+
+#include <array>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace glassnav {
+
+/// Where the polygon P_i comes from (the frame-width compensation).
+enum class OutlineSource {
+  MaskOutline,  ///< convex hull of the mask's pixel outline, each ray intersected with π_i: the glass itself
+  RingHull,     ///< the paper: convex hull of Q̄_i, which lies on the frame (ring width too large)
+};
+
+/// Parameters of GlassDetector.
+struct GlassDetectorConfig {
+  double confidence_threshold = 0.75;  ///< τ_s: instances below it are rejected [-]
+  int ring_width = 4;                  ///< dilation of the mask boundary that forms H_i (Chebyshev) [px]
+  int min_boundary_points = 30;        ///< fewer valid ring points than this: rejected [-]
+  int max_boundary_points = 3000;      ///< ring points above this are subsampled evenly (speed) [-]
+  double min_inlier_ratio = 0.5;       ///< RANSAC inliers / ring points below this: rejected [-]
+  /// Standard deviation of the inliers across their main direction below this: rejected, because a
+  /// ring that is nearly a line (a thin strip of a pane) leaves the plane's tilt about it unobservable [m].
+  double min_support_spread = 0.03;
+  /// RANSAC on the ring; the inlier threshold grows with the ring's median depth z̄ as
+  /// inlier_threshold + inlier_threshold_quadratic·z̄², because stereo depth noise grows with z².
+  RansacConfig ransac;
+  double inlier_threshold_quadratic = 0.004;           ///< growth of the inlier threshold with z̄² [1/m]
+  OutlineSource outline = OutlineSource::MaskOutline;  ///< frame-width compensation, see OutlineSource
+  double cloud_resolution = 0.1;                       ///< spacing of C_i (the map resolution) [m]
+  double depth_scale = 5000.0;  ///< units per metre of CV_16UC1 depth passed as cv::Mat [1/m]
+  double min_depth = 0.1;       ///< depth below this is invalid [m]
+  double max_depth = 8.0;       ///< depth above this is invalid [m]
+  double max_view_angle = 1.4;  ///< an outline ray further than this from π_i's normal is grazing [rad]
+  double min_area = 0.01;       ///< polygons smaller than this are degenerate: rejected [m²]
+  int border_margin = 1;        ///< a mask within this of the image border is truncated [px]
+
+  /// Throws glassnav::Error naming the field and value of the first invalid field.
+  void validate() const;
+};
+
+/// Why an instance did not become a detection.
+enum class DetectionRejection {
+  LowConfidence,         ///< confidence < τ_s
+  EmptyMask,             ///< the mask has no pixel
+  TooFewBoundaryPoints,  ///< fewer than min_boundary_points ring pixels with valid depth
+  PlaneFitFailed,        ///< RANSAC found no plane (collinear ring)
+  LowInlierRatio,        ///< inlier ratio < min_inlier_ratio: the ring is not planar
+  NarrowSupport,         ///< inliers spread less than min_support_spread across their main direction
+  GrazingView,           ///< an outline ray meets π_i at more than max_view_angle from its normal
+  DegeneratePolygon,     ///< polygon area < min_area
+};
+inline constexpr std::size_t kDetectionRejectionCount = 8;
+const char* toString(DetectionRejection reason);
+
+/// One rejected instance.
+struct RejectedInstance {
+  int label = 0;  ///< GlassInstance::label
+  DetectionRejection reason = DetectionRejection::LowConfidence;
+  std::string detail;  ///< e.g. "12 boundary points (< 30)"
+};
+
+/// Result of one frame.
+struct FrameDetections {
+  std::vector<GlassSurface> surfaces;  ///< accepted detections G_i (id -1, state Potential)
+  std::vector<int> labels;             ///< GlassInstance::label of each surface
+  std::vector<RejectedInstance> rejected;
+};
+
+/// Cumulative counters of a GlassDetector.
+struct GlassDetectorStats {
+  std::size_t frames = 0;     ///< frames processed [-]
+  std::size_t instances = 0;  ///< instances seen [-]
+  std::size_t accepted = 0;   ///< detections produced [-]
+  std::size_t truncated = 0;  ///< of which partial views (mask on the image border) [-]
+  std::array<std::size_t, kDetectionRejectionCount> rejected{};  ///< by DetectionRejection [-]
+  std::size_t rejectedTotal() const;
+};
+
+/// Per-frame glass surface extraction. Not thread-safe (keeps counters); cheap to copy.
+class GlassDetector {
+ public:
+  /// Validates intrinsics and config (glassnav::Error).
+  explicit GlassDetector(PinholeIntrinsics intrinsics, GlassDetectorConfig config = {});
+
+  /// Detects the glass surfaces of `instances` in `depth` (CV_16UC1 in 1/config.depth_scale m, or CV_32FC1
+  /// in m; 0 invalid) seen from `T_world_camera`. Throws glassnav::Error for a non-finite pose, a depth
+  /// image of the wrong type or size, or a mask whose size differs from the depth image.
+  FrameDetections detect(const cv::Mat& depth, const Eigen::Isometry3d& T_world_camera,
+                         const std::vector<GlassInstance>& instances);
+  /// The same for a frame: its depth, its own depth_scale and its pose (required: glassnav::Error if
+  /// missing).
+  FrameDetections detect(const RgbdFrame& frame, const std::vector<GlassInstance>& instances);
+
+  const PinholeIntrinsics& intrinsics() const { return intrinsics_; }
+  const GlassDetectorConfig& config() const { return config_; }
+  const GlassDetectorStats& stats() const { return stats_; }
+
+ private:
+  FrameDetections detectScaled(const cv::Mat& depth, double depth_scale,
+                               const Eigen::Isometry3d& T_world_camera,
+                               const std::vector<GlassInstance>& instances);
+
+  PinholeIntrinsics intrinsics_;
+  GlassDetectorConfig config_;
+  GlassDetectorStats stats_;
+};
+
+}  // namespace glassnav

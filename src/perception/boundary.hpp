@@ -1,0 +1,65 @@
+#pragma once
+// Private steps shared by GlassDetector and DepthCueSegmenter: the dilated boundary ring of a mask with
+// its depth (MaskBoundary + ProjectToWorld of alg:window_detection, in the camera frame), the outline of
+// a mask as pixel corners, and a plane fit on the ring whose inlier threshold follows depth noise.
+
+#include "glassnav/geometry/camera.hpp"
+#include "glassnav/geometry/ransac.hpp"
+#include "glassnav/perception/glass_segmenter.hpp"
+
+#include <opencv2/core.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace glassnav::perception_detail {
+
+/// Depth image in metres or in scaled integer units, with the valid range.
+struct DepthView {
+  cv::Mat depth;           ///< CV_16UC1 (units of 1/scale m) or CV_32FC1 (m)
+  double scale = 1.0;      ///< units per metre of CV_16UC1 [1/m]; ignored for CV_32FC1
+  double min_depth = 0.1;  ///< [m]
+  double max_depth = 8.0;  ///< [m]
+
+  /// Depth at (u, v) in metres, or 0 when invalid or out of range.
+  double at(int u, int v) const {
+    const double z = depth.type() == CV_16UC1 ? depth.at<std::uint16_t>(v, u) / scale
+                                              : static_cast<double>(depth.at<float>(v, u));
+    return std::isfinite(z) && z >= min_depth && z <= max_depth ? z : 0.0;
+  }
+};
+
+/// Throws glassnav::Error unless `depth` is a non-empty CV_16UC1 or CV_32FC1 image of the camera's size.
+void checkDepthImage(const cv::Mat& depth, const PinholeIntrinsics& intrinsics, const char* who);
+
+/// Ring points of one mask, camera frame.
+struct Ring {
+  std::vector<Eigen::Vector3d> points;  ///< back-projected ring pixels with valid depth [m]
+  int ring_pixels = 0;                  ///< ring pixels inside the image (valid depth or not) [-]
+  int valid_pixels = 0;                 ///< of which with valid depth, before subsampling [-]
+};
+
+/// The ring H_i: pixels within `width` (Chebyshev) of the mask, outside it and outside every mask in
+/// `exclude` (a neighbouring pane's glass is not its frame). Points beyond `max_points` are subsampled
+/// evenly. `box` is the mask's bounding box.
+Ring maskRing(const cv::Mat& mask, const cv::Rect& box, int width, const DepthView& depth,
+              const PinholeIntrinsics& intrinsics, const std::vector<const GlassInstance*>& exclude,
+              int max_points);
+
+/// Convex hull of the mask's pixel squares (corners at ±0.5 px around each outermost pixel of a row),
+/// in pixel coordinates: the outline of the area the mask covers.
+std::vector<Eigen::Vector2d> maskOutlineHull(const cv::Mat& mask, const cv::Rect& box);
+
+/// Median of the points' z (depth) [m]; 0 for no points.
+double medianDepth(const std::vector<Eigen::Vector3d>& points);
+
+/// RANSAC on ring points with the inlier threshold base + quadratic·z̄² (z̄ the median depth).
+PlaneFit fitRingPlane(const std::vector<Eigen::Vector3d>& points, RansacConfig ransac, double quadratic);
+
+/// Camera-frame ray through pixel (u, v) with unit z component.
+inline Eigen::Vector3d pixelRay(const PinholeIntrinsics& k, double u, double v) {
+  return {(u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0};
+}
+
+}  // namespace glassnav::perception_detail

@@ -1,0 +1,254 @@
+// GlassDetector: detection part of alg:window_detection (subsec:glass_detection).
+#include "glassnav/perception/glass_detector.hpp"
+
+#include "boundary.hpp"
+#include "glassnav/error.hpp"
+#include "glassnav/geometry/polygon.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <numeric>
+
+namespace glassnav {
+
+using namespace perception_detail;
+
+void GlassDetectorConfig::validate() const {
+  require(confidence_threshold >= 0.0 && confidence_threshold <= 1.0,
+          "GlassDetectorConfig.confidence_threshold", confidence_threshold, "must be in [0, 1]");
+  require(ring_width >= 1 && ring_width <= 64, "GlassDetectorConfig.ring_width", ring_width,
+          "must be in [1, 64] px");
+  require(min_boundary_points >= 3, "GlassDetectorConfig.min_boundary_points", min_boundary_points,
+          "must be >= 3");
+  require(max_boundary_points >= min_boundary_points, "GlassDetectorConfig.max_boundary_points",
+          max_boundary_points, "must be >= min_boundary_points");
+  require(min_inlier_ratio > 0.0 && min_inlier_ratio <= 1.0, "GlassDetectorConfig.min_inlier_ratio",
+          min_inlier_ratio, "must be in (0, 1]");
+  require(std::isfinite(min_support_spread) && min_support_spread >= 0,
+          "GlassDetectorConfig.min_support_spread", min_support_spread, "must be >= 0 m");
+  ransac.validate();
+  require(std::isfinite(inlier_threshold_quadratic) && inlier_threshold_quadratic >= 0,
+          "GlassDetectorConfig.inlier_threshold_quadratic", inlier_threshold_quadratic, "must be >= 0 1/m");
+  require(std::isfinite(cloud_resolution) && cloud_resolution > 0, "GlassDetectorConfig.cloud_resolution",
+          cloud_resolution, "must be > 0 m");
+  require(std::isfinite(depth_scale) && depth_scale > 0, "GlassDetectorConfig.depth_scale", depth_scale,
+          "must be > 0 1/m");
+  require(std::isfinite(min_depth) && min_depth >= 0, "GlassDetectorConfig.min_depth", min_depth,
+          "must be >= 0 m");
+  require(std::isfinite(max_depth) && max_depth > min_depth, "GlassDetectorConfig.max_depth", max_depth,
+          "must be > min_depth m");
+  require(max_view_angle > 0 && max_view_angle < M_PI / 2, "GlassDetectorConfig.max_view_angle",
+          max_view_angle, "must be in (0, pi/2) rad");
+  require(std::isfinite(min_area) && min_area >= 0, "GlassDetectorConfig.min_area", min_area,
+          "must be >= 0 m^2");
+  require(border_margin >= 1 && border_margin <= 64, "GlassDetectorConfig.border_margin", border_margin,
+          "must be in [1, 64] px");
+}
+
+const char* toString(DetectionRejection reason) {
+  switch (reason) {
+    case DetectionRejection::LowConfidence:
+      return "low_confidence";
+    case DetectionRejection::EmptyMask:
+      return "empty_mask";
+    case DetectionRejection::TooFewBoundaryPoints:
+      return "too_few_boundary_points";
+    case DetectionRejection::PlaneFitFailed:
+      return "plane_fit_failed";
+    case DetectionRejection::LowInlierRatio:
+      return "low_inlier_ratio";
+    case DetectionRejection::NarrowSupport:
+      return "narrow_support";
+    case DetectionRejection::GrazingView:
+      return "grazing_view";
+    case DetectionRejection::DegeneratePolygon:
+      return "degenerate_polygon";
+  }
+  return "unknown";
+}
+
+std::size_t GlassDetectorStats::rejectedTotal() const {
+  return std::accumulate(rejected.begin(), rejected.end(), std::size_t{0});
+}
+
+GlassDetector::GlassDetector(PinholeIntrinsics intrinsics, GlassDetectorConfig config)
+    : intrinsics_(intrinsics), config_(std::move(config)) {
+  intrinsics_.validate();
+  config_.validate();
+}
+
+FrameDetections GlassDetector::detect(const cv::Mat& depth, const Eigen::Isometry3d& T_world_camera,
+                                      const std::vector<GlassInstance>& instances) {
+  return detectScaled(depth, config_.depth_scale, T_world_camera, instances);
+}
+
+FrameDetections GlassDetector::detect(const RgbdFrame& frame, const std::vector<GlassInstance>& instances) {
+  if (!frame.T_world_camera)
+    fail("GlassDetector: frame at t=", frame.timestamp, " (", frame.rgb_file, ") has no camera pose");
+  if (!(std::isfinite(frame.depth_scale) && frame.depth_scale > 0))
+    fail("GlassDetector: frame depth_scale must be > 0 (got ", frame.depth_scale, ")");
+  return detectScaled(frame.depth, frame.depth_scale, *frame.T_world_camera, instances);
+}
+
+namespace {
+
+void checkPose(const Eigen::Isometry3d& T) {
+  if (!T.matrix().allFinite()) fail("GlassDetector: T_world_camera is not finite (NaN or inf in the pose)");
+  const Eigen::Matrix3d R = T.linear();
+  const double err = (R.transpose() * R - Eigen::Matrix3d::Identity()).norm();
+  if (!(err < 1e-6))
+    fail("GlassDetector: T_world_camera rotation is not orthonormal (|RᵀR − I| = ", err, ")");
+}
+
+// sqrt of the middle eigenvalue of the inliers' covariance: their spread across the main direction.
+double supportSpread(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& inliers) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (int k : inliers) mean += points[static_cast<size_t>(k)];
+  mean /= static_cast<double>(inliers.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (int k : inliers) {
+    const Eigen::Vector3d d = points[static_cast<size_t>(k)] - mean;
+    cov += d * d.transpose();
+  }
+  cov /= static_cast<double>(inliers.size());
+  const Eigen::Vector3d ev =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov, Eigen::EigenvaluesOnly).eigenvalues();
+  return std::sqrt(std::max(ev(1), 0.0));
+}
+
+}  // namespace
+
+FrameDetections GlassDetector::detectScaled(const cv::Mat& depth, double depth_scale,
+                                            const Eigen::Isometry3d& T_world_camera,
+                                            const std::vector<GlassInstance>& instances) {
+  checkPose(T_world_camera);
+  checkDepthImage(depth, intrinsics_, "GlassDetector");
+  for (const auto& inst : instances) {
+    if (inst.mask.type() != CV_8UC1 || inst.mask.size() != depth.size())
+      fail("GlassDetector: mask of instance ", inst.label, " is ", inst.mask.cols, "x", inst.mask.rows,
+           " (OpenCV type ", inst.mask.type(), ") but the depth image is ", depth.cols, "x", depth.rows,
+           " (expected CV_8UC1 of that size)");
+  }
+  ++stats_.frames;
+  const DepthView view{depth, depth_scale, config_.min_depth, config_.max_depth};
+  const cv::Rect image(0, 0, depth.cols, depth.rows);
+  const Eigen::Matrix3d R = T_world_camera.linear();
+  const double cos_grazing = std::cos(config_.max_view_angle);
+
+  FrameDetections out;
+  for (size_t i = 0; i < instances.size(); ++i) {
+    const GlassInstance& inst = instances[i];
+    ++stats_.instances;
+    auto reject = [&](DetectionRejection reason, std::string why) {
+      ++stats_.rejected[static_cast<size_t>(reason)];
+      out.rejected.push_back({inst.label, reason, std::move(why)});
+    };
+    if (!(inst.confidence >= config_.confidence_threshold)) {
+      reject(DetectionRejection::LowConfidence,
+             detail::concat("confidence ", inst.confidence, " (< tau_s ", config_.confidence_threshold, ")"));
+      continue;
+    }
+    // Trust the segmenter's box only when it lies in the image; otherwise measure it.
+    cv::Rect box = inst.box;
+    if (box.area() == 0 || (box & image) != box) box = cv::boundingRect(inst.mask);
+    if (box.area() == 0 || cv::countNonZero(inst.mask(box)) == 0) {
+      reject(DetectionRejection::EmptyMask, "mask has no pixel");
+      continue;
+    }
+    std::vector<const GlassInstance*> others;
+    for (size_t j = 0; j < instances.size(); ++j)
+      if (j != i) others.push_back(&instances[j]);
+    const Ring ring =
+        maskRing(inst.mask, box, config_.ring_width, view, intrinsics_, others, config_.max_boundary_points);
+    if (static_cast<int>(ring.points.size()) < config_.min_boundary_points) {
+      reject(DetectionRejection::TooFewBoundaryPoints,
+             detail::concat(ring.points.size(), " boundary points with valid depth of ", ring.ring_pixels,
+                            " ring pixels (< ", config_.min_boundary_points, ")"));
+      continue;
+    }
+    const PlaneFit fit = fitRingPlane(ring.points, config_.ransac, config_.inlier_threshold_quadratic);
+    if (!fit.ok()) {
+      reject(DetectionRejection::PlaneFitFailed, detail::concat("RANSAC: ", toString(fit.status)));
+      continue;
+    }
+    if (fit.inlier_ratio < config_.min_inlier_ratio) {
+      reject(DetectionRejection::LowInlierRatio,
+             detail::concat("inlier ratio ", fit.inlier_ratio, " (< ", config_.min_inlier_ratio, ")"));
+      continue;
+    }
+    const double spread = supportSpread(ring.points, fit.inliers);
+    if (spread < config_.min_support_spread) {
+      reject(DetectionRejection::NarrowSupport,
+             detail::concat("inliers spread ", spread, " m across (< ", config_.min_support_spread, ")"));
+      continue;
+    }
+    // Camera frame: the plane's normal toward the camera (at the origin), the side it is seen from.
+    Plane plane_c = fit.plane;
+    if (plane_c.offset < 0) plane_c = plane_c.flipped();
+
+    std::vector<Eigen::Vector3d> outline_c;
+    bool grazing = false;
+    if (config_.outline == OutlineSource::MaskOutline) {
+      for (const auto& px : maskOutlineHull(inst.mask, box)) {
+        const Eigen::Vector3d ray = pixelRay(intrinsics_, px.x(), px.y());
+        const double denom = plane_c.normal.dot(ray);
+        // The normal points toward the camera, so a ray that meets the plane has denom < 0.
+        if (!(-denom >= cos_grazing * ray.norm())) {
+          grazing = true;
+          break;
+        }
+        outline_c.push_back(ray * (-plane_c.offset / denom));
+      }
+    } else {
+      for (int k : fit.inliers) outline_c.push_back(plane_c.project(ring.points[static_cast<size_t>(k)]));
+    }
+    if (grazing) {
+      reject(DetectionRejection::GrazingView,
+             detail::concat("outline ray more than ", config_.max_view_angle, " rad from the plane normal"));
+      continue;
+    }
+    // World frame.
+    const Eigen::Vector3d n_w = R * plane_c.normal;
+    const Eigen::Vector3d on_plane = T_world_camera * (-plane_c.offset * plane_c.normal);
+    Eigen::Vector3d hint = Eigen::Vector3d::Zero();
+    for (const auto& p : outline_c) hint += p;
+    hint = T_world_camera * (hint / static_cast<double>(std::max<size_t>(outline_c.size(), 1)));
+    PlaneFrame frame = PlaneFrame::fromPlane(Plane::fromPointNormal(on_plane, n_w), hint);
+    std::vector<Eigen::Vector2d> pts2;
+    pts2.reserve(outline_c.size());
+    for (const auto& p : outline_c) pts2.push_back(frame.to2d(T_world_camera * p));
+    Polygon2 polygon = convexHull(std::move(pts2));
+    const double a = area(polygon);
+    if (isDegenerate(polygon) || a < config_.min_area) {
+      reject(DetectionRejection::DegeneratePolygon,
+             detail::concat("polygon area ", a, " m^2 (< ", config_.min_area, ")"));
+      continue;
+    }
+    // Re-centre the frame on the area centroid c_i, so that frame.origin == centroid.
+    const Eigen::Vector2d c2 = areaCentroid(polygon);
+    frame.origin = frame.to3d(c2);
+    for (auto& q : polygon) q -= c2;
+
+    GlassSurface s;
+    s.centroid = frame.origin;
+    s.normal = frame.normal;
+    s.frame = frame;
+    s.polygon = std::move(polygon);
+    s.cloud = samplePolygonCloud(s.frame, s.polygon, config_.cloud_resolution);
+    s.support.reserve(fit.inliers.size());
+    for (int k : fit.inliers)
+      s.support.push_back(T_world_camera * plane_c.project(ring.points[static_cast<size_t>(k)]));
+    s.observations = 1;
+    s.confidence = inst.confidence;
+    s.truncated = touchesBorder(inst.mask, box, config_.border_margin);
+    ++stats_.accepted;
+    if (s.truncated) ++stats_.truncated;
+    out.surfaces.push_back(std::move(s));
+    out.labels.push_back(inst.label);
+  }
+  return out;
+}
+
+}  // namespace glassnav

@@ -1,0 +1,293 @@
+#include "glassnav/perception/glass_detector.hpp"
+
+#include "glassnav/error.hpp"
+#include "glassnav/geometry/polygon_ops.hpp"
+#include "synthetic_views.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+using namespace glassnav;
+using test::SynthPane;
+
+namespace {
+
+double angleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return unsignedAngle(a, b) * 180.0 / M_PI;
+}
+
+FrameDetections detectFrame(GlassDetector& det, const RgbdFrame& f) {
+  MaskSegmenter seg;
+  return det.detect(f, seg.segment(f));
+}
+
+}  // namespace
+
+TEST_CASE("detector: fronto-parallel pane gives centroid, normal and outline of the glass") {
+  SynthPane pane;  // 1.0 x 1.2 m at x = 3, facing the camera at the origin
+  const Eigen::Isometry3d T = test::lookAtPose({0, 0, 1.2}, pane.center);
+  const RgbdFrame f = test::renderSynthetic({pane}, T);
+  GlassDetector det{PinholeIntrinsics{}};
+  const auto out = detectFrame(det, f);
+  REQUIRE(out.surfaces.size() == 1);
+  CHECK(out.rejected.empty());
+  const GlassSurface& s = out.surfaces[0];
+  CHECK(s.id == -1);
+  CHECK(s.state == SurfaceState::Potential);
+  CHECK((s.centroid - pane.center).norm() < 0.01);
+  CHECK(angleDeg(s.normal, pane.normal) < 0.2);
+  CHECK(s.normal.dot(T.translation() - s.centroid) > 0);  // toward the side it was seen from
+  CHECK(s.frame.origin.isApprox(s.centroid));
+  CHECK(test::outlineIou(s, pane, iou) > 0.97);
+  CHECK(s.area() == Approx(1.2).epsilon(0.03));
+  CHECK_FALSE(s.truncated);
+  CHECK(s.confidence == 1.0);
+  CHECK(out.labels == std::vector<int>{1});
+  // C_i: on the plane, inside the polygon, about area / res² points.
+  CHECK(s.cloud.size() > 100);
+  for (const auto& p : s.cloud) {
+    CHECK(std::abs(s.plane().signedDistance(p)) < 1e-9);
+    CHECK(distanceToPolygon(s.polygon, s.frame.to2d(p)) < 1e-9);
+  }
+  CHECK(s.support.size() >= 30);
+  CHECK(det.stats().frames == 1);
+  CHECK(det.stats().accepted == 1);
+}
+
+TEST_CASE("detector: the paper's ring hull overestimates the glass by the ring width") {
+  SynthPane pane;
+  pane.frame = 0.1;
+  const Eigen::Isometry3d T = test::lookAtPose({0, 0, 1.2}, pane.center);
+  const RgbdFrame f = test::renderSynthetic({pane}, T);
+  GlassDetectorConfig cfg;
+  cfg.outline = OutlineSource::RingHull;
+  GlassDetector paper{PinholeIntrinsics{}, cfg};
+  GlassDetector ours{PinholeIntrinsics{}};
+  const auto a = detectFrame(paper, f), b = detectFrame(ours, f);
+  REQUIRE(a.surfaces.size() == 1);
+  REQUIRE(b.surfaces.size() == 1);
+  // Ring of 4 px at 3 m: ~2.3 cm on each side.
+  const double ring_m = 4 * 3.0 / 525.0;
+  CHECK(a.surfaces[0].area() == Approx((1.0 + 2 * ring_m) * (1.2 + 2 * ring_m)).epsilon(0.03));
+  CHECK(test::outlineIou(a.surfaces[0], pane, iou) < test::outlineIou(b.surfaces[0], pane, iou));
+}
+
+TEST_CASE("detector: seeded sweep of poses, tilts and depth noise") {
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> U(-1, 1);
+  test::SynthOptions o;
+  o.noise_sigma = 0.001;
+  o.noise_quadratic = 0.002;  // the D435 model of the simulated camera
+  GlassDetector det{o.intrinsics};
+  int detected = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    SynthPane pane;
+    pane.center = {3.0 + U(rng), U(rng), 1.2 + 0.3 * U(rng)};
+    pane.normal = Eigen::Vector3d(-1, 0.4 * U(rng), 0.2 * U(rng)).normalized();
+    pane.width = 0.8 + 0.3 * U(rng);
+    pane.height = 1.0 + 0.3 * U(rng);
+    const Eigen::Vector3d eye(0.3 * U(rng), 0.3 * U(rng), 1.2 + 0.2 * U(rng));
+    o.seed = static_cast<std::uint64_t>(trial) + 1;
+    const RgbdFrame f = test::renderSynthetic({pane}, test::lookAtPose(eye, pane.center), o);
+    const auto out = detectFrame(det, f);
+    INFO("trial " << trial);
+    REQUIRE(out.surfaces.size() == 1);
+    ++detected;
+    const auto& s = out.surfaces[0];
+    // The ring lies on the frame, which is on the pane's plane here: centroid within 2 cm.
+    CHECK((s.centroid - pane.center).norm() < 0.02);
+    CHECK(angleDeg(s.normal, pane.normal) < 1.0);
+    CHECK(test::outlineIou(s, pane, iou) > 0.95);
+  }
+  CHECK(detected == 20);
+}
+
+TEST_CASE("detector: two panes side by side keep their own rings") {
+  SynthPane a, b;
+  a.center = {3, 0.55, 1.2};
+  b.center = {3, -0.55, 1.2};
+  a.frame = b.frame = 0.05;  // a 10 cm mullion between the glass areas
+  test::SynthOptions o;
+  o.wall = true;
+  const RgbdFrame f = test::renderSynthetic({a, b}, test::lookAtPose({0, 0, 1.2}, {3, 0, 1.2}), o);
+  GlassDetector det{o.intrinsics};
+  const auto out = detectFrame(det, f);
+  REQUIRE(out.surfaces.size() == 2);
+  for (size_t i = 0; i < 2; ++i) {
+    const SynthPane& p = out.labels[i] == 1 ? a : b;
+    CHECK((out.surfaces[i].centroid - p.center).norm() < 0.01);
+    CHECK(test::outlineIou(out.surfaces[i], p, iou) > 0.95);
+  }
+}
+
+TEST_CASE("detector: glass with invalid depth is found from its frame") {
+  SynthPane pane;
+  pane.glass_depth_invalid = true;
+  test::SynthOptions o;
+  o.background_distance = 0;
+  const RgbdFrame f = test::renderSynthetic({pane}, test::lookAtPose({0, 0, 1.2}, pane.center), o);
+  GlassDetector det{o.intrinsics};
+  const auto out = detectFrame(det, f);
+  REQUIRE(out.surfaces.size() == 1);
+  CHECK((out.surfaces[0].centroid - pane.center).norm() < 0.01);
+}
+
+TEST_CASE("detector: a mask on the image border is a truncated partial view") {
+  SynthPane pane;
+  pane.center = {3, 1.7, 1.2};  // partly left of the image
+  const RgbdFrame f = test::renderSynthetic({pane}, test::lookAtPose({0, 0, 1.2}, {3, 0, 1.2}));
+  GlassDetector det{PinholeIntrinsics{}};
+  const auto out = detectFrame(det, f);
+  REQUIRE(out.surfaces.size() == 1);
+  const auto& s = out.surfaces[0];
+  CHECK(s.truncated);
+  CHECK(det.stats().truncated == 1);
+  CHECK(s.area() < 1.0 * 1.2 * 0.9);
+  // The visible part lies inside the true glass.
+  Polygon2 truth;
+  for (const auto& c : pane.cornersWorld()) truth.push_back(s.frame.to2d(c));
+  CHECK(intersectionArea(s.polygon, counterClockwise(truth)) / s.area() > 0.97);
+}
+
+TEST_CASE("detector: rejections are counted by reason") {
+  SynthPane pane;
+  const Eigen::Isometry3d T = test::lookAtPose({0, 0, 1.2}, pane.center);
+  RgbdFrame f = test::renderSynthetic({pane}, T);
+  MaskSegmenter seg;
+  auto inst = seg.segment(f);
+  REQUIRE(inst.size() == 1);
+
+  SECTION("low confidence") {
+    GlassDetector det{PinholeIntrinsics{}};
+    inst[0].confidence = 0.74;
+    const auto out = det.detect(f, inst);
+    CHECK(out.surfaces.empty());
+    REQUIRE(out.rejected.size() == 1);
+    CHECK(out.rejected[0].reason == DetectionRejection::LowConfidence);
+    CHECK(out.rejected[0].label == 1);
+    CHECK(det.stats().rejected[static_cast<size_t>(DetectionRejection::LowConfidence)] == 1);
+    CHECK(det.stats().rejectedTotal() == 1);
+  }
+  SECTION("depth all invalid") {
+    GlassDetector det{PinholeIntrinsics{}};
+    f.depth.setTo(0);
+    const auto out = det.detect(f, inst);
+    REQUIRE(out.rejected.size() == 1);
+    CHECK(out.rejected[0].reason == DetectionRejection::TooFewBoundaryPoints);
+    CHECK_THAT(out.rejected[0].detail, Catch::StartsWith("0 boundary points with valid depth"));
+  }
+  SECTION("a ring that is not planar") {
+    GlassDetector det{PinholeIntrinsics{}};
+    cv::RNG rng(7);
+    cv::Mat noise(f.depth.size(), CV_16UC1);
+    rng.fill(noise, cv::RNG::UNIFORM, 5000, 35000);
+    noise.copyTo(f.depth);
+    const auto out = det.detect(f, inst);
+    REQUIRE(out.rejected.size() == 1);
+    CHECK(out.rejected[0].reason == DetectionRejection::LowInlierRatio);
+  }
+  SECTION("a thin strip: the plane's tilt about it is unobservable") {
+    GlassDetector det{PinholeIntrinsics{}};
+    inst[0].mask.setTo(0);
+    inst[0].mask(cv::Rect(300, 100, 3, 250)).setTo(255);
+    inst[0].box = cv::Rect(300, 100, 3, 250);
+    f.depth.setTo(15000);
+    const auto out = det.detect(f, inst);
+    REQUIRE(out.rejected.size() == 1);
+    CHECK(out.rejected[0].reason == DetectionRejection::NarrowSupport);
+    CHECK_THAT(out.rejected[0].detail, Catch::StartsWith("inliers spread 0.0"));
+  }
+  SECTION("a tiny mask") {
+    GlassDetectorConfig cfg;
+    cfg.min_support_spread = 0;
+    GlassDetector det{PinholeIntrinsics{}, cfg};
+    inst[0].mask.setTo(0);
+    inst[0].mask(cv::Rect(320, 240, 2, 2)).setTo(255);
+    inst[0].box = cv::Rect(320, 240, 2, 2);
+    f.depth.setTo(15000);  // a wall at 3 m
+    const auto out = det.detect(f, inst);
+    REQUIRE(out.rejected.size() == 1);
+    CHECK(out.rejected[0].reason == DetectionRejection::DegeneratePolygon);
+  }
+  SECTION("an empty mask") {
+    GlassDetector det{PinholeIntrinsics{}};
+    inst[0].mask.setTo(0);
+    const auto out = det.detect(f, inst);
+    REQUIRE(out.rejected.size() == 1);
+    CHECK(out.rejected[0].reason == DetectionRejection::EmptyMask);
+  }
+}
+
+TEST_CASE("detector: a pane seen at a grazing angle is rejected") {
+  SynthPane pane;
+  pane.center = {3, 0, 1.2};
+  pane.normal = Eigen::Vector3d(-std::cos(1.45), std::sin(1.45), 0).normalized();  // 83° from the view axis
+  pane.width = 3.0;
+  test::SynthOptions o;
+  o.wall = true;
+  const RgbdFrame f = test::renderSynthetic({pane}, test::lookAtPose({0, 0, 1.2}, pane.center), o);
+  GlassDetector det{o.intrinsics};
+  const auto out = detectFrame(det, f);
+  CHECK(out.surfaces.empty());
+  REQUIRE(out.rejected.size() == 1);
+  CHECK(out.rejected[0].reason == DetectionRejection::GrazingView);
+}
+
+TEST_CASE("detector: bad input raises glassnav::Error naming the problem") {
+  SynthPane pane;
+  RgbdFrame f = test::renderSynthetic({pane}, test::lookAtPose({0, 0, 1.2}, pane.center));
+  MaskSegmenter seg;
+  auto inst = seg.segment(f);
+  GlassDetector det{PinholeIntrinsics{}};
+
+  Eigen::Isometry3d nan_pose = *f.T_world_camera;
+  nan_pose.translation().x() = std::nan("");
+  CHECK_THROWS_WITH(det.detect(f.depth, nan_pose, inst),
+                    "GlassDetector: T_world_camera is not finite (NaN or inf in the pose)");
+  RgbdFrame no_pose = f;
+  no_pose.T_world_camera.reset();
+  CHECK_THROWS_WITH(det.detect(no_pose, inst), Catch::Contains("has no camera pose"));
+
+  std::vector<GlassInstance> small = inst;
+  small[0].mask = cv::Mat::zeros(240, 320, CV_8UC1);
+  CHECK_THROWS_WITH(det.detect(f, small), Catch::StartsWith("GlassDetector: mask of instance 1 is 320x240"));
+  cv::Mat half;
+  cv::Mat(f.depth, cv::Rect(0, 0, 320, 240)).copyTo(half);
+  CHECK_THROWS_WITH(det.detect(half, *f.T_world_camera, inst),
+                    "GlassDetector: depth image is 320x240 but the camera is 640x480");
+  cv::Mat rgb_depth(480, 640, CV_8UC3);
+  CHECK_THROWS_WITH(det.detect(rgb_depth, *f.T_world_camera, inst),
+                    Catch::StartsWith("GlassDetector: depth must be CV_16UC1 or CV_32FC1"));
+
+  RgbdFrame wrong_mask = f;
+  wrong_mask.mask = cv::Mat::zeros(100, 100, CV_16UC1);
+  CHECK_THROWS_WITH(seg.segment(wrong_mask),
+                    "MaskSegmenter: mask is 100x100 but the colour image is 640x480");
+
+  GlassDetectorConfig cfg;
+  cfg.ring_width = 0;
+  CHECK_THROWS_WITH(GlassDetector(PinholeIntrinsics{}, cfg),
+                    "GlassDetectorConfig.ring_width must be in [1, 64] px (got 0)");
+  cfg = {};
+  cfg.confidence_threshold = 1.5;
+  CHECK_THROWS_WITH(GlassDetector(PinholeIntrinsics{}, cfg),
+                    "GlassDetectorConfig.confidence_threshold must be in [0, 1] (got 1.5)");
+  cfg = {};
+  cfg.max_depth = 0.05;
+  CHECK_THROWS_AS(GlassDetector(PinholeIntrinsics{}, cfg), Error);
+}
+
+TEST_CASE("detector: metric CV_32F depth gives the same result as scaled CV_16U") {
+  SynthPane pane;
+  const RgbdFrame f = test::renderSynthetic({pane}, test::lookAtPose({0, 0, 1.2}, pane.center));
+  MaskSegmenter seg;
+  const auto inst = seg.segment(f);
+  GlassDetector det{PinholeIntrinsics{}};
+  const auto a = det.detect(f.depth, *f.T_world_camera, inst);
+  const auto b = det.detect(f.depthMetres(), *f.T_world_camera, inst);
+  REQUIRE(a.surfaces.size() == 1);
+  REQUIRE(b.surfaces.size() == 1);
+  CHECK((a.surfaces[0].centroid - b.surfaces[0].centroid).norm() < 1e-6);
+}

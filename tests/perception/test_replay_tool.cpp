@@ -1,0 +1,123 @@
+// End to end through the built glassnav-replay: a short corridor sequence rendered with the library into
+// a temporary directory, replayed with each segmenter; the outputs must parse.
+#ifdef GLASSNAV_REPLAY_TOOL
+
+#include "corridor_pipeline.hpp"
+#include "glassnav/io/tum_sequence.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <unistd.h>
+
+using namespace glassnav;
+
+namespace {
+
+struct Dir {
+  std::filesystem::path path;
+  explicit Dir(const std::string& name)
+      : path(std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()))) {
+    std::filesystem::remove_all(path);
+    std::filesystem::create_directories(path);
+  }
+  ~Dir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+
+// Frames 60–71 of corridor.traj.txt: three panes in view, some cut by the border.
+void renderSequence(const std::filesystem::path& dir) {
+  const Scene scene = loadScene(test::corridorPath("corridor.json"));
+  const RgbdCamera camera(scene, {});
+  const auto poses = readTrajectory(test::corridorPath("corridor.traj.txt"));
+  TumSequenceWriter writer(dir, SequenceCamera{camera.config().intrinsics, camera.config().depth_scale});
+  for (std::size_t i = 60; i < 72; ++i) {
+    RgbdFrame f = camera.render(poses[i].T_world_camera, i);
+    f.timestamp = poses[i].timestamp;
+    writer.write(f);
+  }
+  writer.close();
+}
+
+int runTool(const std::string& args, const std::filesystem::path& log) {
+  const std::string cmd = std::string(GLASSNAV_REPLAY_TOOL) + " " + args + " > " + log.string() + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string readText(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+TEST_CASE("glassnav-replay: masks, depth cue and bad arguments on a rendered corridor") {
+  Dir dir("glassnav_test_replay");
+  const auto seq = dir.path / "seq";
+  renderSequence(seq);
+
+  SECTION("masks with overlays") {
+    const auto out = dir.path / "out";
+    const int rc = runTool(seq.string() + " --masks --overlays --out " + out.string(), dir.path / "log.txt");
+    const std::string log = readText(dir.path / "log.txt");
+    INFO(log);
+    REQUIRE(rc == 0);
+    CHECK_THAT(log, Catch::Contains("frames: 12 used, 0 skipped"));
+    CHECK_THAT(log, Catch::Contains("detections (masks): "));
+    CHECK_THAT(log, Catch::Contains("surfaces: 3 (3 potential)"));
+    const auto j = nlohmann::json::parse(readText(out / "surfaces.json"));
+    REQUIRE(j.at("surfaces").size() == 3);
+    for (const auto& s : j.at("surfaces")) {
+      CHECK(s.at("state") == "potential");
+      CHECK(s.at("centroid").size() == 3);
+      CHECK(s.at("normal").size() == 3);
+      CHECK(s.at("polygon").size() >= 3);
+      CHECK(s.at("polygon")[0].size() == 3);
+      CHECK(s.at("observations").get<int>() >= 1);
+      CHECK(s.at("confidence").get<double>() >= 0.75);
+      CHECK(std::abs(s.at("centroid")[1].get<double>() + 1.25) < 0.05);  // on the windowed wall
+    }
+    const std::string ply = readText(out / "glass.ply");
+    CHECK_THAT(ply, Catch::StartsWith("ply\nformat ascii 1.0\n"));
+    CHECK_THAT(ply, Catch::Contains("end_header\n"));
+    CHECK(std::filesystem::file_size(out / "map.bt") > 100);
+    CHECK(readText(out / "map.bt").rfind("# Octomap OcTree binary file", 0) == 0);
+    std::size_t overlays = 0;
+    for (const auto& e : std::filesystem::directory_iterator(out / "overlays"))
+      overlays += e.path().extension() == ".png";
+    CHECK(overlays == 12);
+  }
+  SECTION("depth cue") {
+    const auto out = dir.path / "cue";
+    const int rc = runTool(seq.string() + " --depth-cue --quiet --out " + out.string(), dir.path / "log.txt");
+    const std::string log = readText(dir.path / "log.txt");
+    INFO(log);
+    REQUIRE(rc == 0);
+    CHECK_THAT(log, Catch::Contains("detections (depth-cue): "));
+    CHECK(nlohmann::json::parse(readText(out / "surfaces.json")).at("surfaces").size() == 3);
+  }
+  SECTION("bad arguments") {
+    CHECK(runTool("--help", dir.path / "log.txt") == 0);
+    CHECK_THAT(readText(dir.path / "log.txt"), Catch::Contains("--depth-cue"));
+    CHECK(runTool((dir.path / "missing").string() + " --out " + (dir.path / "o").string(),
+                  dir.path / "log.txt") != 0);
+    CHECK(runTool(seq.string() + " --masks --depth-cue --out " + (dir.path / "o").string(),
+                  dir.path / "log.txt") != 0);
+    const auto empty = dir.path / "empty.onnx";
+    std::ofstream(empty).flush();
+    CHECK(runTool(seq.string() + " --model " + empty.string() + " --out " + (dir.path / "o").string(),
+                  dir.path / "log.txt") == 1);
+    CHECK_THAT(readText(dir.path / "log.txt"), Catch::Contains("empty.onnx' is empty"));
+  }
+}
+
+#endif  // GLASSNAV_REPLAY_TOOL

@@ -1,0 +1,149 @@
+// glassnav-replay: run a segmenter, GlassDetector and GlassSurfaceMap over a TUM-layout sequence and write
+// the glass surfaces (surfaces.json, glass.ply), the OctoMap of the depth frames plus confirmed glass
+// (map.bt) and, with --overlays, one PNG per frame.
+#include "glassnav/error.hpp"
+#include "glassnav/io/tum_sequence.hpp"
+#include "glassnav/map/glass_surface_map.hpp"
+#include "glassnav/map/volumetric_map.hpp"
+#include "glassnav/perception/depth_cue_segmenter.hpp"
+#include "glassnav/perception/glass_detector.hpp"
+#include "glassnav/perception/yolo_seg.hpp"
+#include "outputs.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+namespace {
+
+struct Args {
+  std::string sequence, out, model;
+  bool masks = false, depth_cue = false, overlays = false, quiet = false;
+  int imgsz = 640, glass_class = 0;
+  double confidence = 0.75, resolution = 0.1;
+};
+
+std::unique_ptr<glassnav::GlassSegmenter> makeSegmenter(const Args& a, const glassnav::PinholeIntrinsics& k) {
+  using namespace glassnav;
+  if (a.masks + !a.model.empty() + a.depth_cue > 1) fail("give at most one of --masks, --model, --depth-cue");
+  if (!a.model.empty()) {
+    YoloSegConfig c;
+    c.input_width = c.input_height = a.imgsz;
+    c.glass_class_id = a.glass_class;
+    c.confidence_threshold = a.confidence;
+    return std::make_unique<YoloSegSegmenter>(a.model, c);
+  }
+  if (a.depth_cue) return std::make_unique<DepthCueSegmenter>(k);
+  return std::make_unique<MaskSegmenter>();
+}
+
+std::string stem(const std::string& rgb_file) {
+  return std::filesystem::path(rgb_file).stem().string();
+}
+
+int run(const Args& a) {
+  using namespace glassnav;
+  TumSequenceReader reader(a.sequence);
+  const PinholeIntrinsics& K = reader.camera().intrinsics;
+  auto segmenter = makeSegmenter(a, K);
+  GlassDetectorConfig dc;
+  dc.confidence_threshold = a.confidence;
+  dc.cloud_resolution = a.resolution;
+  dc.depth_scale = reader.camera().depth_scale;
+  GlassDetector detector(K, dc);
+  GlassSurfaceMapConfig mc;
+  mc.resolution = a.resolution;
+  GlassSurfaceMap map(mc);
+  VolumetricMapConfig vc;
+  vc.resolution = a.resolution;
+  VolumetricMap volume(vc);
+
+  const std::filesystem::path out(a.out);
+  std::filesystem::create_directories(out);
+  if (a.overlays) std::filesystem::create_directories(out / "overlays");
+
+  std::size_t done = 0, invalid_frames = 0;
+  std::string first_invalid;
+  while (auto frame = reader.next()) {
+    try {
+      const auto instances = segmenter->segment(*frame);
+      const auto found = detector.detect(*frame, instances);
+      map.integrate(found.surfaces);
+      const cv::Mat& d = frame->depth;
+      volume.insertDepth(DepthImageView::fromU16(d.ptr<std::uint16_t>(), d.cols, d.rows, frame->depth_scale),
+                         K, *frame->T_world_camera);
+      if (a.overlays)
+        replay::writeOverlay(out / "overlays" / (stem(frame->rgb_file) + ".png"), *frame, instances, found,
+                             map.surfaces(), K);
+    } catch (const Error& e) {
+      // A frame the reader accepted but the pipeline cannot use (e.g. a pose that is not a rotation).
+      if (invalid_frames++ == 0) first_invalid = e.what();
+    }
+    ++done;
+    if (!a.quiet) replay::progressBar(done + reader.report().skippedTotal(), reader.size());
+  }
+  if (!a.quiet && done + reader.report().skippedTotal() < reader.size())
+    replay::progressBar(reader.size(), reader.size());
+
+  for (const auto& s : map.surfaces())
+    if (s.state == SurfaceState::Confirmed) volume.insertConfirmedGlass(s);
+  replay::writeSurfacesJson(out / "surfaces.json", map.surfaces());
+  replay::writeGlassPly(out / "glass.ply", map.surfaces());
+  volume.save((out / "map.bt").string());
+
+  const auto& st = detector.stats();
+  std::ostringstream line;
+  line << "frames: " << (done - invalid_frames) << " used, "
+       << reader.report().skippedTotal() + invalid_frames << " skipped";
+  for (std::size_t r = 0; r < kSkipReasonCount; ++r)
+    if (reader.report().skipped_by_reason[r])
+      line << " (" << reader.report().skipped_by_reason[r] << " " << toString(static_cast<SkipReason>(r))
+           << ")";
+  if (invalid_frames) line << " (" << invalid_frames << " invalid: " << first_invalid << ")";
+  line << "; detections (" << segmenter->name() << "): " << st.accepted << " accepted, " << st.rejectedTotal()
+       << " rejected";
+  for (std::size_t r = 0; r < kDetectionRejectionCount; ++r)
+    if (st.rejected[r])
+      line << " (" << st.rejected[r] << " " << toString(static_cast<DetectionRejection>(r)) << ")";
+  line << "; surfaces: " << map.size();
+  for (auto s : {SurfaceState::Potential, SurfaceState::Confirmed, SurfaceState::Invalidated,
+                 SurfaceState::Unresolved})
+    if (!map.withState(s).empty()) line << " (" << map.withState(s).size() << " " << toString(s) << ")";
+  std::cout << line.str() << std::endl;
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"glassnav-replay: detect and fuse glass surfaces over a TUM-layout RGB-D sequence"};
+  Args a;
+  app.add_option("sequence", a.sequence, "Sequence directory (docs/SEQUENCES.md)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  auto* masks = app.add_flag("--masks", a.masks, "Segment with the sequence's masks/ (default)");
+  auto* model =
+      app.add_option("--model", a.model, "Segment with a YOLOv8-seg ONNX model (docs/PERCEPTION.md)")
+          ->check(CLI::ExistingFile);
+  auto* cue = app.add_flag("--depth-cue", a.depth_cue, "Segment from depth alone (no trained model)");
+  masks->excludes(model)->excludes(cue);
+  model->excludes(cue);
+  app.add_option("--imgsz", a.imgsz, "Input size of the --model export [px]")->capture_default_str();
+  app.add_option("--glass-class", a.glass_class, "Class id of glass in the --model")->capture_default_str();
+  app.add_option("--confidence", a.confidence, "Segmentation confidence threshold tau_s")
+      ->capture_default_str();
+  app.add_option("--resolution", a.resolution, "Map resolution: glass cloud spacing and voxel size [m]")
+      ->capture_default_str();
+  app.add_option("--out", a.out, "Output directory")->required();
+  app.add_flag("--overlays", a.overlays, "Write OUT/overlays/<stem>.png per frame");
+  app.add_flag("--quiet", a.quiet, "No progress bar");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    return run(a);
+  } catch (const glassnav::Error& e) {
+    std::cerr << "glassnav-replay: " << e.what() << "\n";
+    return 1;
+  }
+}
