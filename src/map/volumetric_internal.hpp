@@ -207,6 +207,8 @@ class InflationCache {
 
 struct VolumetricMap::Impl {
   explicit Impl(const VolumetricMapConfig& c);
+  /// The sphere check of isFree() for one voxel.
+  bool keyFree(const octomap::OcTreeKey& k, bool unknown_is_free) const;
 
   octomap::OcTree tree;
   FlatHashSet glass;     // the confirmed-glass layer

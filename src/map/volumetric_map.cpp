@@ -233,18 +233,93 @@ bool VolumetricMap::isGlass(const Eigen::Vector3d& p) const {
   return p.allFinite() && impl_->tree.coordToKeyChecked(toOcto(p), k) && impl_->glass.contains(packKey(k));
 }
 
-bool VolumetricMap::isFree(const Eigen::Vector3d& p) const {
-  if (!p.allFinite() || !config_.bounds.contains(p)) return false;
-  octomap::OcTreeKey k;
-  if (!impl_->tree.coordToKeyChecked(toOcto(p), k)) return false;
-  if (impl_->cache.blocked(k)) return false;
-  if (config_.unknown_is_free) return true;
-  for (const auto& o : impl_->cache.offsets()) {
+bool VolumetricMap::Impl::keyFree(const octomap::OcTreeKey& k, bool unknown_is_free) const {
+  if (cache.blocked(k)) return false;
+  if (unknown_is_free) return true;
+  for (const auto& o : cache.offsets()) {
     const int x = k[0] + o[0], y = k[1] + o[1], z = k[2] + o[2];
     if (x < 0 || y < 0 || z < 0 || x > 0xffff || y > 0xffff || z > 0xffff) return false;
     const octomap::OcTreeKey q(static_cast<octomap::key_type>(x), static_cast<octomap::key_type>(y),
                                static_cast<octomap::key_type>(z));
-    if (impl_->tree.search(q) == nullptr) return false;
+    if (tree.search(q) == nullptr) return false;
+  }
+  return true;
+}
+
+namespace {
+
+// A point this close to a voxel face counts as lying in the voxels on both sides: the planner's
+// lattice points sit exactly on faces (lattice spacing = voxel size), and a trajectory evaluated there
+// lands a rounding error to either side.
+constexpr double kFaceTolerance = 1e-5;  // [m]
+
+long voxelIndex(double x, double res) { return static_cast<long>(std::floor(x / res)) + 32768; }
+
+}  // namespace
+
+bool VolumetricMap::isFree(const Eigen::Vector3d& p) const {
+  if (!p.allFinite() || !config_.bounds.contains(p)) return false;
+  const double res = impl_->tree.getResolution();
+  long lo[3], hi[3];
+  for (int i = 0; i < 3; ++i) {
+    lo[i] = voxelIndex(p[i] - kFaceTolerance, res);
+    hi[i] = voxelIndex(p[i] + kFaceTolerance, res);
+    if (lo[i] < 0 || hi[i] > 0xffff) return false;
+  }
+  for (long x = lo[0]; x <= hi[0]; ++x)
+    for (long y = lo[1]; y <= hi[1]; ++y)
+      for (long z = lo[2]; z <= hi[2]; ++z) {
+        const octomap::OcTreeKey k(static_cast<octomap::key_type>(x), static_cast<octomap::key_type>(y),
+                                   static_cast<octomap::key_type>(z));
+        if (!impl_->keyFree(k, config_.unknown_is_free)) return false;
+      }
+  return true;
+}
+
+bool VolumetricMap::isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double step) const {
+  if (!std::isfinite(step) || !(step > 0))
+    fail("VolumetricMap::isSegmentFree: step must be > 0 m (got ", step, ")");
+  // The bounds are a box, so both ends inside means the whole segment is inside.
+  if (!isFree(a) || !isFree(b)) return false;
+  const double res = impl_->tree.getResolution();
+  // Amanatides–Woo traversal of every voxel the line from p to q passes through.
+  const auto traverse = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& q) {
+    long k[3], end[3];
+    int dir[3];
+    double t_max[3], t_delta[3];
+    const Eigen::Vector3d d = q - p;
+    long budget = 1;
+    for (int i = 0; i < 3; ++i) {
+      k[i] = voxelIndex(p[i], res);
+      end[i] = voxelIndex(q[i], res);
+      if (k[i] < 0 || k[i] > 0xffff || end[i] < 0 || end[i] > 0xffff) return false;
+      budget += std::abs(end[i] - k[i]);
+      const double lower = static_cast<double>(k[i] - 32768) * res;
+      if (d[i] > 0) {
+        dir[i] = 1, t_max[i] = (lower + res - p[i]) / d[i], t_delta[i] = res / d[i];
+      } else if (d[i] < 0) {
+        dir[i] = -1, t_max[i] = (lower - p[i]) / d[i], t_delta[i] = -res / d[i];
+      } else {
+        dir[i] = 0, t_max[i] = t_delta[i] = std::numeric_limits<double>::infinity();
+      }
+    }
+    for (long visited = 0; visited <= budget; ++visited) {
+      const octomap::OcTreeKey key(static_cast<octomap::key_type>(k[0]), static_cast<octomap::key_type>(k[1]),
+                                   static_cast<octomap::key_type>(k[2]));
+      if (!impl_->keyFree(key, config_.unknown_is_free)) return false;
+      if (k[0] == end[0] && k[1] == end[1] && k[2] == end[2]) return true;
+      const int axis = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+      if (t_max[axis] > 1.0) break;  // rounding at the far end; the end voxel was checked by isFree
+      k[axis] += dir[axis];
+      t_max[axis] += t_delta[axis];
+    }
+    return true;
+  };
+  // isFree() looks at a small cube round the point; the cube's corners trace these eight lines.
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d o((c & 1) ? kFaceTolerance : -kFaceTolerance, (c & 2) ? kFaceTolerance : -kFaceTolerance,
+                            (c & 4) ? kFaceTolerance : -kFaceTolerance);
+    if (!traverse(a + o, b + o)) return false;
   }
   return true;
 }

@@ -36,6 +36,32 @@ std::optional<double> Replanner::firstCollision(const MinSnapTrajectory& traject
   }
 }
 
+std::optional<TrajectoryResult> Replanner::stopAndGo(const std::vector<Eigen::Vector3d>& points,
+                                                    const EndpointDerivatives& begin,
+                                                    const EndpointDerivatives& finish, int& evaluations) const {
+  // Coming to rest at every waypoint keeps each leg on its straight, collision-free A* chord (a
+  // rest-to-rest minimum-snap leg is a monotone motion along it); only the first leg, which starts with
+  // the vehicle's velocity, and the last, which ends with the goal velocity, can leave it: they are
+  // checked like any trajectory.
+  std::vector<PolynomialSegment> segments;
+  for (size_t i = 0; i + 1 < points.size(); ++i) {
+    if ((points[i + 1] - points[i]).norm() < 1e-6) continue;
+    const EndpointDerivatives from = segments.empty() ? begin : EndpointDerivatives{};
+    const EndpointDerivatives to = i + 2 == points.size() ? finish : EndpointDerivatives{};
+    const TrajectoryResult leg =
+        generateTrajectory({points[i], points[i + 1]}, from, to, config_.limits, config_.time_allocation);
+    evaluations += leg.evaluations;
+    if (!leg.ok()) return std::nullopt;
+    segments.insert(segments.end(), leg.trajectory.segments().begin(), leg.trajectory.segments().end());
+  }
+  if (segments.empty()) return std::nullopt;
+  TrajectoryResult out;
+  out.status = PlanStatus::Ok;
+  out.trajectory = MinSnapTrajectory(std::move(segments));
+  if (firstCollision(out.trajectory)) return std::nullopt;
+  return out;
+}
+
 ReplanResult Replanner::planThrough(const VehicleState& start, const std::vector<Eigen::Vector3d>& goals,
                                     const GoalOptions& options) {
   if (goals.empty()) fail("Replanner::planThrough: needs at least one goal");
@@ -90,10 +116,22 @@ ReplanResult Replanner::planThrough(const VehicleState& start, const std::vector
       break;
     }
     if (attempt >= config_.search.max_insertions) {
+      std::vector<Eigen::Vector3d> stops;
+      for (const auto& a : anchors) stops.push_back(a.point);
+      if (auto fallback = config_.search.stop_and_go ? stopAndGo(stops, begin, finish, r.evaluations)
+                                                     : std::nullopt) {
+        r.trajectory = std::move(fallback->trajectory);
+        r.waypoints = std::move(stops);
+        r.max_velocity = r.trajectory.maxVelocity();
+        r.max_acceleration = r.trajectory.maxAcceleration();
+        r.stop_and_go = true;
+        r.status = PlanStatus::Ok;
+        break;
+      }
       r.status = PlanStatus::InCollision;
       r.collision_time = hit;
       r.message = detail::concat("trajectory still collides at t = ", *hit, " s after ", r.insertions,
-                                 " waypoint insertions");
+                                 " waypoint insertions (and stopping at every waypoint)");
       break;
     }
     const size_t leg = static_cast<size_t>(tr.leg_of_segment.at(tr.trajectory.locate(*hit).first));

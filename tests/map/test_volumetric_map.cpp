@@ -119,13 +119,48 @@ TEST_CASE("VolumetricMap: sphere check matches the documented voxel-centre rule"
   const double reach = c.collision_radius / c.resolution + 0.5;
   for (double dx = -0.6; dx <= 0.6; dx += 0.013)
     for (double dy : {0.0, 0.11, 0.27}) {
-      const Eigen::Vector3d p = centre + Eigen::Vector3d(dx, dy, 0.05);
+      const Eigen::Vector3d p = centre + Eigen::Vector3d(dx, dy, 0.04);
+      if (std::abs(std::remainder(p.x(), c.resolution)) < 1e-4) continue;  // on a face: see below
       const octomap::OcTreeKey pk = tree.coordToKey(octomap::point3d(p.x(), p.y(), p.z()));
       const int ex = pk[0] - ok[0], ey = pk[1] - ok[1], ez = pk[2] - ok[2];
       const int d2 = ex * ex + ey * ey + ez * ez;
       INFO("p = " << p.transpose() << ", voxel-centre distance " << std::sqrt(d2) << " voxels");
       CHECK(map.isFree(p) == (d2 > reach * reach + 1e-9));
     }
+  // On a face between a free voxel and a blocked one, a point counts as blocked: a trajectory through it
+  // lands a rounding error to either side.
+  const double face = centre.x() + (std::floor(reach) + 0.5) * c.resolution;  // blocked below, free above
+  CHECK_FALSE(map.isFree({face - 1e-3, centre.y(), centre.z()}));
+  CHECK(map.isFree({face + 1e-3, centre.y(), centre.z()}));
+  CHECK_FALSE(map.isFree({face + 1e-7, centre.y(), centre.z()}));
+}
+
+TEST_CASE("VolumetricMap: isSegmentFree visits every voxel, so a free chord is free at every point") {
+  VolumetricMapConfig c;
+  c.unknown_is_free = true;
+  VolumetricMap map(c);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  std::vector<Eigen::Vector3d> obstacles;
+  for (int i = 0; i < 6; ++i) obstacles.emplace_back(u(rng), u(rng), 1.0 + 0.3 * u(rng));
+  map.insertPointCloud(obstacles, {0.0, 0.0, 5.0});
+  int free = 0, blocked = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const Eigen::Vector3d a(u(rng), u(rng), 1.0 + 0.3 * u(rng));
+    const Eigen::Vector3d b(u(rng), u(rng), 1.0 + 0.3 * u(rng));
+    const bool segment = map.isSegmentFree(a, b, 0.05);
+    // Dense samples (0.5 mm) stand in for every point.
+    const int n = static_cast<int>(std::ceil((b - a).norm() / 5e-4)) + 1;
+    bool all = true;
+    for (int i = 0; i <= n && all; ++i) all = map.isFree(a + (b - a) * (static_cast<double>(i) / n));
+    INFO("trial " << trial << ": " << a.transpose() << " -> " << b.transpose());
+    CHECK(segment == all);
+    ++(segment ? free : blocked);
+  }
+  CHECK(free > 20);
+  CHECK(blocked > 20);
+  CHECK_FALSE(map.isSegmentFree({0, 0, 1}, {std::nan(""), 0, 1}, 0.05));
+  CHECK_THROWS_WITH(map.isSegmentFree({0, 0, 1}, {1, 0, 1}, 0.0), Catch::Contains("step must be > 0"));
 }
 
 TEST_CASE("VolumetricMap: confirmed glass survives later depth frames whose rays pass through it") {

@@ -63,6 +63,7 @@ TEST_CASE("Replanner: a segment that hits the map gets its A* midpoint inserted 
   const Eigen::Vector3d goal(7.5, 8, 1.5);
 
   config.search.max_insertions = 0;
+  config.search.stop_and_go = false;
   const auto blocked = Replanner(world, config).plan(start, goal);
   CHECK(blocked.status == PlanStatus::InCollision);
   REQUIRE(blocked.collision_time);
@@ -73,8 +74,43 @@ TEST_CASE("Replanner: a segment that hits the map gets its A* midpoint inserted 
   const auto r = Replanner(world, config).plan(start, goal);
   REQUIRE(r.ok());
   CHECK(r.insertions >= 1);
+  CHECK_FALSE(r.stop_and_go);
   CHECK(r.waypoints.size() > blocked.waypoints.size());
   requireCollisionFree(world, r.trajectory);
+}
+
+TEST_CASE("Replanner: when insertions cannot clear the map, it stops at every waypoint") {
+  BoxWorld world({Eigen::Vector3d(-1, -1, 0), Eigen::Vector3d(9, 9, 3)});
+  world.addBox({-1, 1.0, 0}, {7.0, 9, 3});
+  world.addBox({-1, -1, 0}, {9, 0, 3});
+  world.addBox({8, -1, 0}, {9, 9, 3});
+  PlanningConfig config = testConfig();
+  config.search.resolution = 0.1;
+  config.time_allocation.max_segment_length = 50;
+  config.search.max_insertions = 0;
+  VehicleState start;
+  start.position = {0.5, 0.5, 1.5};
+  const Eigen::Vector3d goal(7.5, 8, 1.5);
+  const auto r = Replanner(world, config).plan(start, goal);
+  REQUIRE(r.ok());
+  CHECK(r.stop_and_go);
+  requireCollisionFree(world, r.trajectory);
+  CHECK((r.trajectory.position(r.trajectory.duration()) - goal).norm() < 1e-8);
+  // At rest at every waypoint, and each leg on its chord.
+  REQUIRE(r.waypoints.size() >= 3);
+  double t = 0;
+  size_t leg = 0;
+  for (const auto& seg : r.trajectory.segments()) {
+    t += seg.duration;
+    const Eigen::Vector3d p = r.trajectory.position(t);
+    if (leg + 1 < r.waypoints.size() && (p - r.waypoints[leg + 1]).norm() < 1e-6) {
+      CHECK(r.trajectory.velocity(t).norm() < 1e-6);
+      ++leg;
+    }
+  }
+  CHECK(leg == r.waypoints.size() - 1);
+  const auto& limits = config.limits;
+  CHECK(r.trajectory.maxVelocity(0.005) <= limits.max_velocity * (1 + 1e-6));
 }
 
 TEST_CASE("Replanner: failures are results") {

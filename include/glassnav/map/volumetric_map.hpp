@@ -109,8 +109,12 @@ class VolumetricMap : public CollisionChecker {
   bool isGlass(const Eigen::Vector3d& p) const;
   /// Sphere check: false when an occupied (or glass) voxel centre lies within collision_radius + res/2
   /// of the centre of p's voxel, when p is outside `bounds`, or (unknown_is_free = false) when a voxel
-  /// of that sphere is unknown.
+  /// of that sphere is unknown. A point within 10 µm of a voxel face must pass for the voxels on both
+  /// sides (planner lattice points lie on faces; a trajectory through them lands either side).
   bool isFree(const Eigen::Vector3d& p) const override;
+  /// Exact for this map: visits every voxel that isFree() would look at for a point of the segment, so a
+  /// chord found free is free at every point; `step` is not needed (validated only) [m].
+  bool isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double step) const override;
   AxisAlignedBox bounds() const override { return config_.bounds; }
 
   /// Writes an OctoMap binary (.bt) file with the glass layer merged in as occupied voxels, so any

@@ -66,6 +66,7 @@ struct PathSearchConfig {
   double region_margin = 4.0;     ///< search box: bbox(start, goal) grown by this, ∩ map bounds [m]
   double check_step = 0.05;       ///< spacing of collision samples along segments/trajectories [m]
   int max_insertions = 12;        ///< waypoints added to clear colliding segments at most [-]
+  bool stop_and_go = true;  ///< after max_insertions, try stopping at every waypoint (straight legs) [-]
 
   void validate() const;
 };

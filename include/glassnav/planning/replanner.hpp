@@ -2,8 +2,9 @@
 /// @file
 /// The standard trajectory of subsec:navigation: A* on the inflated map → line-of-sight pruning →
 /// minimum-snap with time allocation → sampled collision check; a segment that hits the map gets the
-/// midpoint of its A* sub-path as an extra waypoint and the problem is solved again. Yaw faces the
-/// direction of travel within its limits.
+/// midpoint of its A* sub-path as an extra waypoint and the problem is solved again; when
+/// `max_insertions` do not clear it, the trajectory stops at every waypoint (straight legs along the
+/// collision-free path). Yaw faces the direction of travel within its limits.
 
 #include "glassnav/planning/collision_checker.hpp"
 #include "glassnav/planning/path_search.hpp"
@@ -39,6 +40,7 @@ struct ReplanResult {
       waypoints;                  ///< waypoints of `trajectory` after pruning, insertion, splitting [m]
   long expansions = 0;            ///< A* expansions [-]
   int insertions = 0;             ///< waypoints inserted to clear collisions [-]
+  bool stop_and_go = false;  ///< insertions did not clear the map: the trajectory stops at every waypoint
   int evaluations = 0;            ///< NLopt evaluations over all attempts [-]
   double max_velocity = 0.0;      ///< sampled [m/s]
   double max_acceleration = 0.0;  ///< sampled [m/s²]
@@ -68,6 +70,11 @@ class Replanner {
   const CollisionChecker& checker() const { return checker_; }
 
  private:
+  // The last resort after max_insertions: rest at every waypoint; nothing when it collides too.
+  std::optional<TrajectoryResult> stopAndGo(const std::vector<Eigen::Vector3d>& points,
+                                            const EndpointDerivatives& begin, const EndpointDerivatives& finish,
+                                            int& evaluations) const;
+
   const CollisionChecker& checker_;
   PlanningConfig config_;
   PathSearch search_;

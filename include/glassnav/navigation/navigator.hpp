@@ -1,0 +1,215 @@
+#pragma once
+/// @file
+/// Point-to-point navigation with active contact engagement (subsec:navigation, fig:system, fig:p2p),
+/// composed from the parts with no middleware: GlassDetector → GlassSurfaceMap, depth → VolumetricMap,
+/// Replanner for the standard trajectory, findFirstGlassCrossing for the safety check, and
+/// TouchActionPlanner + contact events to confirm or invalidate the first potential surface in the way.
+///
+/// The caller owns time, sensors and the vehicle: it feeds frames (with their glass instances from any
+/// GlassSegmenter), contact events and the vehicle state, and follows the trajectory that step() returns.
+/// The same code runs in glassnav's simulator and on a vehicle.
+
+#include "glassnav/contact/contact_event.hpp"
+#include "glassnav/contact/contact_geometry.hpp"
+#include "glassnav/map/glass_surface_map.hpp"
+#include "glassnav/map/volumetric_map.hpp"
+#include "glassnav/perception/glass_detector.hpp"
+#include "glassnav/planning/replanner.hpp"
+#include "glassnav/planning/touch_action.hpp"
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace glassnav {
+
+/// How the navigator treats potential glass in its way.
+enum class TouchPolicy {
+  Paper,     ///< touch the first intersected surface at its centroid (subsec:navigation)
+  Smart,     ///< touch at the crossing point; fly a detour instead when touching cannot pay off
+  NoContact  ///< never touch: every potential surface is an obstacle (the non-contact baseline)
+};
+/// "paper", "smart", "no-contact".
+const char* toString(TouchPolicy policy);
+/// Parses the names of toString(TouchPolicy); throws glassnav::Error otherwise.
+TouchPolicy touchPolicyFromString(const std::string& text);
+
+/// What the navigator is doing.
+enum class NavigatorMode {
+  Idle,         ///< no goal
+  Following,    ///< flying a standard trajectory that passed the safety check
+  Approaching,  ///< flying to the ready pose of a touch action
+  Touching,     ///< touch segment at v_touch toward the surface, until contact or its end
+  Returning,    ///< back to the ready pose after a contact or an aborted touch
+  Hovering,     ///< no feasible path: holding a safe position (subsec:exp_two_glass)
+  Reached       ///< at the goal
+};
+const char* toString(NavigatorMode mode);
+
+/// Outcome of a touch action.
+enum class TouchOutcome {
+  Confirmed,    ///< contact: glass (GlassSurfaceMap::confirm, joins the glass layer)
+  Invalidated,  ///< the end position was reached without contact: an opening
+  Aborted       ///< the contact sensor faulted during the touch: surface unresolved (an obstacle)
+};
+/// "confirmed", "invalidated", "aborted".
+const char* toString(TouchOutcome outcome);
+
+/// One finished touch action.
+struct TouchRecord {
+  int surface_id = -1;  ///< GlassSurface::id
+  TouchOutcome outcome = TouchOutcome::Invalidated;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< contact point, else the aim point [m]
+  double time = 0.0;                                ///< when it was decided [s]
+};
+
+/// The planning configuration a NavigatorConfig starts from: PlanningConfig{} with the time-scaling
+/// search of generateTrajectory limited to 4 trials. With a moving start or end (a replan in flight,
+/// an approach arriving at v_touch, a return from an aborted touch) that search can find no feasible
+/// scale and then grows the durations as α^k; 30 trials sample trajectories of ~10⁹ s and do not return
+/// (docs/NAVIGATION.md, "Notes"). Rest-to-rest problems need 2 trials (the first prediction is exact);
+/// with moving ends 4 trials leave durations up to ~1.4× the shortest feasible scale.
+PlanningConfig navigatorPlanningDefaults();
+
+/// Parameters of the Navigator. Each part keeps its own config; this struct groups them.
+struct NavigatorConfig {
+  TouchPolicy policy = TouchPolicy::Paper;  ///< see TouchPolicy
+  /// Smart policy: weight the touch-or-detour decision by P(glass) = the surface's confidence [-].
+  bool weight_by_confidence = false;
+  double goal_tolerance = 0.15;  ///< the goal is reached within this distance [m]
+  /// New depth is checked against the remaining trajectory at most this often; a collision within
+  /// `collision_horizon` triggers a replan [s].
+  double collision_check_interval = 0.2;
+  double collision_horizon = 4.0;  ///< look-ahead of that check [s]
+  /// Surfaces seen fewer times than this are not yet acted on (the safety check ignores them) [-].
+  int min_observations = 1;
+  /// While hovering for want of a path, planning is retried this often (new depth, detections or a
+  /// sensor recovery may open a way) [s].
+  double hover_retry_interval = 2.0;
+  /// Surfaces treated as obstacles (SurfaceObstacles) block the vehicle centre within
+  /// planning.vehicle_radius plus this margin of their polygon [m].
+  double surface_clearance_margin = 0.05;
+  /// A* keeps this far inside the map bounds (SurfaceObstacles::setBoundsMargin) so that smooth
+  /// trajectories do not overshoot them; a plan whose start or goal lies in the margin is retried
+  /// without it, one still colliding after the waypoint insertions with twice the margin [m].
+  double bounds_margin = 0.1;
+  /// Plans tried per decision at most (each unreachable surface or Smart detour costs one) [-].
+  int max_decision_iterations = 8;
+  /// Below this speed the vehicle counts as at rest (stop and hover) [m/s].
+  double rest_speed = 0.05;
+  /// A touch begins only when the approach ended within this distance of the ready pose, and an
+  /// approach is replanned when its target surface's ready pose moved by more (new detections) [m].
+  double ready_tolerance = 0.3;
+  /// Dynamics, replanner, safety check, touch action (tab:params). The touch target is set by
+  /// `policy` (Paper: Centroid, Smart: Crossing); planning.touch.target is overridden. Defaults are
+  /// the planning module's except time_allocation.max_scaling_iterations = 4
+  /// (navigatorPlanningDefaults(): it bounds the time-scaling search, see docs/NAVIGATION.md).
+  PlanningConfig planning = navigatorPlanningDefaults();
+  VolumetricMapConfig volumetric;  ///< octree, collision radius, bounds
+  GlassSurfaceMapConfig surfaces;  ///< τ_n, τ_c, τ_i
+  GlassDetectorConfig detector;    ///< τ_s, ring, RANSAC
+  ContactGeometryConfig contact;   ///< module tips in the body frame
+  /// Throws glassnav::Error naming the field and value of the first invalid field.
+  void validate() const;
+};
+
+/// The trajectory the vehicle should follow, in the navigator's time base.
+struct NavigatorCommand {
+  NavigatorMode mode = NavigatorMode::Idle;
+  /// The trajectory to follow from `start_time`; null while idle before any goal (after clearGoal(): a
+  /// stop and hold). Hovering: a braking trajectory that ends at rest and then holds its position.
+  std::shared_ptr<const MinSnapTrajectory> trajectory;
+  double start_time = 0.0;      ///< trajectory time 0 corresponds to this time [s]
+  bool new_trajectory = false;  ///< true when this step replaced the previous trajectory
+  /// During Touching: the executor stops the touch at the first contact (report it with addContact).
+  bool touching = false;
+  std::string reason;  ///< why the last replan or mode change happened (for logs)
+};
+
+/// One Smart-policy decision between touching a surface and flying a detour around it (all durations
+/// are planned trajectory times [s]; +∞ where no plan was found).
+struct SmartDecision {
+  int surface_id = -1;  ///< GlassSurface::id of the first surface in the way
+  double time = 0.0;    ///< navigator time of the decision [s]
+  double detour = 0.0;  ///< detour with the surface and every blocking one on it treated as obstacles [s]
+  double touch_if_open = 0.0;   ///< approach + full touch (δ_s+δ_e)/v_touch + on from the end position [s]
+  double touch_if_glass = 0.0;  ///< approach + touch to contact + return + detour from the ready pose [s]
+  double p_glass = 1.0;         ///< P(glass) used for the expectation (1 unless weight_by_confidence) [-]
+  double expected_touch = 0.0;  ///< cost compared with `detour` [s]
+  bool chose_detour = false;    ///< true: flew the detour
+};
+
+/// Counters and history for reports.
+struct NavigatorStats {
+  int replans = 0;                   ///< standard trajectories planned [-]
+  int failed_replans = 0;            ///< of which found no feasible path [-]
+  int collision_replans = 0;         ///< replans triggered by new depth hitting the trajectory [-]
+  int detours_instead_of_touch = 0;  ///< Smart: touches skipped for a detour [-]
+  int unreachable_surfaces = 0;      ///< surfaces whose ready pose could not be reached: obstacles [-]
+  std::vector<TouchRecord> touches;  ///< every finished touch action
+  int safety_replans = 0;            ///< replans because a new or grown surface crossed the trajectory [-]
+  int touches_started = 0;           ///< touch segments begun (finished ones are in `touches`) [-]
+  int hover_retries = 0;             ///< planning retries while hovering [-]
+  /// Contact events outside a touch segment: the contact point joins the glass layer as an obstacle [-].
+  int unexpected_contacts = 0;
+  int ignored_events = 0;  ///< Release events and Contact events after the touch's first one [-]
+  int faults = 0;          ///< Fault events [-]
+  std::vector<SmartDecision> smart_decisions;  ///< every Smart touch-or-detour decision
+};
+
+/// The navigator of fig:system. Not thread-safe: call from one loop.
+class Navigator {
+ public:
+  /// Validates `config` (glassnav::Error).
+  Navigator(PinholeIntrinsics intrinsics, NavigatorConfig config = {});
+  ~Navigator();
+  Navigator(Navigator&&) noexcept;
+  Navigator& operator=(Navigator&&) noexcept;
+
+  /// Sets a new goal [m]; the next step() plans toward it. Throws glassnav::Error for a non-finite goal.
+  void setGoal(const Eigen::Vector3d& goal);
+  /// Drops the goal; the navigator hovers where it is.
+  void clearGoal();
+
+  /// Integrates one RGB-D frame: addDepth, then its glass `instances` through the detector and
+  /// addDetections. The frame must carry T_world_camera (glassnav::Error otherwise).
+  void addFrame(const RgbdFrame& frame, const std::vector<GlassInstance>& instances);
+  /// Integrates a depth image into the volumetric map (for callers with their own detector).
+  void addDepth(const DepthImageView& depth, const Eigen::Isometry3d& T_world_camera);
+  /// Fuses single-frame glass detections (e.g. from the caller's own detector) into the surface map.
+  void addDetections(const std::vector<GlassSurface>& detections);
+
+  /// A contact-sensor event (FlexContactDetector) with the body pose when it happened: a Contact during
+  /// Touching confirms the target (contact point from ContactGeometry); a Fault during Touching aborts
+  /// the touch (surface unresolved); Recovered allows unresolved surfaces to be touched again.
+  void addContactEvent(const ContactEvent& event, const Eigen::Isometry3d& T_world_body);
+
+  /// Advances the state machine at time `t` [s] with the vehicle's current state: replans, runs the
+  /// safety check, starts and finishes touch actions. Never throws for planning outcomes.
+  NavigatorCommand step(double t, const VehicleState& state);
+
+  NavigatorMode mode() const;
+  std::optional<Eigen::Vector3d> goal() const;
+  const GlassSurfaceMap& surfaces() const;
+  const VolumetricMap& volumetricMap() const;
+  VolumetricMap& volumetricMap();
+  const GlassDetector& detector() const;
+  const NavigatorStats& stats() const;
+  const NavigatorConfig& config() const;
+  /// The touch action being approached, executed or returned from; nothing otherwise.
+  std::optional<TouchAction> currentTouch() const;
+  /// Ids of the surfaces the planner currently treats as obstacles (unreachable, detoured, every
+  /// potential one for NoContact, unresolved ones while the sensor is faulted), ascending.
+  std::vector<int> obstacleSurfaces() const;
+  /// True while a contact module has faulted without recovering.
+  bool sensorFaulted() const;
+  /// The last command step() returned.
+  const NavigatorCommand& lastCommand() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace glassnav

@@ -1,0 +1,35 @@
+#pragma once
+/// @file
+/// Stopping and holding: what the navigator commands when no feasible path remains
+/// (subsec:exp_two_glass: "the vehicle stops and hovers safely") or when its goal is dropped.
+
+#include "glassnav/planning/collision_checker.hpp"
+#include "glassnav/planning/replanner.hpp"
+
+#include <string>
+
+namespace glassnav {
+
+/// A trajectory that holds `position` [m] at `yaw` [rad] (zero velocity) for `duration` [s] and, since
+/// trajectories clamp their time, for ever after.
+MinSnapTrajectory holdTrajectory(const Eigen::Vector3d& position, double yaw, double duration = 1.0);
+
+/// A planned stop.
+struct StopPlan {
+  MinSnapTrajectory trajectory;                             ///< ends at rest at `stop_position`
+  Eigen::Vector3d stop_position = Eigen::Vector3d::Zero();  ///< where the vehicle comes to rest [m]
+  bool verified_free = false;  ///< every sample was free in the checker (true when no checker was given)
+  bool within_limits = false;  ///< the braking respects v_m and a_m (false only for the last-resort hold)
+  std::string message;         ///< what was done, for logs
+};
+
+/// Brings the vehicle to rest from `state`: below `rest_speed` [m/s] a hold where it is; otherwise one
+/// closed-form minimum-snap braking segment along the direction of travel, ending at rest, over 1.5, 2,
+/// 3 or 4 times v²/(2·a_m) in 1 to 2.2 times the constant-deceleration time. The first candidate within
+/// v_m and a_m whose samples every `check_step` [m] are free in `checker` (when given) is taken, else
+/// the first within the limits, else the one exceeding them least (within_limits false). Holds the
+/// stop position afterwards at the current yaw. Bounded work: at most 16 candidate segments.
+StopPlan planStop(const VehicleState& state, const PlanningConfig& config, const CollisionChecker* checker,
+                  double rest_speed = 0.05, double check_step = 0.05);
+
+}  // namespace glassnav

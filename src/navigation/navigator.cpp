@@ -1,0 +1,298 @@
+#include "glassnav/error.hpp"
+#include "navigator_impl.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace glassnav {
+
+namespace {
+
+NavigatorConfig validated(NavigatorConfig config) {
+  config.validate();
+  // The policy decides where a touch aims (subsec:navigation for Paper; the crossing for Smart).
+  config.planning.touch.target =
+      config.policy == TouchPolicy::Smart ? TouchTarget::Crossing : TouchTarget::Centroid;
+  return config;
+}
+
+PlanningConfig movingPlanning(PlanningConfig planning) {
+  planning.time_allocation.max_scaling_iterations =
+      std::min(planning.time_allocation.max_scaling_iterations, 4);
+  return planning;
+}
+
+bool finiteState(const VehicleState& s) {
+  return s.position.allFinite() && s.velocity.allFinite() && s.acceleration.allFinite() &&
+         std::isfinite(s.yaw) && std::isfinite(s.yaw_rate);
+}
+
+}  // namespace
+
+Navigator::Impl::Impl(PinholeIntrinsics intrinsics_, NavigatorConfig config_)
+    : config(validated(std::move(config_))),
+      intrinsics((intrinsics_.validate(), intrinsics_)),
+      vmap(config.volumetric),
+      smap(config.surfaces),
+      detector(intrinsics, config.detector),
+      contact(config.contact),
+      touch_planner(config.planning),
+      obstacles(vmap, config.planning.vehicle_radius + config.surface_clearance_margin),
+      replanner(obstacles, config.planning),
+      moving_replanner(obstacles, movingPlanning(config.planning)) {}
+
+bool Navigator::Impl::actionable(const GlassSurface& s) const {
+  return blocksTrajectory(s.state) && s.observations >= config.min_observations && !isDegenerate(s.polygon);
+}
+
+std::set<int> Navigator::Impl::obstacleIds() const {
+  std::set<int> ids;
+  const bool all = config.policy == TouchPolicy::NoContact || faulted();
+  for (const GlassSurface& s : smap.surfaces()) {
+    if (!actionable(s)) continue;
+    if (all || unreachable.count(s.id) || detoured.count(s.id)) ids.insert(s.id);
+  }
+  return ids;
+}
+
+std::set<int> Navigator::Impl::withAllActionable(std::set<int> ids) const {
+  for (const GlassSurface& s : smap.surfaces())
+    if (actionable(s)) ids.insert(s.id);
+  return ids;
+}
+
+void Navigator::Impl::configureObstacles(const std::set<int>& ids) {
+  obstacles.clear();
+  for (int id : ids) obstacles.add(smap.surface(id));
+}
+
+std::vector<GlassSurface> Navigator::Impl::safetyList(const std::set<int>& exclude) const {
+  std::vector<GlassSurface> out;
+  for (const GlassSurface& s : smap.surfaces()) {
+    if (!actionable(s) || exclude.count(s.id)) continue;
+    GlassSurface light;
+    light.id = s.id;
+    light.state = s.state;
+    light.centroid = s.centroid;
+    light.normal = s.normal;
+    light.frame = s.frame;
+    light.polygon = s.polygon;
+    light.observations = s.observations;
+    light.confidence = s.confidence;
+    out.push_back(std::move(light));
+  }
+  return out;
+}
+
+VehicleState Navigator::Impl::plannable(const VehicleState& state) const {
+  VehicleState s = state;
+  const DynamicLimits& l = config.planning.limits;
+  // Slightly inside the limits: the planner rejects a start that already exceeds them.
+  const double v = s.velocity.norm(), a = s.acceleration.norm();
+  if (v > 0.98 * l.max_velocity) s.velocity *= 0.98 * l.max_velocity / v;
+  if (a > 0.98 * l.max_acceleration) s.acceleration *= 0.98 * l.max_acceleration / a;
+  if (std::abs(s.yaw_rate) > l.max_yaw_rate) s.yaw_rate = std::copysign(l.max_yaw_rate, s.yaw_rate);
+  s.yaw = wrapAngle(s.yaw);
+  return s;
+}
+
+void Navigator::Impl::setTrajectory(MinSnapTrajectory t_new, double t0, NavigatorMode new_mode,
+                                    const std::string& why) {
+  trajectory = std::make_shared<const MinSnapTrajectory>(std::move(t_new));
+  start_time = t0;
+  ++trajectory_version;
+  mode = new_mode;
+  reason = why;
+  // The new trajectory has not been checked against anything that arrived after it was planned.
+  planned_map_version = map_version;
+  planned_surface_version = surface_version;
+  checked_surface_version = surface_version;
+  last_check_time = t0;
+}
+
+bool Navigator::Impl::ended(double t) const {
+  return !trajectory || t >= start_time + trajectory->duration() - 1e-9;
+}
+
+void Navigator::Impl::refreshConfirmedGlass() {
+  confirmed_observations.resize(smap.size(), 0);
+  for (const GlassSurface& s : smap.surfaces()) {
+    if (s.state != SurfaceState::Confirmed) continue;
+    const auto idx = static_cast<size_t>(s.id);
+    if (s.observations == confirmed_observations[idx]) continue;
+    if (vmap.insertConfirmedGlass(s) > 0) ++map_version;
+    confirmed_observations[idx] = s.observations;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------------
+
+Navigator::Navigator(PinholeIntrinsics intrinsics, NavigatorConfig config)
+    : impl_(std::make_unique<Impl>(intrinsics, std::move(config))) {}
+Navigator::~Navigator() = default;
+Navigator::Navigator(Navigator&&) noexcept = default;
+Navigator& Navigator::operator=(Navigator&&) noexcept = default;
+
+void Navigator::setGoal(const Eigen::Vector3d& goal) {
+  if (!goal.allFinite()) fail("Navigator::setGoal: goal must be finite (got ", goal.transpose(), ")");
+  impl_->goal = goal;
+  impl_->goal_changed = true;
+  impl_->goal_cleared = false;
+  // Obstacles chosen for the previous goal (unreachable ready poses, detours) are reconsidered.
+  impl_->unreachable.clear();
+  impl_->detoured.clear();
+}
+
+void Navigator::clearGoal() {
+  impl_->goal.reset();
+  impl_->goal_changed = false;
+  impl_->goal_cleared = true;
+}
+
+void Navigator::addFrame(const RgbdFrame& frame, const std::vector<GlassInstance>& instances) {
+  if (!frame.T_world_camera) fail("Navigator::addFrame: the frame carries no T_world_camera");
+  if (frame.depth.type() != CV_16UC1 || !frame.depth.isContinuous())
+    fail("Navigator::addFrame: depth must be a continuous CV_16UC1 image (got type ", frame.depth.type(),
+         ")");
+  addDepth(DepthImageView::fromU16(frame.depth.ptr<std::uint16_t>(), frame.depth.cols, frame.depth.rows,
+                                   frame.depth_scale),
+           *frame.T_world_camera);
+  addDetections(impl_->detector.detect(frame, instances).surfaces);
+}
+
+void Navigator::addDepth(const DepthImageView& depth, const Eigen::Isometry3d& T_world_camera) {
+  const InsertStats s = impl_->vmap.insertDepth(depth, impl_->intrinsics, T_world_camera);
+  if (s.changed_voxels > 0) ++impl_->map_version;
+}
+
+void Navigator::addDetections(const std::vector<GlassSurface>& detections) {
+  if (detections.empty()) return;
+  impl_->smap.integrate(detections);
+  ++impl_->surface_version;
+  impl_->refreshConfirmedGlass();
+}
+
+void Navigator::addContactEvent(const ContactEvent& event, const Eigen::Isometry3d& T_world_body) {
+  Impl::PendingEvent e;
+  e.type = event.type;
+  e.module = event.module;
+  // The point is computed now, from the pose when the event happened (throws for a bad module index).
+  if (event.type == ContactEventType::Contact)
+    e.point = impl_->contact.contactPoint(T_world_body, event.module);
+  impl_->pending.push_back(e);
+}
+
+NavigatorCommand Navigator::step(double t, const VehicleState& state) {
+  Impl& m = *impl_;
+  if (!std::isfinite(t)) fail("Navigator::step: time must be finite (got ", t, ")");
+  if (!finiteState(state)) fail("Navigator::step: vehicle state must be finite");
+  const long version = m.trajectory_version;
+  m.processEvents(t, state);
+  if (m.goal_cleared) {
+    m.goal_cleared = false;
+    m.touch.reset();
+    const StopPlan stop = planStop(m.plannable(state), m.config.planning, nullptr, m.config.rest_speed);
+    m.setTrajectory(stop.trajectory, t, NavigatorMode::Idle, "goal cleared: " + stop.message);
+  }
+  const bool replan_request = m.request_replan;
+  const std::string request_reason = m.request_reason;
+  switch (m.mode) {
+    case NavigatorMode::Idle:
+    case NavigatorMode::Reached:
+      if (m.goal && m.goal_changed) m.decide(t, state, "new goal");
+      break;
+    case NavigatorMode::Following:
+      if (m.goal_changed) {
+        m.decide(t, state, "new goal");
+      } else if (m.ended(t)) {
+        if ((state.position - *m.goal).norm() <= m.config.goal_tolerance) {
+          m.mode = NavigatorMode::Reached;
+          m.reason = "goal reached";
+        } else {
+          m.decide(t, state, "trajectory ended away from the goal");
+        }
+      } else if (const std::string why = m.monitor(t, false); !why.empty()) {
+        m.decide(t, state, why);
+      }
+      break;
+    case NavigatorMode::Approaching:
+      if (m.goal_changed) {
+        m.decide(t, state, "new goal");
+      } else if (replan_request) {
+        m.decide(t, state, request_reason);
+      } else if (m.ended(t)) {
+        m.startTouch(t, state);
+      } else if (const std::string why = m.monitor(t, true); !why.empty()) {
+        m.decide(t, state, why);
+      }
+      break;
+    case NavigatorMode::Touching:
+      if (m.ended(t)) m.finishTouchWithoutContact(t, state);
+      break;
+    case NavigatorMode::Returning:
+      if (m.ended(t)) m.finishReturn(t, state);
+      break;
+    case NavigatorMode::Hovering:
+      if (m.goal && (m.goal_changed || replan_request || t >= m.next_retry_time)) {
+        if (!m.goal_changed) ++m.stats.hover_retries;
+        m.decide(t, state,
+                 m.goal_changed   ? "new goal"
+                 : replan_request ? request_reason
+                                  : "retry while hovering");
+      }
+      break;
+  }
+  m.request_replan = false;
+  m.request_reason.clear();
+
+  NavigatorCommand& c = m.last_command;
+  c.mode = m.mode;
+  c.trajectory = m.trajectory;
+  c.start_time = m.start_time;
+  c.new_trajectory = m.trajectory_version != version;
+  c.touching = m.mode == NavigatorMode::Touching;
+  c.reason = m.reason;
+  return c;
+}
+
+NavigatorMode Navigator::mode() const {
+  return impl_->mode;
+}
+std::optional<Eigen::Vector3d> Navigator::goal() const {
+  return impl_->goal;
+}
+const GlassSurfaceMap& Navigator::surfaces() const {
+  return impl_->smap;
+}
+const VolumetricMap& Navigator::volumetricMap() const {
+  return impl_->vmap;
+}
+VolumetricMap& Navigator::volumetricMap() {
+  // The caller may write into the map; the next checks must look at it again.
+  ++impl_->map_version;
+  return impl_->vmap;
+}
+const GlassDetector& Navigator::detector() const {
+  return impl_->detector;
+}
+const NavigatorStats& Navigator::stats() const {
+  return impl_->stats;
+}
+const NavigatorConfig& Navigator::config() const {
+  return impl_->config;
+}
+std::optional<TouchAction> Navigator::currentTouch() const {
+  return impl_->touch;
+}
+std::vector<int> Navigator::obstacleSurfaces() const {
+  const std::set<int> ids = impl_->obstacleIds();
+  return {ids.begin(), ids.end()};
+}
+bool Navigator::sensorFaulted() const {
+  return impl_->faulted();
+}
+const NavigatorCommand& Navigator::lastCommand() const {
+  return impl_->last_command;
+}
+
+}  // namespace glassnav

@@ -1,0 +1,94 @@
+#include "glassnav/error.hpp"
+#include "glassnav/navigation/navigator.hpp"
+
+#include <cmath>
+
+namespace glassnav {
+
+const char* toString(TouchPolicy policy) {
+  switch (policy) {
+    case TouchPolicy::Paper:
+      return "paper";
+    case TouchPolicy::Smart:
+      return "smart";
+    case TouchPolicy::NoContact:
+      return "no-contact";
+  }
+  return "?";
+}
+
+TouchPolicy touchPolicyFromString(const std::string& text) {
+  if (text == "paper") return TouchPolicy::Paper;
+  if (text == "smart") return TouchPolicy::Smart;
+  if (text == "no-contact") return TouchPolicy::NoContact;
+  fail("unknown touch policy '", text, "' (expected paper, smart or no-contact)");
+}
+
+const char* toString(NavigatorMode mode) {
+  switch (mode) {
+    case NavigatorMode::Idle:
+      return "idle";
+    case NavigatorMode::Following:
+      return "following";
+    case NavigatorMode::Approaching:
+      return "approaching";
+    case NavigatorMode::Touching:
+      return "touching";
+    case NavigatorMode::Returning:
+      return "returning";
+    case NavigatorMode::Hovering:
+      return "hovering";
+    case NavigatorMode::Reached:
+      return "reached";
+  }
+  return "?";
+}
+
+const char* toString(TouchOutcome outcome) {
+  switch (outcome) {
+    case TouchOutcome::Confirmed:
+      return "confirmed";
+    case TouchOutcome::Invalidated:
+      return "invalidated";
+    case TouchOutcome::Aborted:
+      return "aborted";
+  }
+  return "?";
+}
+
+PlanningConfig navigatorPlanningDefaults() {
+  PlanningConfig c;
+  c.time_allocation.max_scaling_iterations = 4;
+  return c;
+}
+
+void NavigatorConfig::validate() const {
+  require(policy == TouchPolicy::Paper || policy == TouchPolicy::Smart || policy == TouchPolicy::NoContact,
+          "NavigatorConfig.policy", static_cast<int>(policy), "must be Paper, Smart or NoContact");
+  require(std::isfinite(goal_tolerance) && goal_tolerance > 0, "NavigatorConfig.goal_tolerance",
+          goal_tolerance, "must be finite and > 0 m");
+  require(std::isfinite(collision_check_interval) && collision_check_interval >= 0,
+          "NavigatorConfig.collision_check_interval", collision_check_interval, "must be finite and >= 0 s");
+  require(std::isfinite(collision_horizon) && collision_horizon > 0, "NavigatorConfig.collision_horizon",
+          collision_horizon, "must be finite and > 0 s");
+  require(min_observations >= 1, "NavigatorConfig.min_observations", min_observations, "must be >= 1");
+  require(std::isfinite(hover_retry_interval) && hover_retry_interval > 0,
+          "NavigatorConfig.hover_retry_interval", hover_retry_interval, "must be finite and > 0 s");
+  require(std::isfinite(surface_clearance_margin) && surface_clearance_margin >= 0,
+          "NavigatorConfig.surface_clearance_margin", surface_clearance_margin, "must be finite and >= 0 m");
+  require(std::isfinite(bounds_margin) && bounds_margin >= 0, "NavigatorConfig.bounds_margin", bounds_margin,
+          "must be finite and >= 0 m");
+  require(max_decision_iterations >= 1 && max_decision_iterations <= 100,
+          "NavigatorConfig.max_decision_iterations", max_decision_iterations, "must be in [1, 100]");
+  require(std::isfinite(rest_speed) && rest_speed > 0, "NavigatorConfig.rest_speed", rest_speed,
+          "must be finite and > 0 m/s");
+  require(std::isfinite(ready_tolerance) && ready_tolerance > 0, "NavigatorConfig.ready_tolerance",
+          ready_tolerance, "must be finite and > 0 m");
+  planning.validate();
+  volumetric.validate();
+  surfaces.validate();
+  detector.validate();
+  contact.validate();
+}
+
+}  // namespace glassnav

@@ -1,0 +1,142 @@
+#pragma once
+// Private state of glassnav::Navigator, shared by navigator.cpp (inputs, step loop),
+// navigator_decide.cpp (standard plan, safety check, touch-or-detour decision, hover) and
+// navigator_touch.cpp (contact events and the touch life cycle).
+
+#include "glassnav/navigation/navigator.hpp"
+#include "glassnav/navigation/stop.hpp"
+#include "glassnav/navigation/surface_obstacles.hpp"
+#include "glassnav/planning/safety_check.hpp"
+
+#include <functional>
+#include <limits>
+#include <set>
+#include <vector>
+
+namespace glassnav {
+
+struct Navigator::Impl {
+  Impl(PinholeIntrinsics intrinsics, NavigatorConfig config);
+
+  NavigatorConfig config;
+  PinholeIntrinsics intrinsics;
+  VolumetricMap vmap;
+  GlassSurfaceMap smap;
+  GlassDetector detector;
+  ContactGeometry contact;
+  TouchActionPlanner touch_planner;
+  SurfaceObstacles obstacles;  // vmap + the surfaces treated as obstacles for the plan at hand
+  Replanner replanner;         // plans on `obstacles`
+  // The same for plans with a moving start or end, with the time-scaling search cut to 4 trials: with
+  // moving ends that search may find no feasible scale and grow durations as α^k (docs/NAVIGATION.md,
+  // "Notes"); 4 trials bound it to α³, and a failure from a moving start brakes first.
+  Replanner moving_replanner;
+  NavigatorStats stats;
+
+  // Goal and mode.
+  std::optional<Eigen::Vector3d> goal;
+  bool goal_changed = false;
+  bool goal_cleared = false;
+  NavigatorMode mode = NavigatorMode::Idle;
+  std::shared_ptr<const MinSnapTrajectory> trajectory;
+  double start_time = 0.0;
+  long trajectory_version = 0;
+  std::string reason;
+  NavigatorCommand last_command;
+
+  // The touch action in progress (Approaching, Touching, Returning).
+  std::optional<TouchAction> touch;
+  std::optional<Eigen::Vector3d> touch_crossing;  // crossing point the action was prepared with
+  bool touch_confirmed = false;                   // Returning after a contact
+  bool return_pending = false;                    // Returning: braking first, the return itself follows
+
+  // Contact events waiting for the next step.
+  struct PendingEvent {
+    ContactEventType type = ContactEventType::Contact;
+    int module = 0;
+    Eigen::Vector3d point = Eigen::Vector3d::Zero();  // contact point (Contact only) [m]
+  };
+  std::vector<PendingEvent> pending;
+  std::set<int> faulted_modules;
+  bool request_replan = false;
+  std::string request_reason;
+
+  // Surfaces treated as obstacles for the current goal, and every one found unreachable so far.
+  std::set<int> unreachable;
+  std::set<int> unreachable_ever;
+  std::set<int> detoured;
+
+  // Change tracking for the collision and safety checks of the trajectory being flown.
+  long map_version = 0;
+  long surface_version = 0;
+  long planned_map_version = -1;  // versions when the current trajectory was set
+  long planned_surface_version = -1;
+  long checked_surface_version = -1;  // surfaces the safety check of the current trajectory has seen
+  double last_check_time = -std::numeric_limits<double>::infinity();
+  double next_retry_time = 0.0;
+  std::vector<int> confirmed_observations;  // per id: observations when last written to the glass layer
+
+  // --- helpers (navigator.cpp) ---
+  bool faulted() const { return !faulted_modules.empty(); }
+  /// Potential or unresolved and seen often enough to act on.
+  bool actionable(const GlassSurface& s) const;
+  /// Surfaces the standard trajectory treats as obstacles under the policy and sensor state.
+  std::set<int> obstacleIds() const;
+  /// Every actionable surface plus `ids`.
+  std::set<int> withAllActionable(std::set<int> ids) const;
+  void configureObstacles(const std::set<int>& ids);
+  /// Actionable surfaces not in `exclude`, without their clouds (the safety check needs polygons only).
+  std::vector<GlassSurface> safetyList(const std::set<int>& exclude) const;
+  /// The state with velocity and acceleration clipped to v_m and a_m (tracking error may exceed them).
+  VehicleState plannable(const VehicleState& state) const;
+  void setTrajectory(MinSnapTrajectory trajectory, double t0, NavigatorMode new_mode, const std::string& why);
+  bool ended(double t) const;
+  /// Writes grown confirmed surfaces into the glass layer again.
+  void refreshConfirmedGlass();
+
+  /// Runs `plan` on the replanner with the bounds margin, retrying as NavigatorConfig::bounds_margin says.
+  ReplanResult plan(const std::function<ReplanResult()>& plan);
+  ReplanResult planTo(const VehicleState& start, const Eigen::Vector3d& target,
+                      const GoalOptions& options = {});
+  /// The rest-to-rest plan `rest` re-solved with the moving ends of `start` and `options`.
+  ReplanResult withMovingEnds(const ReplanResult& rest, const VehicleState& start,
+                              const GoalOptions& options);
+
+  // --- decisions (navigator_decide.cpp) ---
+  /// Plans a standard trajectory, runs the safety check and decides: follow, touch, detour or hover.
+  void decide(double t, const VehicleState& state, const std::string& why);
+  void enterHover(double t, const VehicleState& state, const std::string& why);
+  /// firstSurfaceApproach of `trajectory` to the actionable surfaces not in `exclude`, within the
+  /// vehicle radius: a pane's edge passed too closely.
+  std::optional<SurfaceApproach> firstGraze(const MinSnapTrajectory& trajectory, const std::set<int>& exclude,
+                                            double t_begin) const;
+  /// Brakes to rest (checked against `ids` as obstacles) as a Following trajectory: its end decides again.
+  void brake(double t, const VehicleState& state, const std::set<int>& ids, const std::string& why);
+  /// Collision check against new depth and safety check against new surfaces of the trajectory being
+  /// flown; returns why it must be replanned, or an empty string.
+  std::string monitor(double t, bool approaching);
+
+  // --- touch life cycle (navigator_touch.cpp) ---
+  void processEvents(double t, const VehicleState& state);
+  void startTouch(double t, const VehicleState& state);
+  void finishTouchWithoutContact(double t, const VehicleState& state);
+  void finishReturn(double t, const VehicleState& state);
+  /// Returning to the ready pose of the touch: straight back from rest, after braking when moving.
+  void startReturn(double t, const VehicleState& state, const std::string& why);
+  void record(TouchOutcome outcome, const Eigen::Vector3d& point, double t);
+
+ private:
+  enum class Choice { Touch, Detour, Brake, Unreachable };
+  ReplanResult planStandard(const VehicleState& state, std::set<int>& blocked);
+  Choice considerTouch(double t, const VehicleState& state, const GlassSurface& surface,
+                       const GlassCrossing& crossing, const std::set<int>& blocked, std::string& why);
+  bool touchSegmentClear(const TouchAction& action, const std::set<int>& blocked);
+  ReplanResult planApproach(const TouchAction& action, const VehicleState& state);
+  /// Smart: plans the detour and the touch costs; returns the detour when it wins.
+  std::optional<ReplanResult> smartDetour(double t, const VehicleState& state, const GlassSurface& surface,
+                                          const TouchAction& action, const ReplanResult& approach,
+                                          const std::set<int>& blocked, std::set<int>& detour_set);
+  void markUnreachable(int id);
+};
+
+}  // namespace glassnav

@@ -1,0 +1,211 @@
+// Trajectory planning for the navigator's decisions: bounds-margin retries, moving starts and ends,
+// the approach, braking, and the monitor that checks the trajectory being flown against new depth
+// and new surfaces.
+#include "glassnav/error.hpp"
+#include "glassnav/planning/time_allocation.hpp"
+#include "navigator_impl.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace glassnav {
+
+namespace {
+
+std::string describe(const ReplanResult& r) {
+  return r.message.empty() ? std::string(toString(r.status))
+                           : std::string(toString(r.status)) + " (" + r.message + ")";
+}
+
+}  // namespace
+
+ReplanResult Navigator::Impl::plan(const std::function<ReplanResult()>& run) {
+  obstacles.setBoundsMargin(config.bounds_margin);
+  ReplanResult r = run();
+  if (config.bounds_margin > 0 && r.status == PlanStatus::OutOfBounds) {
+    obstacles.setBoundsMargin(0.0);
+    r = run();
+  } else if (config.bounds_margin > 0 && r.status == PlanStatus::InCollision) {
+    obstacles.setBoundsMargin(2.0 * config.bounds_margin);
+    ReplanResult wider = run();
+    if (wider.ok() || wider.status == PlanStatus::InCollision) r = std::move(wider);
+  }
+  obstacles.setBoundsMargin(0.0);
+  return r;
+}
+
+ReplanResult Navigator::Impl::withMovingEnds(const ReplanResult& rest, const VehicleState& start,
+                                             const GoalOptions& options) {
+  // The rest-to-rest plan's time scaling is exact; with the real end derivatives the same path is
+  // solved again in closed form at a few uniform scales of its durations, the first within the limits
+  // and free taken. Bounded work, unlike the time-scaling search with moving ends (see "Notes").
+  std::vector<double> durations;
+  for (const auto& segment : rest.trajectory.segments()) durations.push_back(segment.duration);
+  ReplanResult r = rest;
+  r.status = PlanStatus::Infeasible;
+  if (durations.size() + 1 != rest.waypoints.size()) return r;
+  const EndpointDerivatives begin{start.velocity, start.acceleration};
+  const EndpointDerivatives end{options.velocity, Eigen::Vector3d::Zero()};
+  for (const double scale : {1.0, 1.1, 1.25, 1.4, 1.6, 1.8, 2.0, 2.5, 3.0}) {
+    std::vector<double> scaled = durations;
+    for (double& d : scaled) d *= scale;
+    const TrajectoryResult tr = solveWithDurations(rest.waypoints, scaled, begin, end, config.planning.limits,
+                                                   config.planning.time_allocation.check_interval);
+    if (!tr.within_limits || replanner.firstCollision(tr.trajectory)) continue;
+    r.status = PlanStatus::Ok;
+    r.message.clear();
+    r.trajectory = tr.trajectory;
+    r.trajectory.setYaw(planYaw(tr.trajectory, start.yaw, start.yaw_rate, options.yaw, config.planning));
+    r.max_velocity = tr.max_velocity;
+    r.max_acceleration = tr.max_acceleration;
+    return r;
+  }
+  r.message = "no duration scale up to 3 of the rest-to-rest plan meets the limits with the moving ends";
+  return r;
+}
+
+ReplanResult Navigator::Impl::planTo(const VehicleState& start, const Eigen::Vector3d& target,
+                                     const GoalOptions& options) {
+  const double v = start.velocity.norm();
+  const bool moving_start = v > config.rest_speed, moving_end = options.velocity.norm() > 0.0;
+  if (!moving_start && !moving_end) return plan([&] { return replanner.plan(start, target, options); });
+  // From a moving start the path first continues straight along the velocity for 1.5 braking
+  // distances: a moving vehicle cannot turn on the spot, and a short first leg against the velocity
+  // is what no duration scale can meet.
+  std::vector<Eigen::Vector3d> goals{target};
+  if (moving_start) {
+    const double lead_length = std::max(1.5 * v * v / (2.0 * config.planning.limits.max_acceleration),
+                                        2.0 * config.planning.search.resolution);
+    const Eigen::Vector3d lead = start.position + start.velocity / v * lead_length;
+    if ((target - start.position).norm() > 2.0 * lead_length &&
+        obstacles.isSegmentFree(start.position, lead, config.planning.search.check_step))
+      goals.insert(goals.begin(), lead);
+  }
+  VehicleState rest = start;
+  rest.velocity.setZero();
+  rest.acceleration.setZero();
+  GoalOptions rest_options = options;
+  rest_options.velocity.setZero();
+  const ReplanResult base = plan([&] { return replanner.planThrough(rest, goals, rest_options); });
+  if (base.ok()) {
+    ReplanResult r = withMovingEnds(base, start, options);
+    if (r.ok()) return r;
+  } else if (base.status != PlanStatus::InCollision && base.status != PlanStatus::Infeasible) {
+    return base;  // no path (or a blocked start or goal): the moving ends change nothing about that
+  }
+  // The planner's own time scaling, with its trial budget cut (moving_replanner).
+  ReplanResult r = plan([&] { return moving_replanner.planThrough(start, goals, options); });
+  if (!r.ok() && goals.size() > 1) r = plan([&] { return moving_replanner.plan(start, target, options); });
+  if (!r.ok() && r.message.empty()) r.message = describe(base);
+  return r;
+}
+
+std::optional<SurfaceApproach> Navigator::Impl::firstGraze(const MinSnapTrajectory& trajectory,
+                                                           const std::set<int>& exclude,
+                                                           double t_begin) const {
+  return firstSurfaceApproach(trajectory, safetyList(exclude), config.planning.vehicle_radius,
+                              config.planning.safety_sample_interval, t_begin, true);
+}
+
+void Navigator::Impl::brake(double t, const VehicleState& state, const std::set<int>& ids,
+                            const std::string& why) {
+  configureObstacles(ids);
+  StopPlan stop =
+      planStop(state, config.planning, &obstacles, config.rest_speed, config.planning.search.check_step);
+  std::string how = stop.message;
+  if (!stop.verified_free) {
+    // Straight on is not free: a planned (collision-checked) stop at the braking point, or back here.
+    for (const Eigen::Vector3d& target : {stop.stop_position, state.position}) {
+      if (!obstacles.isFree(target)) continue;
+      ReplanResult r = plan([&] { return moving_replanner.plan(state, target); });
+      if (!r.ok()) continue;
+      stop.trajectory = std::move(r.trajectory);
+      how = "a planned stop";
+      break;
+    }
+  }
+  // Following a trajectory that ends short of the goal: its end triggers the next decision, from rest.
+  setTrajectory(stop.trajectory, t, NavigatorMode::Following, why + " (" + how + ")");
+}
+
+ReplanResult Navigator::Impl::planApproach(const TouchAction& action, const VehicleState& state) {
+  // TouchActionPlanner::planApproach's goal options, through planTo for its handling of moving starts.
+  GoalOptions arrive;
+  arrive.velocity = config.planning.touch.arrive_at_rest ? Eigen::Vector3d::Zero() : action.touch_velocity;
+  arrive.yaw = action.yaw;
+  ReplanResult r = planTo(state, action.ready_position, arrive);
+  if (r.ok() || (state.position - action.ready_position).norm() > 2.0 * config.planning.search.resolution ||
+      state.velocity.norm() > config.rest_speed)
+    return r;
+  // Already at the ready pose (e.g. back from an aborted touch): back off along n and come again, so
+  // that the touch still starts at v_touch.
+  const Eigen::Vector3d back = action.ready_position + 0.3 * action.normal;
+  EndpointDerivatives end;
+  end.velocity = config.planning.touch.arrive_at_rest ? Eigen::Vector3d::Zero() : action.touch_velocity;
+  const TrajectoryResult tr =
+      generateTrajectory({state.position, back, action.ready_position}, {state.velocity, state.acceleration},
+                         end, config.planning.limits, config.planning.time_allocation);
+  if (!tr.ok() || replanner.firstCollision(tr.trajectory)) return r;
+  ReplanResult b;
+  b.status = PlanStatus::Ok;
+  b.trajectory = tr.trajectory;
+  b.trajectory.setYaw(planYaw(b.trajectory, state.yaw, state.yaw_rate, action.yaw, config.planning));
+  b.waypoints = tr.waypoints;
+  b.max_velocity = tr.max_velocity;
+  b.max_acceleration = tr.max_acceleration;
+  return b;
+}
+
+std::string Navigator::Impl::monitor(double t, bool approaching) {
+  if (!trajectory || t - last_check_time < config.collision_check_interval) return {};
+  // Once anything changed after the trajectory was planned, the look-ahead window keeps sliding with
+  // every check: a collision beyond the horizon now comes within it later.
+  if (map_version == planned_map_version && surface_version == planned_surface_version) return {};
+  const bool surfaces_changed = surface_version != checked_surface_version;
+  last_check_time = t;
+  checked_surface_version = surface_version;
+
+  const std::set<int> blocked = obstacleIds();
+  configureObstacles(approaching ? withAllActionable(blocked) : blocked);
+  const double tau0 = std::max(0.0, t - start_time);
+  const double tau1 = std::min(trajectory->duration(), tau0 + config.collision_horizon);
+  const double dt = config.planning.search.check_step / config.planning.limits.max_velocity;
+  for (double tau = tau0;; tau += dt) {
+    const double ts = std::min(tau, tau1);
+    if (!obstacles.isFree(trajectory->position(ts))) {
+      ++stats.collision_replans;
+      return detail::concat("the trajectory collides at t + ", ts - tau0, " s");
+    }
+    if (ts >= tau1) break;
+  }
+  if (approaching) {
+    // The target may have moved with new detections: its ready pose is where the touch must start.
+    if (surfaces_changed && touch && smap.contains(touch->surface_id)) {
+      const GlassSurface& s = smap.surface(touch->surface_id);
+      try {
+        const TouchAction now = touch_planner.prepare(s, trajectory->position(tau0), touch_crossing);
+        if ((now.ready_position - touch->ready_position).norm() > config.ready_tolerance) {
+          ++stats.safety_replans;
+          return detail::concat("surface ", s.id, " moved: its ready pose shifted by ",
+                                (now.ready_position - touch->ready_position).norm(), " m");
+        }
+      } catch (const Error&) {
+        return detail::concat("surface ", s.id, " became degenerate");
+      }
+    }
+    return {};
+  }
+  if (surfaces_changed) {
+    if (const auto c = findFirstGlassCrossing(*trajectory, safetyList(blocked), config.planning, tau0)) {
+      ++stats.safety_replans;
+      return detail::concat("surface ", c->surface_id, " crosses the trajectory");
+    }
+    if (const auto g = firstGraze(*trajectory, blocked, tau0)) {
+      ++stats.safety_replans;
+      return detail::concat("the trajectory passes ", g->distance, " m from surface ", g->surface_id);
+    }
+  }
+  return {};
+}
+
+}  // namespace glassnav

@@ -1,0 +1,88 @@
+#include "glassnav/navigation/stop.hpp"
+
+#include "glassnav/error.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+namespace glassnav {
+
+MinSnapTrajectory holdTrajectory(const Eigen::Vector3d& position, double yaw, double duration) {
+  if (!position.allFinite() || !std::isfinite(yaw)) fail("holdTrajectory: position and yaw must be finite");
+  if (!(std::isfinite(duration) && duration > 0))
+    fail("holdTrajectory: duration must be finite and > 0 s (got ", duration, ")");
+  MinSnapTrajectory hold = MinSnapTrajectory::constantVelocity(position, Eigen::Vector3d::Zero(), duration);
+  hold.setYaw(YawProfile::constant(wrapAngle(yaw), duration));
+  return hold;
+}
+
+namespace {
+
+bool samplesFree(const MinSnapTrajectory& trajectory, const CollisionChecker& checker, double step,
+                 double max_velocity) {
+  const double dt = step / max_velocity;
+  for (double t = 0.0;; t += dt) {
+    const double ts = std::min(t, trajectory.duration());
+    if (!checker.isFree(trajectory.position(ts))) return false;
+    if (ts >= trajectory.duration()) return true;
+  }
+}
+
+}  // namespace
+
+StopPlan planStop(const VehicleState& state, const PlanningConfig& config, const CollisionChecker* checker,
+                  double rest_speed, double check_step) {
+  if (!state.position.allFinite() || !state.velocity.allFinite() || !state.acceleration.allFinite() ||
+      !std::isfinite(state.yaw))
+    fail("planStop: vehicle state must be finite");
+  StopPlan plan;
+  const double speed = state.velocity.norm();
+  if (speed < rest_speed) {
+    plan.trajectory = holdTrajectory(state.position, state.yaw);
+    plan.stop_position = state.position;
+    plan.verified_free = checker == nullptr || checker->isFree(state.position);
+    plan.within_limits = true;
+    plan.message = "at rest: holding";
+    return plan;
+  }
+  const DynamicLimits& limits = config.limits;
+  // One closed-form minimum-snap segment per candidate (no time scaling: its search is unbounded for
+  // a fast start on a short leg). The start may exceed the limits slightly (tracking error).
+  const EndpointDerivatives start{state.velocity, state.acceleration};
+  const Eigen::Vector3d direction = state.velocity / speed;
+  const double braking = speed * speed / (2.0 * limits.max_acceleration);
+  std::optional<StopPlan> fallback;
+  double fallback_excess = std::numeric_limits<double>::infinity();
+  for (const double factor : {1.5, 2.0, 3.0, 4.0}) {
+    const double distance = std::max(factor * braking, 1e-3);
+    const Eigen::Vector3d stop = state.position + distance * direction;
+    // A constant deceleration would take 2d/v; a smooth polynomial needs somewhat longer.
+    for (const double stretch : {1.0, 1.3, 1.7, 2.2}) {
+      const double duration = std::max(0.05, stretch * 2.0 * distance / speed);
+      StopPlan candidate;
+      candidate.trajectory = MinSnapTrajectory::solve({state.position, stop}, {duration}, start, {});
+      candidate.trajectory.setYaw(YawProfile::constant(wrapAngle(state.yaw), duration));
+      candidate.stop_position = stop;
+      const double v = candidate.trajectory.maxVelocity(), a = candidate.trajectory.maxAcceleration();
+      const double excess = std::max(v / std::max(limits.max_velocity, speed), a / limits.max_acceleration);
+      candidate.within_limits = excess <= 1.0 + 1e-9;
+      candidate.message = detail::concat("braking over ", distance, " m in ", duration, " s");
+      if (!candidate.within_limits) {
+        if (excess < fallback_excess) fallback_excess = excess, fallback = candidate;
+        continue;
+      }
+      candidate.verified_free =
+          checker == nullptr || samplesFree(candidate.trajectory, *checker, check_step, limits.max_velocity);
+      if (candidate.verified_free) return candidate;
+      if (!fallback || !fallback->within_limits) fallback = candidate, fallback_excess = excess;
+      break;  // a longer duration over the same distance is not freer
+    }
+  }
+  fallback->message += fallback->within_limits ? " (its path is not verified free)"
+                                               : " (exceeds the dynamics limits: the least excess found)";
+  return *fallback;
+}
+
+}  // namespace glassnav

@@ -1,0 +1,158 @@
+// Touch actions of subsec:touch_action inside the navigator: poses and speeds, sensor faults,
+// recovery, and the stop-and-hover of subsec:exp_two_glass.
+#include "nav_fixtures.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+using namespace glassnav;
+using namespace glassnav::test;
+
+namespace {
+
+// A corridor 2.4 m wide and 2.4 m high along x; a pane at x = 3 closes it completely.
+const AxisAlignedBox kCorridor{Eigen::Vector3d(-1, -1.2, 0), Eigen::Vector3d(9, 1.2, 2.4)};
+const Eigen::Vector3d kStart(0, 0, 1.2), kGoal(6, 0, 1.2);
+GlassSurface closingPane() {
+  return paneAtX(3.0, -1.4, 1.4, -0.2, 2.6);
+}
+
+ContactEvent event(ContactEventType type, double t, int module = 0) {
+  ContactEvent e;
+  e.type = type;
+  e.t = t;
+  e.module = module;
+  return e;
+}
+
+}  // namespace
+
+TEST_CASE("touch poses and speeds follow subsec:touch_action") {
+  for (const TouchPolicy policy : {TouchPolicy::Paper, TouchPolicy::Smart}) {
+    CAPTURE(toString(policy));
+    Navigator nav(testIntrinsics(), testConfig(kCorridor, policy));
+    const GlassSurface pane = closingPane();
+    nav.addDetections({pane});
+    Flight f(nav, kStart);
+    nav.setGoal(kGoal);
+    const auto& tc = nav.config().planning.touch;
+    REQUIRE(f.runUntil([](const Flight& g) { return g.command.mode == NavigatorMode::Touching; }, 30.0));
+    REQUIRE(nav.currentTouch());
+    const TouchAction a = *nav.currentTouch();
+    // n toward the vehicle (−x), ready pose c + δ_s n, end c − δ_e n, body +x along −n.
+    CHECK(a.normal.x() == Approx(-1.0).margin(1e-9));
+    CHECK((a.ready_position - (a.target + tc.start_distance * a.normal)).norm() < 1e-9);
+    CHECK((a.end_position - (a.target - tc.end_distance * a.normal)).norm() < 1e-9);
+    CHECK(std::cos(a.yaw) == Approx(1.0).margin(1e-9));
+    if (policy == TouchPolicy::Paper) CHECK((a.target - pane.centroid).norm() < 1e-9);
+    // Smart aims at the crossing of the straight corridor path: the centre line.
+    if (policy == TouchPolicy::Smart) CHECK(std::abs(a.target.z() - 1.2) < 0.1);
+    // The approach ended at the ready pose moving toward the surface at v_touch.
+    CHECK((f.state.position - a.ready_position).norm() < 0.02);
+    CHECK((f.state.velocity - a.touch_velocity).norm() < 0.02);
+    CHECK(f.command.touching);
+    CHECK(f.command.new_trajectory);
+    // During the touch: constant speed v_touch along −n, constant yaw.
+    for (int i = 0; i < 20; ++i) {
+      f.once();
+      REQUIRE(f.command.mode == NavigatorMode::Touching);
+      CHECK(f.state.velocity.norm() == Approx(tc.touch_velocity).margin(1e-6));
+      CHECK(f.state.velocity.normalized().dot(-a.normal) == Approx(1.0).margin(1e-6));
+      CHECK(f.state.yaw == Approx(a.yaw).margin(1e-9));
+    }
+    CHECK(nav.stats().touches_started == 1);
+  }
+}
+
+TEST_CASE("glass closing the way: confirmed, no path, the vehicle stops and hovers") {
+  Navigator nav(testIntrinsics(), testConfig(kCorridor));
+  const GlassSurface pane = closingPane();
+  nav.addDetections({pane});
+  Flight f(nav, kStart);
+  f.glass = {pane};
+  nav.setGoal(kGoal);
+  REQUIRE(f.runToEnd(60.0));
+  INFO(f.command.reason);
+  CHECK(f.command.mode == NavigatorMode::Hovering);
+  CHECK(f.command.reason.find("no feasible path") != std::string::npos);
+  REQUIRE(nav.stats().touches.size() == 1);
+  CHECK(nav.stats().touches[0].outcome == TouchOutcome::Confirmed);
+  CHECK(nav.stats().failed_replans >= 1);
+  // At rest, at the ready pose, on the start side.
+  CHECK(f.state.velocity.norm() < 1e-6);
+  CHECK(f.state.position.x() == Approx(2.0).margin(0.05));
+  // It stays there and retries now and then.
+  const int retries = nav.stats().hover_retries;
+  const Eigen::Vector3d hold = f.state.position;
+  f.runUntil([](const Flight&) { return false; }, 5.0);
+  CHECK(nav.stats().hover_retries >= retries + 2);
+  CHECK((f.state.position - hold).norm() < 1e-9);
+  CHECK(f.command.mode == NavigatorMode::Hovering);
+}
+
+TEST_CASE("a sensor fault during the touch aborts it; after recovery the surface is touched again") {
+  Navigator nav(testIntrinsics(), testConfig(kCorridor));
+  nav.addDetections({closingPane()});
+  Flight f(nav, kStart);  // an opening: only a touch can tell
+  nav.setGoal(kGoal);
+  REQUIRE(f.runUntil([](const Flight& g) { return g.command.mode == NavigatorMode::Touching; }, 30.0));
+  const TouchAction a = *nav.currentTouch();
+  f.runUntil([](const Flight&) { return false; }, 1.0);  // a little into the touch
+  nav.addContactEvent(event(ContactEventType::Fault, f.t, 1), f.bodyPose());
+  f.once();
+  CHECK(f.command.mode == NavigatorMode::Returning);
+  CHECK(f.command.new_trajectory);
+  CHECK(nav.sensorFaulted());
+  REQUIRE(nav.stats().touches.size() == 1);
+  CHECK(nav.stats().touches[0].outcome == TouchOutcome::Aborted);
+  CHECK(nav.surfaces().surface(0).state == SurfaceState::Unresolved);
+  // Back at the ready pose, then hovering: the unresolved pane is an obstacle while the sensor is down.
+  REQUIRE(f.runToEnd(30.0));
+  CHECK(f.command.mode == NavigatorMode::Hovering);
+  CHECK((f.state.position - a.ready_position).norm() < 0.02);
+  CHECK(nav.obstacleSurfaces() == std::vector<int>{0});
+  // Recovery: the next step retries at once and touches it again; no contact → invalidated → through.
+  nav.addContactEvent(event(ContactEventType::Recovered, f.t, 1), f.bodyPose());
+  f.once();
+  CHECK_FALSE(nav.sensorFaulted());
+  CHECK(f.command.mode == NavigatorMode::Approaching);
+  REQUIRE(f.runToEnd(60.0));
+  CHECK(f.command.mode == NavigatorMode::Reached);
+  REQUIRE(nav.stats().touches.size() == 2);
+  CHECK(nav.stats().touches[1].outcome == TouchOutcome::Invalidated);
+  CHECK(nav.stats().touches_started == 2);
+}
+
+TEST_CASE("a fault during the approach: no touch, hover until recovery") {
+  Navigator nav(testIntrinsics(), testConfig(kCorridor));
+  nav.addDetections({closingPane()});
+  Flight f(nav, kStart);
+  nav.setGoal(kGoal);
+  f.once();
+  REQUIRE(f.command.mode == NavigatorMode::Approaching);
+  nav.addContactEvent(event(ContactEventType::Fault, f.t, 0), f.bodyPose());
+  f.once();
+  CHECK(f.command.mode == NavigatorMode::Hovering);
+  REQUIRE(f.runToEnd(10.0));
+  CHECK(f.state.velocity.norm() < 1e-6);
+  CHECK(nav.stats().touches_started == 0);
+  CHECK(nav.surfaces().surface(0).state == SurfaceState::Potential);
+}
+
+TEST_CASE("a contact outside a touch marks an obstacle; release events are counted") {
+  Navigator nav(testIntrinsics(), testConfig(kCorridor));
+  Flight f(nav, kStart);
+  nav.setGoal(kGoal);
+  f.once();
+  REQUIRE(f.command.mode == NavigatorMode::Following);
+  const long before = static_cast<long>(nav.volumetricMap().glassVoxelCount());
+  nav.addContactEvent(event(ContactEventType::Contact, f.t), f.bodyPose());
+  nav.addContactEvent(event(ContactEventType::Release, f.t), f.bodyPose());
+  f.once();
+  CHECK(nav.stats().unexpected_contacts == 1);
+  CHECK(nav.stats().ignored_events == 1);
+  CHECK(static_cast<long>(nav.volumetricMap().glassVoxelCount()) == before + 1);
+  ContactEvent bad = event(ContactEventType::Contact, f.t, 7);
+  CHECK_THROWS_WITH(nav.addContactEvent(bad, f.bodyPose()), Catch::Contains("module"));
+}

@@ -1,0 +1,99 @@
+// The contact-based baseline: plans through unknown space, stops at a bumper contact, marks the region
+// around the contact point occupied, backs off away from it and replans around it.
+#include "glassnav/error.hpp"
+#include "glassnav/sim/contact_based.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace glassnav;
+
+namespace {
+
+ContactBasedConfig roomConfig() {
+  ContactBasedConfig c;
+  c.volumetric.bounds = {Eigen::Vector3d(0, -3, 0), Eigen::Vector3d(8, 3, 3)};
+  return c;
+}
+
+VehicleState at(const Eigen::Vector3d& p) {
+  VehicleState s;
+  s.position = p;
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("ContactBasedNavigator: bump, mark, back off, replan around the mark", "[contact-based]") {
+  ContactBasedNavigator cb(PinholeIntrinsics{}, roomConfig());
+  const Eigen::Vector3d start(1, 0, 1.5), goal(7, 0, 1.5);
+  cb.setGoal(goal);
+  NavigatorCommand cmd = cb.step(0.0, at(start));
+  REQUIRE(cmd.mode == NavigatorMode::Following);
+  REQUIRE(cmd.new_trajectory);
+  REQUIRE(cmd.trajectory);
+  // The map knows nothing: the standard trajectory is the straight line, flown at normal speed.
+  CHECK(cmd.trajectory->position(cmd.trajectory->duration()).isApprox(goal, 1e-6));
+  CHECK(cmd.trajectory->maxVelocity() > 0.8);
+
+  // The bumper (0.3 m) meets invisible glass at x = 4 while the centre is at x = 3.7.
+  const Eigen::Vector3d stopped(3.7, 0, 1.5), contact(4.0, 0, 1.5);
+  cb.addBumperContact(5.0, contact);
+  cmd = cb.step(5.0, at(stopped));
+  CHECK(cmd.mode == NavigatorMode::Returning);
+  CHECK(cmd.new_trajectory);
+  CHECK(cb.stats().bumper_contacts == 1);
+  CHECK(cb.stats().marked_voxels > 50);
+  CHECK(cb.volumetricMap().state(contact) == VoxelState::Occupied);
+  CHECK(cb.volumetricMap().state(contact + Eigen::Vector3d(0, 0.25, 0)) == VoxelState::Occupied);
+  CHECK(cb.volumetricMap().state(contact + Eigen::Vector3d(0, 0.45, 0)) != VoxelState::Occupied);
+  // Back off along the line from the contact point through the centre.
+  const Eigen::Vector3d back = cmd.trajectory->position(cmd.trajectory->duration());
+  CHECK((back - stopped).norm() == Approx(0.6).margin(1e-6));
+  CHECK(back.x() < stopped.x());
+  CHECK(cb.volumetricMap().isFree(back));
+
+  // Once backed off, the new standard trajectory avoids the marked region.
+  const double t_back = 5.0 + cmd.trajectory->duration();
+  cmd = cb.step(t_back + 0.01, at(back));
+  REQUIRE(cmd.mode == NavigatorMode::Following);
+  REQUIRE(cmd.new_trajectory);
+  double closest = 1e9;
+  for (double t = 0; t <= cmd.trajectory->duration(); t += 0.02)
+    closest = std::min(closest, (cmd.trajectory->position(t) - contact).norm());
+  CHECK(closest > 0.3 + 0.25);
+  CHECK(cb.stats().replans == 2);
+
+  // At the goal: Reached, holding.
+  cmd = cb.step(100.0, at(goal));
+  CHECK(cmd.mode == NavigatorMode::Reached);
+}
+
+TEST_CASE("ContactBasedNavigator: no path means hovering, retried", "[contact-based]") {
+  ContactBasedConfig c = roomConfig();
+  c.retry_interval = 1.0;
+  ContactBasedNavigator cb(PinholeIntrinsics{}, c);
+  cb.setGoal({7, 0, 1.5});
+  // A goal outside the bounds cannot be planned to.
+  cb.setGoal({9, 0, 1.5});
+  NavigatorCommand cmd = cb.step(0.0, at({1, 0, 1.5}));
+  CHECK(cmd.mode == NavigatorMode::Hovering);
+  CHECK(cmd.new_trajectory);
+  CHECK(cmd.trajectory->position(10.0).isApprox(Eigen::Vector3d(1, 0, 1.5)));
+  cmd = cb.step(0.5, at({1, 0, 1.5}));
+  CHECK_FALSE(cmd.new_trajectory);
+  cb.step(1.1, at({1, 0, 1.5}));
+  CHECK(cb.stats().failed_replans == 2);
+}
+
+TEST_CASE("ContactBasedConfig::validate and input errors name the value", "[contact-based]") {
+  ContactBasedConfig c;
+  c.mark_radius = 0;
+  CHECK_THROWS_WITH(c.validate(), Catch::Contains("ContactBasedConfig.mark_radius"));
+  c = {};
+  c.bumper_radius = -1;
+  CHECK_THROWS_WITH(ContactBasedNavigator(PinholeIntrinsics{}, c),
+                    Catch::Contains("ContactBasedConfig.bumper_radius"));
+  ContactBasedNavigator cb(PinholeIntrinsics{}, ContactBasedConfig{});
+  CHECK_THROWS_AS(cb.setGoal({NAN, 0, 0}), Error);
+  CHECK_THROWS_AS(cb.addBumperContact(0.0, {0, INFINITY, 0}), Error);
+}

@@ -1,0 +1,180 @@
+// glassnav-sim: closed-loop simulation of one method over a scene, or the benchmark of tab:sim (every
+// method × runs). See docs/SIMULATION.md. Exit code 0; 1 on invalid input; 2 when any run collided; 3 when
+// a run ended early because the navigator or a planner failed (its "error" field says why).
+#include "output.hpp"
+
+#include "glassnav/error.hpp"
+#include "glassnav/io/scene.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+namespace {
+
+using namespace glassnav;
+
+struct Args {
+  std::string scene, method = "proposed", policy = "paper", json, plot, octomap, out = ".";
+  std::uint64_t seed = 1;
+  bool benchmark = false, quiet = false;
+  int runs = 5, threads = 2, goals = 0;
+  double camera_rate = 0.0;
+  double max_memory_mb = 2048.0;
+};
+
+// A planner that runs away with memory fails this process quickly instead of swapping the machine.
+void limitMemory(double mb) {
+  if (!(mb > 0)) return;
+  const rlim_t bytes = static_cast<rlim_t>(mb * 1024.0 * 1024.0);
+  rlimit lim{bytes, bytes};
+  setrlimit(RLIMIT_AS, &lim);
+}
+
+int exitCode(const std::vector<RunResult>& runs) {
+  bool collided = false, failed = false;
+  for (const RunResult& r : runs) {
+    collided = collided || r.collisions > 0;
+    failed = failed || !r.error.empty();
+  }
+  return collided ? 2 : failed ? 3 : 0;
+}
+
+bool showProgress(const Args& a) {
+  return !a.quiet && ::isatty(STDERR_FILENO);
+}
+
+void bar(const char* what, double fraction, const std::string& tail) {
+  const int width = 30, filled = static_cast<int>(std::clamp(fraction, 0.0, 1.0) * width);
+  std::fprintf(stderr, "\r%s [%.*s%*s] %s\033[K", what, filled,
+               "==============================", width - filled, "", tail.c_str());
+}
+
+Scene loadWithGoals(const Args& a) {
+  Scene scene = loadScene(a.scene);
+  if (a.goals > 0 && static_cast<std::size_t>(a.goals) < scene.goals.size()) scene.goals.resize(a.goals);
+  return scene;
+}
+
+SimulatorConfig baseConfig(const Args& a) {
+  SimulatorConfig c;
+  if (a.camera_rate > 0) c.camera_rate = a.camera_rate;
+  return c;
+}
+
+int single(const Args& a) {
+  const Scene scene = loadWithGoals(a);
+  SimulatorConfig c = baseConfig(a);
+  c.method = simMethodFromString(a.method);
+  c.policy = touchPolicyFromString(a.policy);
+  c.seed = a.seed;
+  Simulator sim(scene, c);
+  const bool progress = showProgress(a);
+  const RunResult r = sim.run([&](const SimProgress& p) {
+    if (!progress) return;
+    char tail[128];
+    std::snprintf(tail, sizeof tail, "goal %d/%d  t = %.0f s  %s", std::min(p.goal + 1, p.goals), p.goals,
+                  p.t, toString(p.mode));
+    bar("sim", static_cast<double>(p.goal) / p.goals, tail);
+  });
+  if (progress) std::fputs("\n", stderr);
+  std::cout << sim_tool::runSummary(r);
+  if (!a.json.empty()) sim_tool::writeText(a.json, sim_tool::runToJson(r).dump(1) + "\n");
+  if (!a.plot.empty()) sim_tool::plotRun(scene, r, a.plot);
+  if (!a.octomap.empty()) sim.volumetricMap().save(a.octomap);
+  if (!r.error.empty()) std::cerr << "glassnav-sim: the run ended early: " << r.error << "\n";
+  return exitCode({r});
+}
+
+std::string fileLabel(const BenchmarkMethod& m) {
+  std::string s = toString(m.method);
+  if (m.policy) s += std::string("_") + toString(*m.policy);
+  return s;
+}
+
+int benchmark(const Args& a) {
+  const Scene scene = loadWithGoals(a);
+  BenchmarkConfig bc;
+  bc.runs = a.runs;
+  bc.threads = a.threads;
+  bc.seed = a.seed;
+  bc.simulator = baseConfig(a);
+  const bool progress = showProgress(a);
+  const auto start = std::chrono::steady_clock::now();
+  if (progress) bar("benchmark", 0.0, "starting");
+  const BenchmarkResult b = runBenchmark(scene, bc, [&](int done, int total, const RunResult& last) {
+    if (!progress) return;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    char tail[160];
+    std::snprintf(tail, sizeof tail, "%d/%d runs  %.0f s elapsed, ~%.0f s left  (last: %s, %.0f m)", done,
+                  total, elapsed, elapsed / done * (total - done), toString(last.method), last.path_length_m);
+    bar("benchmark", static_cast<double>(done) / total, tail);
+  });
+  if (progress) std::fputs("\n", stderr);
+  const std::string table = sim_tool::markdownTable(b.summary);
+  std::cout << table;
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "\n%zu runs in %.1f s wall: %.0f simulated s, %.1f simulated s per wall s\n", b.runs.size(),
+                b.wall_time_s, b.sim_time_s, b.wall_time_s > 0 ? b.sim_time_s / b.wall_time_s : 0.0);
+  std::cout << line;
+  std::filesystem::create_directories(a.out);
+  const std::filesystem::path dir(a.out);
+  sim_tool::writeText((dir / "results.json").string(), sim_tool::benchmarkToJson(b).dump(1) + "\n");
+  sim_tool::writeText((dir / "benchmark.md").string(), "# " + b.scene + ": " + std::to_string(bc.runs) +
+                                                           " runs per method\n\n" + table + line);
+  // fig:sim: the first run of each method.
+  for (const BenchmarkMethod& m : bc.methods)
+    for (const RunResult& r : b.runs)
+      if (r.method == m.method && r.policy == m.policy) {
+        sim_tool::plotRun(scene, r, (dir / (fileLabel(m) + ".png")).string());
+        break;
+      }
+  for (const RunResult& r : b.runs)
+    if (!r.error.empty())
+      std::cerr << "glassnav-sim: " << toString(r.method) << " seed " << r.seed << " ended early: " << r.error
+                << "\n";
+  return exitCode(b.runs);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  CLI::App app{"glassnav-sim: closed-loop simulation of navigation among glass (docs/SIMULATION.md)"};
+  app.add_option("scene", a.scene, "Scene file (docs/SCENES.md)")->required()->check(CLI::ExistingFile);
+  app.add_flag("--benchmark", a.benchmark, "Run every method (both policies) x --runs and print tab:sim");
+  app.add_option("--method", a.method, "proposed | non-contact | contact-based | oracle")
+      ->capture_default_str();
+  app.add_option("--policy", a.policy, "Touch policy of the proposed method: paper | smart")
+      ->capture_default_str();
+  app.add_option("--seed", a.seed, "Seed (benchmark: of the first run; run i uses seed + i)")
+      ->capture_default_str();
+  app.add_option("--json", a.json, "Write the run as JSON");
+  app.add_option("--plot", a.plot, "Write a top-down PNG of the run");
+  app.add_option("--octomap", a.octomap, "Write the final volumetric map (.bt, glass layer merged)");
+  app.add_option("--runs", a.runs, "Benchmark: runs per method")->capture_default_str();
+  app.add_option("--threads", a.threads, "Benchmark: worker threads")->capture_default_str();
+  app.add_option("--out", a.out, "Benchmark: output directory for results.json, benchmark.md, plots")
+      ->capture_default_str();
+  app.add_option("--goals", a.goals, "Use only the first N goals of the scene (0: all)")
+      ->capture_default_str();
+  app.add_option("--camera-rate", a.camera_rate, "RGB-D frame rate [Hz] (0: the simulator default)");
+  app.add_option("--max-memory-mb", a.max_memory_mb, "Address-space limit of the process (0: none) [MB]")
+      ->capture_default_str();
+  app.add_flag("--quiet", a.quiet, "No progress bar");
+  CLI11_PARSE(app, argc, argv);
+  limitMemory(a.max_memory_mb);
+  try {
+    return a.benchmark ? benchmark(a) : single(a);
+  } catch (const glassnav::Error& e) {
+    std::cerr << "glassnav-sim: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,203 @@
+// JSON, markdown and summary text of glassnav-sim (field names: docs/SIMULATION.md).
+#include "output.hpp"
+
+#include "glassnav/error.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+namespace glassnav::sim_tool {
+
+namespace {
+
+double round3(double v) {
+  return std::round(v * 1000.0) / 1000.0;
+}
+
+nlohmann::json vec(const Eigen::Vector3d& v) {
+  return {round3(v.x()), round3(v.y()), round3(v.z())};
+}
+
+nlohmann::json meanStdJson(const MeanStd& m) {
+  return {{"avg", m.avg}, {"std", m.std}};
+}
+
+nlohmann::json surfaceJson(const SurfaceRecord& s) {
+  nlohmann::json polygon = nlohmann::json::array();
+  for (const auto& p : s.surface.polygonWorld()) polygon.push_back(vec(p));
+  return {{"id", s.surface.id},
+          {"state", toString(s.surface.state)},
+          {"centroid", vec(s.surface.centroid)},
+          {"normal", vec(s.surface.normal)},
+          {"area", round3(s.surface.area())},
+          {"observations", s.surface.observations},
+          {"confidence", round3(s.surface.confidence)},
+          {"polygon", polygon},
+          {"pane", s.pane >= 0 ? nlohmann::json(s.pane) : nlohmann::json(nullptr)},
+          {"pane_glass", s.pane_glass}};
+}
+
+}  // namespace
+
+nlohmann::json runToJson(const RunResult& r) {
+  nlohmann::json goals = nlohmann::json::array();
+  for (const GoalResult& g : r.goals)
+    goals.push_back({{"goal", vec(g.goal)},
+                     {"reached", g.reached},
+                     {"status", toString(g.status)},
+                     {"duration_s", round3(g.duration)},
+                     {"path_length_m", round3(g.path_length)}});
+  nlohmann::json touches = nlohmann::json::array();
+  for (const TouchRecord& t : r.touches)
+    touches.push_back({{"surface", t.surface_id},
+                       {"outcome", toString(t.outcome)},
+                       {"point", vec(t.point)},
+                       {"time", round3(t.time)}});
+  nlohmann::json surfaces = nlohmann::json::array();
+  for (const SurfaceRecord& s : r.surfaces) surfaces.push_back(surfaceJson(s));
+  nlohmann::json contact_log = nlohmann::json::array();
+  for (const ContactRecord& c : r.contact_log)
+    contact_log.push_back({{"time", round3(c.time)},
+                           {"point", vec(c.point)},
+                           {"pane", c.pane},
+                           {"speed", round3(c.speed)},
+                           {"impact", c.impact}});
+  nlohmann::json collision_log = nlohmann::json::array();
+  for (const CollisionRecord& c : r.collision_log)
+    collision_log.push_back({{"time", round3(c.time)},
+                             {"position", vec(c.position)},
+                             {"kind", toString(c.kind)},
+                             {"index", c.index},
+                             {"speed", round3(c.speed)}});
+  nlohmann::json track = nlohmann::json::array();
+  for (const TrackPoint& p : r.track)
+    track.push_back({round3(p.t), round3(p.position.x()), round3(p.position.y()), round3(p.position.z()),
+                     toString(p.mode)});
+  nlohmann::json log = nlohmann::json::array();
+  for (const ModeChange& m : r.log) log.push_back({round3(m.t), toString(m.mode), m.reason});
+  return {{"scene", r.scene},
+          {"method", toString(r.method)},
+          {"policy", r.policy ? nlohmann::json(toString(*r.policy)) : nlohmann::json(nullptr)},
+          {"seed", r.seed},
+          {"goals", goals},
+          {"reached_all", r.reached_all},
+          {"terminated_safely", r.terminated_safely},
+          {"duration_s", round3(r.duration_s)},
+          {"path_length_m", round3(r.path_length_m)},
+          {"contacts", r.contacts},
+          {"impacts", r.impacts},
+          {"collisions", r.collisions},
+          {"touches", touches},
+          {"surfaces", surfaces},
+          {"peak_rss_mb", round3(r.peak_rss_mb)},
+          {"error", r.error.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.error)},
+          {"openings_crossed", r.openings_crossed},
+          {"touched_surfaces", r.touchedSurfaces()},
+          {"replans", r.replans},
+          {"failed_replans", r.failed_replans},
+          {"detours_instead_of_touch", r.detours_instead_of_touch},
+          {"unreachable_surfaces", r.unreachable_surfaces},
+          {"bumper_contacts", r.bumper_contacts},
+          {"contact_log", contact_log},
+          {"collision_log", collision_log},
+          {"frames", r.frames},
+          {"sim_time_s", round3(r.sim_time_s)},
+          {"wall_time_s", round3(r.wall_time_s)},
+          {"log", log},
+          {"track", track}};
+}
+
+nlohmann::json benchmarkToJson(const BenchmarkResult& b) {
+  nlohmann::json runs = nlohmann::json::array();
+  for (const RunResult& r : b.runs) runs.push_back(runToJson(r));
+  nlohmann::json summary = nlohmann::json::array();
+  for (const MethodSummary& s : b.summary) {
+    nlohmann::json row = {
+        {"method", toString(s.method.method)},
+        {"policy", s.method.policy ? nlohmann::json(toString(*s.method.policy)) : nlohmann::json(nullptr)},
+        {"runs", s.runs},
+        {"reached_all", s.reached_all},
+        {"duration_s", meanStdJson(s.duration_s)},
+        {"path_length_m", meanStdJson(s.path_length_m)},
+        {"contacts", meanStdJson(s.contacts)},
+        {"impacts", s.impacts},
+        {"collisions", s.collisions}};
+    row["duration_vs_oracle"] =
+        s.duration_vs_oracle ? nlohmann::json(*s.duration_vs_oracle) : nlohmann::json(nullptr);
+    row["path_vs_oracle"] = s.path_vs_oracle ? nlohmann::json(*s.path_vs_oracle) : nlohmann::json(nullptr);
+    summary.push_back(row);
+  }
+  return {{"scene", b.scene},
+          {"runs", runs},
+          {"summary", summary},
+          {"wall_time_s", b.wall_time_s},
+          {"sim_time_s", b.sim_time_s},
+          {"sim_seconds_per_wall_second", b.wall_time_s > 0 ? b.sim_time_s / b.wall_time_s : 0.0}};
+}
+
+std::string markdownTable(const std::vector<MethodSummary>& summary) {
+  std::ostringstream os;
+  char line[512];
+  os << "| Method | Duration avg (s) | Duration std (s) | Path length avg (m) | Path length std (m) | "
+        "#Contact avg | #Contact std | Impacts | Collisions | Reached all | Path / oracle | Duration / "
+        "oracle |\n";
+  os << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  const auto ratio = [](const std::optional<double>& v) {
+    char b[32];
+    if (!v) return std::string("-");
+    std::snprintf(b, sizeof b, "%.2f", *v);
+    return std::string(b);
+  };
+  for (const MethodSummary& s : summary) {
+    std::snprintf(line, sizeof line,
+                  "| %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %d | %d | %d/%d | %s | %s |\n",
+                  s.method.label().c_str(), s.duration_s.avg, s.duration_s.std, s.path_length_m.avg,
+                  s.path_length_m.std, s.contacts.avg, s.contacts.std, s.impacts, s.collisions, s.reached_all,
+                  s.runs, ratio(s.path_vs_oracle).c_str(), ratio(s.duration_vs_oracle).c_str());
+    os << line;
+  }
+  return os.str();
+}
+
+std::string runSummary(const RunResult& r) {
+  std::ostringstream os;
+  os << r.scene << ": " << toString(r.method);
+  if (r.policy) os << " (" << toString(*r.policy) << ")";
+  os << ", seed " << r.seed << "\n";
+  for (std::size_t i = 0; i < r.goals.size(); ++i) {
+    const GoalResult& g = r.goals[i];
+    char b[160];
+    std::snprintf(b, sizeof b, "  goal %zu (%.2f, %.2f, %.2f): %s after %.1f s, %.1f m\n", i, g.goal.x(),
+                  g.goal.y(), g.goal.z(), toString(g.status), g.duration, g.path_length);
+    os << b;
+  }
+  for (const TouchRecord& t : r.touches) {
+    char b[160];
+    std::snprintf(b, sizeof b, "  touch surface %d at (%.2f, %.2f, %.2f): %s (t = %.1f s)\n", t.surface_id,
+                  t.point.x(), t.point.y(), t.point.z(), toString(t.outcome), t.time);
+    os << b;
+  }
+  char b[320];
+  std::snprintf(
+      b, sizeof b,
+      "  duration %.2f s, path %.2f m, contacts %d, impacts %d, collisions %d, reached all: %s, "
+      "terminated safely: %s\n  %ld frames, %.1f simulated s in %.1f wall s (%.1f x real time), peak RSS "
+      "%.0f MB\n",
+      r.duration_s, r.path_length_m, r.contacts, r.impacts, r.collisions, r.reached_all ? "yes" : "no",
+      r.terminated_safely ? "yes" : "no", r.frames, r.sim_time_s, r.wall_time_s,
+      r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0, r.peak_rss_mb);
+  os << b;
+  if (!r.error.empty()) os << "  ERROR: the run ended early: " << r.error << "\n";
+  return os.str();
+}
+
+void writeText(const std::string& path, const std::string& text) {
+  std::ofstream f(path);
+  if (!f) fail(path, ": cannot open for writing");
+  f << text;
+  if (!f) fail(path, ": write failed");
+}
+
+}  // namespace glassnav::sim_tool

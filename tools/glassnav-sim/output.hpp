@@ -1,0 +1,28 @@
+#pragma once
+// Outputs of glassnav-sim: the run JSON, results.json, the tab:sim markdown table and the top-down plot.
+
+#include "glassnav/sim/benchmark.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+namespace glassnav::sim_tool {
+
+/// The one-run object of docs/SIMULATION.md.
+nlohmann::json runToJson(const RunResult& run);
+/// results.json: {"scene", "runs", "summary"} plus timing.
+nlohmann::json benchmarkToJson(const BenchmarkResult& result);
+/// tab:sim as a markdown table (duration, path length, contacts avg/std, impacts, collisions, ratios).
+std::string markdownTable(const std::vector<MethodSummary>& summary);
+/// A short human-readable summary of one run.
+std::string runSummary(const RunResult& run);
+/// Writes `text` to `path`; throws glassnav::Error naming the path on failure.
+void writeText(const std::string& path, const std::string& text);
+
+/// Top-down PNG of a run like fig:sim: walls, panes (glass, openings), the final glass map by state,
+/// the track coloured by navigator mode, touch and contact points, goals. Throws glassnav::Error if
+/// the image cannot be written.
+void plotRun(const Scene& scene, const RunResult& run, const std::string& path);
+
+}  // namespace glassnav::sim_tool
