@@ -3,6 +3,7 @@
 find_package(nlohmann_json 3.2 REQUIRED)
 glassnav_add_test(tools
   SOURCES test_scene_truth.cpp test_flex_sim.cpp test_contact_based.cpp test_scenarios.cpp test_sim_tool.cpp
+          test_random_scene.cpp
   LINK glassnav::sim nlohmann_json::nlohmann_json)
 if(TARGET glassnav-sim)
   # The end-to-end tests run the built tool.
@@ -10,3 +11,11 @@ if(TARGET glassnav-sim)
   add_dependencies(test_tools glassnav-sim)
 endif()
 
+# Randomized soak: every method on N random scenes (N = GLASSNAV_SOAK_SCENES in ctest; run `soak 200`
+# by hand for the long run, docs/RELIABILITY.md).
+set(GLASSNAV_SOAK_SCENES 10 CACHE STRING "Random scenes in the ctest soak run")
+add_executable(soak soak_main.cpp)
+target_link_libraries(soak PRIVATE glassnav::sim nlohmann_json::nlohmann_json)
+glassnav_target_defaults(soak)
+add_test(NAME tools.soak COMMAND soak ${GLASSNAV_SOAK_SCENES})
+set_tests_properties(tools.soak PROPERTIES LABELS "tools;soak" TIMEOUT 1500)

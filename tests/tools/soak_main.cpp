@@ -1,0 +1,105 @@
+// Randomized soak (issue: reliability): every method on N seeded random glass scenes. Fails (exit 1)
+// when the proposed method collides or impacts, misses a goal that the oracle reached, or a run ends
+// with an error or past its bound in simulated time. Prints the counts as JSON on stdout.
+//
+//   soak N [first_seed] [threads]        e.g. soak 10 (CI), soak 200 (docs/RELIABILITY.md)
+#include "glassnav/error.hpp"
+#include "glassnav/sim/benchmark.hpp"
+#include "glassnav/sim/random_scene.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <map>
+#include <iostream>
+#include <string>
+
+using namespace glassnav;
+
+namespace {
+
+struct Counts {
+  int runs = 0, goals = 0, reached = 0, collisions = 0, impacts = 0, contacts = 0, errors = 0, overtime = 0;
+  double sim_time = 0.0;
+};
+
+nlohmann::json toJson(const Counts& c) {
+  return {{"runs", c.runs},         {"goals", c.goals},       {"reached", c.reached},
+          {"collisions", c.collisions}, {"impacts", c.impacts}, {"contacts", c.contacts},
+          {"errors", c.errors},     {"overtime", c.overtime}, {"sim_time_s", c.sim_time}};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  if (argc < 2 || std::string(argv[1]) == "--help") {
+    std::cerr << "usage: soak N [first_seed] [threads]\n";
+    return argc < 2 ? 1 : 0;
+  }
+  const int n = std::stoi(argv[1]);
+  const std::uint64_t first = argc > 2 ? std::stoull(argv[2]) : 1;
+  BenchmarkConfig bc;
+  bc.runs = 1;
+  bc.threads = argc > 3 ? std::stoi(argv[3]) : 2;
+  bc.validate();
+  const double bound_per_goal = bc.simulator.goal_timeout + 10.0;  // a goal never runs past its timeout
+
+  std::map<std::string, Counts> per_method;
+  int violations = 0, oracle_goals = 0, oracle_reached = 0, proposed_missed = 0;
+  for (int i = 0; i < n; ++i) {
+    const std::uint64_t seed = first + static_cast<std::uint64_t>(i);
+    const Scene scene = randomScene(seed);
+    bc.seed = seed;
+    const BenchmarkResult b = runBenchmark(scene, bc);
+    const RunResult* oracle = nullptr;
+    for (const RunResult& r : b.runs)
+      if (r.method == SimMethod::Oracle) oracle = &r;
+    for (const RunResult& r : b.runs) {
+      std::string label = toString(r.method);
+      if (r.policy) label += std::string("/") + toString(*r.policy);
+      Counts& c = per_method[label];
+      ++c.runs;
+      c.goals += static_cast<int>(r.goals.size());
+      for (const GoalResult& g : r.goals) c.reached += g.reached ? 1 : 0;
+      c.collisions += r.collisions;
+      c.impacts += r.impacts;
+      c.contacts += r.contacts;
+      c.sim_time += r.sim_time_s;
+      const auto fail_run = [&](const std::string& why) {
+        ++violations;
+        std::cerr << "soak: seed " << seed << ", " << label << ": " << why << "\n";
+      };
+      if (!r.error.empty()) ++c.errors, fail_run("ended early: " + r.error);
+      if (r.sim_time_s > bound_per_goal * static_cast<double>(r.goals.size()) + bc.simulator.calibration_time)
+        ++c.overtime, fail_run("ran " + std::to_string(r.sim_time_s) + " simulated s");
+      if (r.method != SimMethod::Proposed) continue;
+      if (r.collisions > 0) fail_run(std::to_string(r.collisions) + " collision(s)");
+      if (r.impacts > 0) fail_run(std::to_string(r.impacts) + " impact(s)");
+      for (size_t k = 0; oracle && k < r.goals.size() && k < oracle->goals.size(); ++k)
+        if (oracle->goals[k].reached && !r.goals[k].reached) {
+          ++proposed_missed;
+          fail_run("goal " + std::to_string(k) + " reached by the oracle but not here (" +
+                   toString(r.goals[k].status) + ")");
+        }
+    }
+    for (size_t k = 0; oracle && k < oracle->goals.size(); ++k) {
+      ++oracle_goals;
+      oracle_reached += oracle->goals[k].reached ? 1 : 0;
+    }
+    std::fprintf(stderr, "\rsoak: %d/%d scenes, %d violation(s)", i + 1, n, violations);
+  }
+  std::fputs("\n", stderr);
+  nlohmann::json out;
+  out["scenes"] = n;
+  out["first_seed"] = first;
+  out["violations"] = violations;
+  out["oracle_goals"] = oracle_goals;
+  out["oracle_reached"] = oracle_reached;
+  out["proposed_missed_oracle_goals"] = proposed_missed;
+  for (const auto& [label, c] : per_method) out["methods"][label] = toJson(c);
+  std::cout << out.dump(1) << "\n";
+  return violations == 0 ? 0 : 1;
+} catch (const Error& e) {
+  std::cerr << "soak: " << e.what() << "\n";
+  return 2;
+}
