@@ -71,6 +71,8 @@ void NavigatorConfig::validate() const {
           "NavigatorConfig.collision_check_interval", collision_check_interval, "must be finite and >= 0 s");
   require(std::isfinite(collision_horizon) && collision_horizon > 0, "NavigatorConfig.collision_horizon",
           collision_horizon, "must be finite and > 0 s");
+  require(std::isfinite(detour_advantage) && detour_advantage > 0 && detour_advantage <= 1,
+          "NavigatorConfig.detour_advantage", detour_advantage, "must be in (0, 1]");
   require(min_observations >= 1, "NavigatorConfig.min_observations", min_observations, "must be >= 1");
   require(std::isfinite(hover_retry_interval) && hover_retry_interval > 0,
           "NavigatorConfig.hover_retry_interval", hover_retry_interval, "must be finite and > 0 s");

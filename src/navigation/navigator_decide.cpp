@@ -158,14 +158,15 @@ Navigator::Impl::Choice Navigator::Impl::considerTouch(double t, const VehicleSt
                                                        const GlassSurface& surface,
                                                        const GlassCrossing& crossing,
                                                        const std::set<int>& blocked, std::string& why) {
+  // Smart aims at the crossing point; where that touch cannot be flown (its segment meets the frame or
+  // what lies behind), the centroid may still be touched, as the paper does.
+  std::vector<std::optional<Eigen::Vector3d>> aims;
+  if (config.policy == TouchPolicy::Smart) aims.push_back(crossing.point);
+  aims.push_back(std::nullopt);
   TouchAction action;
-  try {
-    action = touch_planner.prepare(surface, state.position, crossing.point);
-  } catch (const Error& e) {
-    markUnreachable(surface.id);
-    why = detail::concat("surface ", surface.id, " cannot be touched (", e.what(), "): an obstacle");
-    return Choice::Unreachable;
-  }
+  ReplanResult approach;
+  std::string problem;
+  std::optional<Eigen::Vector3d> used_aim;
   // Approach against every actionable surface (the target included): it must not pass another
   // potential pane on the way, and it ends δ_s in front of the target.
   std::set<int> approach_set = withAllActionable(blocked);
@@ -178,31 +179,45 @@ Navigator::Impl::Choice Navigator::Impl::considerTouch(double t, const VehicleSt
     else
       ++it;
   }
-  configureObstacles(approach_set);
-  std::string problem;
-  if (!obstacles.bounds().contains(action.ready_position)) {
-    problem = "its ready pose is outside the bounds";
-  } else if (!obstacles.isFree(action.ready_position)) {
-    problem = "its ready pose is in an obstacle";
-  } else if (!touchSegmentClear(action, blocked)) {
-    problem = "its touch segment runs into an obstacle";
-  }
-  ReplanResult approach;
-  if (problem.empty()) {
-    configureObstacles(approach_set);
-    approach = planApproach(action, state);
-    const bool dynamics =
-        approach.status == PlanStatus::Infeasible || approach.status == PlanStatus::InCollision;
-    if (!approach.ok() && dynamics && state.velocity.norm() > config.rest_speed) {
-      // Too fast to reach the ready pose from here (a surface seen late): that says nothing about the
-      // surface. Brake, and decide again at rest.
-      brake(t, state, approach_set,
-            detail::concat("the approach to surface ", surface.id, " is not feasible at ",
-                           state.velocity.norm(), " m/s (", describe(approach), "): braking first"));
-      why = reason;
-      return Choice::Brake;
+  for (const auto& aim : aims) {
+    try {
+      action = touch_planner.prepare(surface, state.position, aim);
+    } catch (const Error& e) {
+      markUnreachable(surface.id);
+      why = detail::concat("surface ", surface.id, " cannot be touched (", e.what(), "): an obstacle");
+      return Choice::Unreachable;
     }
-    if (!approach.ok()) problem = "its approach failed: " + describe(approach);
+    configureObstacles(approach_set);
+    std::string found;
+    if (!obstacles.bounds().contains(action.ready_position)) {
+      found = "its ready pose is outside the bounds";
+    } else if (!obstacles.isFree(action.ready_position)) {
+      found = "its ready pose is in an obstacle";
+    } else if (!touchSegmentClear(action, blocked)) {
+      found = "its touch segment runs into an obstacle";
+    }
+    if (found.empty()) {
+      configureObstacles(approach_set);
+      approach = planApproach(action, state);
+      const bool dynamics =
+          approach.status == PlanStatus::Infeasible || approach.status == PlanStatus::InCollision;
+      if (!approach.ok() && dynamics && state.velocity.norm() > config.rest_speed) {
+        // Too fast to reach the ready pose from here (a surface seen late): that says nothing about the
+        // surface. Brake, and decide again at rest.
+        brake(t, state, approach_set,
+              detail::concat("the approach to surface ", surface.id, " is not feasible at ",
+                             state.velocity.norm(), " m/s (", describe(approach), "): braking first"));
+        why = reason;
+        return Choice::Brake;
+      }
+      if (!approach.ok()) found = "its approach failed: " + describe(approach);
+    }
+    if (found.empty()) {
+      problem.clear();
+      used_aim = aim;
+      break;
+    }
+    problem = problem.empty() ? found : problem + "; at the centroid: " + found;
   }
   if (!problem.empty()) {
     markUnreachable(surface.id);
@@ -216,14 +231,14 @@ Navigator::Impl::Choice Navigator::Impl::considerTouch(double t, const VehicleSt
       ++stats.detours_instead_of_touch;
       const SmartDecision& d = stats.smart_decisions.back();
       setTrajectory(detour->trajectory, t, NavigatorMode::Following,
-                    detail::concat("detour around surface ", surface.id, " (", d.detour, " s <= touch ",
-                                   d.expected_touch, " s)"));
+                    detail::concat("detour around surface ", surface.id, " (", d.detour, " s <= ",
+                                   config.detour_advantage, " x touch ", d.expected_touch, " s)"));
       why = reason;
       return Choice::Detour;
     }
   }
   touch = action;
-  touch_crossing = crossing.point;
+  touch_crossing = used_aim;
   setTrajectory(approach.trajectory, t, NavigatorMode::Approaching,
                 detail::concat("approach surface ", surface.id, " to touch it"));
   why = reason;
@@ -286,7 +301,7 @@ std::optional<ReplanResult> Navigator::Impl::smartDetour(
   d.expected_touch = config.weight_by_confidence
                          ? d.p_glass * d.touch_if_glass + (1.0 - d.p_glass) * d.touch_if_open
                          : d.touch_if_open;
-  d.chose_detour = detour && d.detour <= d.expected_touch;
+  d.chose_detour = detour && d.detour <= config.detour_advantage * d.expected_touch;
   stats.smart_decisions.push_back(d);
   if (!d.chose_detour) return std::nullopt;
   return detour;

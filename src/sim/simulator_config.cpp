@@ -67,6 +67,10 @@ NavigatorConfig simulatorNavigatorDefaults() {
   // the *detected* polygon; detected polygons overlap the frame by up to ~0.15 m, so 0.3 m let the
   // safety sphere clip the frame (seen on benchmark.json). Keep the aim point a sphere radius further in.
   n.planning.touch.crossing_margin = 0.45;
+  // A pane seen once at a grazing angle, cut by the image border, can fit a plane tens of degrees off
+  // (spurious surfaces in front of an opening on benchmark.json made it unreachable); a real pane in
+  // view is seen again in the next frame, 0.2 s later.
+  n.min_observations = 2;
   return n;
 }
 

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <set>
+#include <sstream>
 
 using namespace glassnav;
 
@@ -216,4 +217,41 @@ TEST_CASE("meanStd and summarize: sample statistics per method", "[benchmark]") 
   CHECK(*s[0].duration_vs_oracle == 2.0);
   CHECK(s[1].runs == 0);
   CHECK_FALSE(s[1].path_vs_oracle);
+}
+
+TEST_CASE("glass_door: the flex wire breaks during the touch: aborted, unresolved, flown round as an obstacle",
+          "[scenario][fault]") {
+  // Where the touch starts in an undisturbed run.
+  const RunResult clean = runScene("glass_door", SimMethod::Proposed);
+  double touch_start = -1;
+  for (const ModeChange& m : clean.log)
+    if (m.mode == NavigatorMode::Touching) {
+      touch_start = m.t;
+      break;
+    }
+  REQUIRE(touch_start > 0);
+  SimulatorConfig c;
+  c.flex.fault_start = touch_start + 0.3;  // both wires read 0 V: a rail fault, the sensor "vanished"
+  c.flex.fault_end = touch_start + 4.0;
+  Simulator sim(loadScene(test::bundledScene("glass_door")), c);
+  const RunResult r = sim.run();
+  std::ostringstream log;
+  for (const ModeChange& m : r.log) log << m.t << " " << toString(m.mode) << ": " << m.reason << "\n";
+  INFO("fault " << c.flex.fault_start << " .. " << c.flex.fault_end << " s\n" << log.str());
+  REQUIRE(r.touches.size() >= 1);
+  CHECK(r.touches[0].outcome == TouchOutcome::Aborted);
+  bool returned = false;
+  for (const ModeChange& m : r.log) {
+    if (m.t > c.flex.fault_start && m.t < c.flex.fault_end) CHECK(m.mode != NavigatorMode::Touching);
+    returned = returned || (m.mode == NavigatorMode::Returning && m.reason.find("fault") != std::string::npos);
+  }
+  CHECK(returned);
+  // The door stays unresolved (an obstacle): the partition leaves a way over it, which is flown.
+  REQUIRE(r.surfaces.size() >= 1);
+  CHECK(r.surfaces[0].surface.state == SurfaceState::Unresolved);
+  CHECK(r.goals[0].status == GoalStatus::Reached);
+  CHECK(maxHeight(r) > 2.0 + 0.25);
+  CHECK(r.collisions == 0);
+  CHECK(r.impacts == 0);
+  CHECK(r.contacts == 0);  // aborted before the glass
 }

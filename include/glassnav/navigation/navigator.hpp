@@ -77,6 +77,10 @@ struct NavigatorConfig {
   TouchPolicy policy = TouchPolicy::Paper;  ///< see TouchPolicy
   /// Smart policy: weight the touch-or-detour decision by P(glass) = the surface's confidence [-].
   bool weight_by_confidence = false;
+  /// Smart policy: a detour is flown only when its planned duration is at most this fraction of the
+  /// touch it replaces. Detours cross space not seen yet, where invisible glass lengthens them more
+  /// often than it lengthens flying on through a touched opening [-].
+  double detour_advantage = 0.8;
   double goal_tolerance = 0.15;  ///< the goal is reached within this distance [m]
   /// New depth is checked against the remaining trajectory at most this often; a collision within
   /// `collision_horizon` triggers a replan [s].
