@@ -16,3 +16,9 @@ else()
   message(FATAL_ERROR "GLASSNAV_POLYGON_BACKEND must be CGAL or Boost (got '${GLASSNAV_POLYGON_BACKEND}')")
 endif()
 target_compile_definitions(glassnav_polygon PRIVATE GLASSNAV_POLYGON_BACKEND_NAME="${GLASSNAV_POLYGON_BACKEND}")
+if(GLASSNAV_SANITIZE AND GLASSNAV_POLYGON_BACKEND STREQUAL "CGAL")
+  # CGAL's arrangement iterators static_cast a DCEL base face to the derived Arrangement::Face (which adds
+  # no members); UBSan's vptr check reports that downcast inside CGAL's own headers. Only this one
+  # translation unit includes CGAL, so only here is that check off (docs/RELIABILITY.md).
+  set_source_files_properties(polygon_cgal.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
+endif()

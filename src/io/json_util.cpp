@@ -1,5 +1,9 @@
 #include "json_util.hpp"
 
+#include "text_util.hpp"
+
+#include <algorithm>
+#include <climits>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -9,6 +13,11 @@ namespace glassnav::io_detail {
 namespace {
 std::string typeOf(const Json& j) {
   return j.is_number() ? "number" : j.type_name();
+}
+
+std::string withoutId(const std::string& what) {
+  const auto pos = what.find("] ");
+  return pos == std::string::npos ? what : what.substr(pos + 2);
 }
 
 bool isFlat(const OrderedJson& j) {
@@ -78,6 +87,9 @@ double number(const Json& j, const std::string& path) {
 }
 
 long long integer(const Json& j, const std::string& path) {
+  // Above LLONG_MAX nlohmann stores an unsigned integer; get<long long>() would wrap it negative.
+  if (j.is_number_unsigned() && j.get<unsigned long long>() > static_cast<unsigned long long>(LLONG_MAX))
+    fail(path, ": integer out of range (got ", j.get<unsigned long long>(), ")");
   if (j.is_number_integer()) return j.get<long long>();
   if (j.is_number()) fail(path, ": expected an integer (got ", j.dump(), ")");
   fail(path, ": expected an integer (got ", typeOf(j), ")");
@@ -110,18 +122,24 @@ Json parse(const std::string& text, const std::string& source) {
     return Json::parse(text);
   } catch (const Json::parse_error& e) {
     // nlohmann's message reads "[json.exception.parse_error.101] parse error at line 3, column 5: ...".
-    std::string what = e.what();
-    const auto pos = what.find("] ");
-    fail(source, ": invalid JSON: ", pos == std::string::npos ? what : what.substr(pos + 2));
+    fail(source, ": invalid JSON: ", withoutId(e.what()));
+  } catch (const Json::exception& e) {
+    // A number beyond double's range ("1e999") is out_of_range.406, not a parse_error, and carries no
+    // position: locate the number it quotes.
+    const std::string what = withoutId(e.what());
+    const auto q = what.find('\'');
+    const auto at = q == std::string::npos ? std::string::npos
+                                           : text.find(what.substr(q + 1, what.rfind('\'') - q - 1));
+    if (at == std::string::npos) fail(source, ": invalid JSON: ", what);
+    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(at), '\n');
+    const auto nl = at == 0 ? std::string::npos : text.rfind('\n', at - 1);
+    fail(source, ": invalid JSON: ", what, " at line ", line, ", column ",
+         (nl == std::string::npos ? at : at - nl - 1) + 1);
   }
 }
 
 Json readFile(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) fail(file.string(), ": cannot open");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return parse(buffer.str(), file.string());
+  return parse(readText(file), file.string());
 }
 
 std::string pretty(const OrderedJson& j) {

@@ -40,16 +40,17 @@ StampedPose parseTrajectoryLine(const std::string& line, const std::string& wher
   return pose;
 }
 
-std::vector<StampedPose> readTrajectory(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) fail(file.string(), ": cannot open");
+std::vector<StampedPose> parseTrajectory(const std::string& text, const std::string& source) {
   std::vector<StampedPose> out;
-  std::string line;
-  for (std::size_t number = 1; std::getline(in, line); ++number) {
-    if (io_detail::isCommentOrBlank(line)) continue;
-    out.push_back(parseTrajectoryLine(line, file.string() + ":" + std::to_string(number)));
-  }
+  io_detail::forEachLine(text, [&](std::string_view line, std::size_t number) {
+    if (io_detail::isCommentOrBlank(line)) return;
+    out.push_back(parseTrajectoryLine(std::string(line), source + ":" + std::to_string(number)));
+  });
   return out;
+}
+
+std::vector<StampedPose> readTrajectory(const std::filesystem::path& file) {
+  return parseTrajectory(io_detail::readText(file), file.string());
 }
 
 std::string formatTimestamp(double timestamp) {

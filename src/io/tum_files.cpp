@@ -6,7 +6,6 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include <fstream>
 #include <sstream>
 
 namespace glassnav {
@@ -17,10 +16,10 @@ void SequenceCamera::validate() const {
           "must be finite and > 0 per metre");
 }
 
-SequenceCamera readCameraJson(const std::filesystem::path& file) {
+SequenceCamera parseCameraJson(const std::string& text, const std::string& source) {
   using namespace io_detail;
-  const Json root = readFile(file);
-  return withPrefix(file.string(), [&] {
+  const Json root = parse(text, source);
+  return withPrefix(source, [&] {
     checkObject(root, "", {"fx", "fy", "cx", "cy", "width", "height", "depth_scale"});
     SequenceCamera c;
     c.intrinsics.fx = number(required(root, "", "fx"), "fx");
@@ -39,6 +38,10 @@ SequenceCamera readCameraJson(const std::filesystem::path& file) {
   });
 }
 
+SequenceCamera readCameraJson(const std::filesystem::path& file) {
+  return parseCameraJson(io_detail::readText(file), file.string());
+}
+
 void writeCameraJson(const std::filesystem::path& file, const SequenceCamera& camera) {
   camera.validate();
   io_detail::OrderedJson j;
@@ -52,10 +55,10 @@ void writeCameraJson(const std::filesystem::path& file, const SequenceCamera& ca
   io_detail::writeText(file, io_detail::pretty(j));
 }
 
-MaskConfidence readMaskConfidence(const std::filesystem::path& file) {
+MaskConfidence parseMaskConfidence(const std::string& text, const std::string& source) {
   using namespace io_detail;
-  const Json root = readFile(file);
-  return withPrefix(file.string(), [&] {
+  const Json root = parse(text, source);
+  return withPrefix(source, [&] {
     checkObject(root, "", {"confidence"});
     const Json& conf = required(root, "", "confidence");
     if (!conf.is_object())
@@ -68,10 +71,16 @@ MaskConfidence readMaskConfidence(const std::filesystem::path& file) {
         fail(path, ": label must be an integer in [1, 65535]");
       const double v = number(it.value(), path);
       if (v < 0 || v > 1) fail(path, ": must be in [0, 1] (got ", v, ")");
-      out[static_cast<int>(*label)] = v;
+      // "1" and "1.0" are one label; keeping the last silently would hide a typo.
+      if (!out.emplace(static_cast<int>(*label), v).second)
+        fail(path, ": label ", static_cast<int>(*label), " is given twice");
     }
     return out;
   });
+}
+
+MaskConfidence readMaskConfidence(const std::filesystem::path& file) {
+  return parseMaskConfidence(io_detail::readText(file), file.string());
 }
 
 void writeMaskConfidence(const std::filesystem::path& file, const MaskConfidence& confidence) {
@@ -102,21 +111,22 @@ cv::Mat readMaskPng(const std::filesystem::path& file) {
   return m;
 }
 
-std::vector<std::pair<double, std::string>> readIndexFile(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) fail(file.string(), ": cannot open");
+std::vector<std::pair<double, std::string>> parseIndexFile(const std::string& text, const std::string& source) {
   std::vector<std::pair<double, std::string>> out;
-  std::string line;
-  for (std::size_t number = 1; std::getline(in, line); ++number) {
-    if (io_detail::isCommentOrBlank(line)) continue;
+  io_detail::forEachLine(text, [&](std::string_view line, std::size_t number) {
+    if (io_detail::isCommentOrBlank(line)) return;
     const auto f = io_detail::fields(line);
-    const std::string where = file.string() + ":" + std::to_string(number);
+    const std::string where = source + ":" + std::to_string(number);
     if (f.size() != 2) fail(where, ": expected 'timestamp filename' (got ", f.size(), " fields)");
     const auto t = io_detail::toNumber(f[0]);
     if (!t) fail(where, ": '", std::string(f[0]), "' is not a timestamp");
     out.emplace_back(*t, std::string(f[1]));
-  }
+  });
   return out;
+}
+
+std::vector<std::pair<double, std::string>> readIndexFile(const std::filesystem::path& file) {
+  return parseIndexFile(io_detail::readText(file), file.string());
 }
 
 const char* toString(SkipReason reason) {

@@ -159,9 +159,20 @@ void GlassSurfaceMap::update(std::size_t k, const GlassSurface& detection) {
   std::vector<Eigen::Vector3d> pts = world_i;
   pts.insert(pts.end(), world_k.begin(), world_k.end());
   const PlaneFit fit = fitPlaneLeastSquares(pts);
-  Eigen::Vector3d normal = fit.ok() ? fit.plane.normal : g.normal;
+  // Outlines stacked along their normal further apart than they are wide (panes one behind the other,
+  // both within τ_c) make the least-squares plane stand *across* them, where both project to segments.
+  // A refit beyond τ_n from the surface is such a plane: keep the surface's normal through the mean.
+  const bool refit = fit.ok() && unsignedAngle(fit.plane.normal, g.normal) <= config_.normal_threshold;
+  Eigen::Vector3d normal = refit ? fit.plane.normal : g.normal;
   if (normal.dot(g.normal) < 0) normal = -normal;  // the sign of the first observation
-  Eigen::Vector3d point = fit.ok() ? Eigen::Vector3d(-fit.plane.offset * fit.plane.normal) : g.centroid;
+  Eigen::Vector3d point = g.centroid;
+  if (refit) {
+    point = -fit.plane.offset * fit.plane.normal;
+  } else if (fit.ok()) {
+    point = Eigen::Vector3d::Zero();
+    for (const auto& p : pts) point += p;
+    point /= static_cast<double>(pts.size());
+  }
   if (extra.contact) point = *extra.contact;  // a touch fixed where the glass is
   PlaneFrame frame = PlaneFrame::fromPlane(Plane::fromPointNormal(point, normal), g.centroid);
   // eq:union on the new plane, simplified at the map resolution.
@@ -169,6 +180,13 @@ void GlassSurfaceMap::update(std::size_t k, const GlassSurface& detection) {
   // Nearly collinear vertices (the seams of a union) go first, so that merging vertices closer than the
   // resolution cannot drop a corner next to a seam.
   poly = counterClockwise(simplify(simplify(poly, 0.1 * config_.resolution), config_.resolution));
+  if (isDegenerate(poly)) {
+    // Never replace a valid outline by a degenerate one; the observation still counts.
+    ++g.observations;
+    g.confidence = std::max(g.confidence, detection.confidence);
+    extra.partial = extra.partial && detection.truncated;
+    return;
+  }
   const Eigen::Vector2d c2 = areaCentroid(poly);
   frame.origin = frame.to3d(c2);
   for (auto& q : poly) q -= c2;

@@ -54,6 +54,14 @@ WaypointsRequest parseWaypointsRequest(const std::string& text, const std::strin
     doc = json::parse(text);
   } catch (const json::parse_error& e) {
     fail(source, ": invalid JSON at ", lineColumn(text, e.byte > 0 ? e.byte - 1 : 0), ": ", e.what());
+  } catch (const json::exception& e) {
+    // A number beyond double's range ("1e999") is out_of_range.406, not a parse_error, and has no
+    // position: locate the number it quotes.
+    const std::string what = e.what();
+    const size_t q = what.find('\'');
+    const size_t at = q == std::string::npos ? std::string::npos
+                                             : text.find(what.substr(q + 1, what.rfind('\'') - q - 1));
+    fail(source, ": invalid JSON at ", lineColumn(text, at == std::string::npos ? 0 : at), ": ", what);
   }
   if (!doc.is_object()) fail(source, ": /: expected an object (got ", doc.type_name(), ")");
   WaypointsRequest r;

@@ -7,11 +7,12 @@
 #include <cstdint>
 #include <string>
 
-#define GLASSNAV_FUZZ_TARGET(body)                                              \
+// Variadic so that commas outside parentheses (structured bindings, templates) may appear in the body.
+#define GLASSNAV_FUZZ_TARGET(...)                                               \
   extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) { \
     const std::string input(reinterpret_cast<const char*>(data), size);         \
     try {                                                                        \
-      body;                                                                      \
+      __VA_ARGS__;                                                               \
     } catch (const glassnav::Error&) {                                           \
     }                                                                            \
     return 0;                                                                    \

@@ -1,8 +1,13 @@
 # Perception tests: analytic views (synthetic_views.hpp), tiny YOLOv8-seg models generated at build time
 # by scripts/make_tiny_yolo_seg.py, and, where the io/sim/map parts exist, sequences rendered from
 # data/scenes/corridor.json.
-set(perception_test_sources test_mask_segmenter.cpp test_glass_detector.cpp test_yolo_seg.cpp test_depth_cue.cpp)
+set(perception_test_sources test_mask_segmenter.cpp test_glass_detector.cpp test_yolo_seg.cpp test_depth_cue.cpp
+                            test_faults.cpp)
 set(perception_test_links glassnav::perception glassnav::polygon opencv_imgproc)
+# The fault-injection tests also run detections through the map where that part exists.
+if(TARGET glassnav_map)
+  list(APPEND perception_test_links glassnav::map)
+endif()
 # End-to-end accuracy on the rendered corridor needs the io, sim and map parts.
 if(TARGET glassnav_io AND TARGET glassnav_sim AND TARGET glassnav_map)
   find_package(nlohmann_json 3.2 REQUIRED)
@@ -10,6 +15,9 @@ if(TARGET glassnav_io AND TARGET glassnav_sim AND TARGET glassnav_map)
   list(APPEND perception_test_links glassnav::io glassnav::sim glassnav::map nlohmann_json::nlohmann_json)
 endif()
 glassnav_add_test(perception SOURCES ${perception_test_sources} LINK ${perception_test_links})
+if(TARGET glassnav_map)
+  target_compile_definitions(test_perception PRIVATE GLASSNAV_TEST_WITH_MAP=1)
+endif()
 if(TARGET glassnav-replay)
   # The replay test runs the built tool.
   target_compile_definitions(test_perception PRIVATE GLASSNAV_REPLAY_TOOL="$<TARGET_FILE:glassnav-replay>")

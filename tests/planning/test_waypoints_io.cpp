@@ -47,6 +47,11 @@ TEST_CASE("parseWaypointsRequest: errors name the source and the JSON path") {
   CHECK_THROWS_WITH(bad("{\n  \"waypoints\": [[0,0,0],\n  [1,1,1]],,\n}"),
                     Catch::Contains("w.json: invalid JSON at line 3, column"));
   CHECK_THROWS_WITH(bad("[1, 2]"), Catch::Contains("w.json: /: expected an object (got array)"));
+  // Regression (fuzz_waypoints_json): a number beyond double's range made nlohmann throw out_of_range,
+  // which escaped the parser.
+  CHECK_THROWS_WITH(bad("{\"waypoints\": [[0, 0, 1],\n [1e616, 0, 1]]}"),
+                    Catch::Contains("w.json: invalid JSON at line 2, column 3: ") &&
+                        Catch::Contains("number overflow parsing '1e616'"));
   CHECK_THROWS_WITH(readWaypointsFile("/nonexistent/w.json"),
                     Catch::Contains("/nonexistent/w.json: cannot open for reading"));
 }

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace glassnav {
@@ -25,6 +26,8 @@ StampedPose parseTrajectoryLine(const std::string& line, const std::string& wher
 /// non-finite value or a quaternion whose norm is off 1 by more than kQuaternionNormTolerance throws
 /// glassnav::Error naming the file and line (`traj.txt:7: expected 8 numbers ...`).
 std::vector<StampedPose> readTrajectory(const std::filesystem::path& file);
+/// Parses trajectory text; errors read `source:line: ...`.
+std::vector<StampedPose> parseTrajectory(const std::string& text, const std::string& source = "<trajectory>");
 /// Writes a trajectory: timestamps with 6 decimals (µs, as TUM), poses with round-trip precision.
 void writeTrajectory(const std::filesystem::path& file, const std::vector<StampedPose>& poses);
 /// One trajectory line (no newline), as writeTrajectory writes it.

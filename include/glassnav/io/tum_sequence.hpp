@@ -34,11 +34,15 @@ struct SequenceCamera {
 /// Reads camera.json `{"fx", "fy", "cx", "cy", "width", "height", "depth_scale"}` (all required, no other
 /// keys). Throws glassnav::Error naming the file and key.
 SequenceCamera readCameraJson(const std::filesystem::path& file);
+/// Parses camera.json text; errors are prefixed with `source` as readCameraJson prefixes the file name.
+SequenceCamera parseCameraJson(const std::string& text, const std::string& source = "<camera.json>");
 void writeCameraJson(const std::filesystem::path& file, const SequenceCamera& camera);
 
 /// Reads masks/<stem>.json `{"confidence": {"1": 0.93, "2": 0.81}}`. Throws glassnav::Error naming the
 /// file and key for bad JSON, a label that is not a positive integer or a confidence outside [0, 1].
 MaskConfidence readMaskConfidence(const std::filesystem::path& file);
+/// Parses mask confidence JSON text; errors are prefixed with `source`.
+MaskConfidence parseMaskConfidence(const std::string& text, const std::string& source = "<mask.json>");
 void writeMaskConfidence(const std::filesystem::path& file, const MaskConfidence& confidence);
 
 /// Reads a label PNG (8- or 16-bit, one channel) as CV_16UC1. Throws glassnav::Error naming the file.
@@ -47,6 +51,9 @@ cv::Mat readMaskPng(const std::filesystem::path& file);
 /// Reads a TUM index file (`timestamp filename` lines, `#` comments) as (timestamp [s], relative path)
 /// pairs. Throws glassnav::Error `rgb.txt:7: expected 'timestamp filename'` for a bad line.
 std::vector<std::pair<double, std::string>> readIndexFile(const std::filesystem::path& file);
+/// Parses index file text; errors read `source:line: ...`.
+std::vector<std::pair<double, std::string>> parseIndexFile(const std::string& text,
+                                                           const std::string& source = "<index>");
 
 /// Options of TumSequenceReader.
 struct TumReaderConfig {
