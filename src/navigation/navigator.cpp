@@ -114,13 +114,21 @@ bool Navigator::Impl::ended(double t) const {
   return !trajectory || t >= start_time + trajectory->duration() - 1e-9;
 }
 
+long Navigator::Impl::insertConfirmed(const GlassSurface& s) {
+  return vmap.insertConfirmedGlass(s) + extendToFrame(s);
+}
+
+long Navigator::Impl::extendToFrame(const GlassSurface& s) {
+  return vmap.extendGlassToFrame(s, config.confirmed_glass_extension);
+}
+
 void Navigator::Impl::refreshConfirmedGlass() {
   confirmed_observations.resize(smap.size(), 0);
   for (const GlassSurface& s : smap.surfaces()) {
     if (s.state != SurfaceState::Confirmed) continue;
     const auto idx = static_cast<size_t>(s.id);
     if (s.observations == confirmed_observations[idx]) continue;
-    if (vmap.insertConfirmedGlass(s) > 0) ++map_version;
+    if (insertConfirmed(s) > 0) ++map_version;
     confirmed_observations[idx] = s.observations;
   }
 }
@@ -163,6 +171,10 @@ void Navigator::addFrame(const RgbdFrame& frame, const std::vector<GlassInstance
 void Navigator::addDepth(const DepthImageView& depth, const Eigen::Isometry3d& T_world_camera) {
   const InsertStats s = impl_->vmap.insertDepth(depth, impl_->intrinsics, T_world_camera);
   if (s.changed_voxels > 0) ++impl_->map_version;
+  // The frame of a confirmed pane may be mapped only now (it was outside the image at the touch).
+  if (s.changed_voxels > 0 && impl_->config.confirmed_glass_extension > 0)
+    for (const GlassSurface* g : impl_->smap.withState(SurfaceState::Confirmed))
+      if (impl_->extendToFrame(*g) > 0) ++impl_->map_version;
 }
 
 void Navigator::addDetections(const std::vector<GlassSurface>& detections) {

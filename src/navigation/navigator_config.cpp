@@ -82,6 +82,8 @@ void NavigatorConfig::validate() const {
           "must be finite and >= 0 m");
   require(max_decision_iterations >= 1 && max_decision_iterations <= 100,
           "NavigatorConfig.max_decision_iterations", max_decision_iterations, "must be in [1, 100]");
+  require(std::isfinite(confirmed_glass_extension) && confirmed_glass_extension >= 0,
+          "NavigatorConfig.confirmed_glass_extension", confirmed_glass_extension, "must be finite and >= 0 m");
   require(std::isfinite(rest_speed) && rest_speed > 0, "NavigatorConfig.rest_speed", rest_speed,
           "must be finite and > 0 m/s");
   require(std::isfinite(ready_tolerance) && ready_tolerance > 0, "NavigatorConfig.ready_tolerance",

@@ -93,6 +93,10 @@ struct Navigator::Impl {
   bool ended(double t) const;
   /// Writes grown confirmed surfaces into the glass layer again.
   void refreshConfirmedGlass();
+  // Puts a confirmed surface into the glass layer, extended to its frame; returns the voxels added.
+  long insertConfirmed(const GlassSurface& s);
+  // The in-plane extension of a confirmed surface up to its frame (NavigatorConfig::confirmed_glass_extension).
+  long extendToFrame(const GlassSurface& s);
 
   /// Runs `plan` on the replanner with the bounds margin, retrying as NavigatorConfig::bounds_margin says.
   ReplanResult plan(const std::function<ReplanResult()>& plan);

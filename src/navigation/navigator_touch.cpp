@@ -25,7 +25,7 @@ void Navigator::Impl::processEvents(double t, const VehicleState& state) {
           // the contact point lies on it and joins the glass layer.
           const int id = touch->surface_id;
           smap.confirm(id, e.point);
-          if (vmap.insertConfirmedGlass(smap.surface(id)) > 0) ++map_version;
+          if (insertConfirmed(smap.surface(id)) > 0) ++map_version;
           confirmed_observations.resize(smap.size(), 0);
           confirmed_observations[static_cast<size_t>(id)] = smap.surface(id).observations;
           ++surface_version;

@@ -380,3 +380,34 @@ TEST_CASE("InflationCache: counts release exactly, dense mirror agrees with the 
       CHECK(dense.blocked(q) == expect);
     }
 }
+
+TEST_CASE("VolumetricMap: a confirmed pane seen in part is extended in its plane up to its frame") {
+  // A 3 × 2 m pane in the plane x = 5 (y ∈ [-1.5, 1.5], z ∈ [-1, 1]) with a frame on three sides; the
+  // +y side has no frame (open space). The touch saw only y ∈ [-0.5, 0.5].
+  VolumetricMapConfig c;
+  c.unknown_is_free = true;
+  VolumetricMap map(c);
+  std::vector<Eigen::Vector3d> frame;
+  for (double z = -1.05; z <= 1.05; z += 0.02) frame.emplace_back(5.0, -1.55, z);  // -y bar
+  for (double y = -1.55; y <= 1.5; y += 0.02) {
+    frame.emplace_back(5.0, y, -1.05);  // bottom
+    frame.emplace_back(5.0, y, 1.05);   // top
+  }
+  map.insertPointCloud(frame, {3.0, 0.0, 0.0});  // seen from 2 m, within the insertion range
+  REQUIRE(map.occupiedVoxelCount() > 0);
+  GlassSurface seen = pane(5.0, 0.5);
+  map.insertConfirmedGlass(seen);
+  CHECK(map.isGlass({5.0, 0.0, 0.0}));
+  CHECK_FALSE(map.isGlass({5.0, -1.2, 0.3}));
+  CHECK(map.extendGlassToFrame(seen, 0.0) == 0);
+  CHECK(map.extendGlassToFrame(seen, 0.6) > 0);  // up to the top and bottom bars (0.55 m away)
+  CHECK(map.isGlass({5.0, 0.0, 0.8}));
+  CHECK(map.isGlass({5.0, 0.0, -0.8}));
+  CHECK_FALSE(map.isGlass({5.0, -1.2, 0.0}));  // the -y bar is 1.05 m away: out of reach
+  CHECK(map.extendGlassToFrame(seen, 1.2) > 0);
+  CHECK(map.isGlass({5.0, -1.2, 0.0}));
+  CHECK_FALSE(map.isGlass({5.0, -1.8, 0.0}));  // never past the frame
+  CHECK_FALSE(map.isGlass({5.0, 1.0, 0.0}));   // no frame on +y: no glass there
+  CHECK(map.extendGlassToFrame(seen, 1.2) == 0);  // idempotent
+  CHECK_THROWS_WITH(map.extendGlassToFrame(seen, -1.0), Catch::Contains("reach"));
+}

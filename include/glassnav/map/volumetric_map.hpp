@@ -100,6 +100,11 @@ class VolumetricMap : public CollisionChecker {
   /// cloud C_i. Returns the number of voxels new to the layer; points outside the key range are counted
   /// in `skipped` when given.
   long insertConfirmedGlass(const GlassSurface& surface, long* skipped = nullptr);
+  /// Glass fills its frame: marches outward in the surface's plane from every edge of its polygon and
+  /// adds the points passed to the glass layer wherever the march meets an occupied voxel that is not
+  /// glass (the frame) within `reach` [m]; rays that meet none add nothing, so glass never spreads into
+  /// open space. Returns the voxels new to the layer (0 for reach 0 or a degenerate polygon).
+  long extendGlassToFrame(const GlassSurface& surface, double reach);
   /// Adds world points to the glass layer; returns the voxels new to it.
   long insertGlassPoints(const std::vector<Eigen::Vector3d>& points, long* skipped = nullptr);
 

@@ -102,6 +102,10 @@ struct NavigatorConfig {
   int max_decision_iterations = 8;
   /// Below this speed the vehicle counts as at rest (stop and hover) [m/s].
   double rest_speed = 0.05;
+  /// Beyond the paper: glass fills its frame. A confirmed surface seen only in part (from the ready pose a
+  /// wide pane does not fit the image) is extended in its plane up to the occupied voxels of its frame,
+  /// where the frame lies within this distance of the detected outline; 0 turns it off [m].
+  double confirmed_glass_extension = 1.0;
   /// A touch begins only when the approach ended within this distance of the ready pose, and an
   /// approach is replanned when its target surface's ready pose moved by more (new detections) [m].
   double ready_tolerance = 0.3;
