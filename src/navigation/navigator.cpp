@@ -102,6 +102,7 @@ void Navigator::Impl::setTrajectory(MinSnapTrajectory t_new, double t0, Navigato
   start_time = t0;
   ++trajectory_version;
   mode = new_mode;
+  stepping_out = false;
   reason = why;
   // The new trajectory has not been checked against anything that arrived after it was planned.
   planned_map_version = map_version;
@@ -148,6 +149,7 @@ void Navigator::setGoal(const Eigen::Vector3d& goal) {
   impl_->goal_cleared = false;
   // Obstacles chosen for the previous goal (unreachable ready poses, detours) are reconsidered.
   impl_->unreachable.clear();
+  impl_->unreachable_centroid.clear();
   impl_->detoured.clear();
 }
 
@@ -200,6 +202,8 @@ NavigatorCommand Navigator::step(double t, const VehicleState& state) {
   if (!finiteState(state)) fail("Navigator::step: vehicle state must be finite");
   const long version = m.trajectory_version;
   m.processEvents(t, state);
+  // Hovering for want of a path that a dropped verdict may open: try again now.
+  if (m.reconsiderUnreachable() && m.mode == NavigatorMode::Hovering) m.next_retry_time = t;
   if (m.goal_cleared) {
     m.goal_cleared = false;
     m.touch.reset();

@@ -25,7 +25,93 @@ std::string describe(const ReplanResult& r) {
 
 void Navigator::Impl::markUnreachable(int id) {
   unreachable.insert(id);
+  unreachable_centroid[id] = smap.surface(id).centroid;
   if (unreachable_ever.insert(id).second) ++stats.unreachable_surfaces;
+}
+
+bool Navigator::Impl::reconsiderUnreachable() {
+  // A verdict taken on a partial view (the ready pose or touch segment met the frame of a pane seen in
+  // part) must not close the way for the rest of the goal: once the outline has moved as far as an
+  // approach would be replanned for, the surface is judged again.
+  bool any = false;
+  for (auto it = unreachable.begin(); it != unreachable.end();) {
+    const auto c = unreachable_centroid.find(*it);
+    const bool moved = !smap.contains(*it) || c == unreachable_centroid.end() ||
+                       (smap.surface(*it).centroid - c->second).norm() > config.ready_tolerance;
+    if (moved) {
+      if (c != unreachable_centroid.end()) unreachable_centroid.erase(c);
+      it = unreachable.erase(it);
+      ++stats.reconsidered_surfaces;
+      any = true;
+    } else {
+      ++it;
+    }
+  }
+  return any;
+}
+
+namespace {
+
+// Distance from `p` to the nearest occupied (or glass) voxel centre, searched up to `limit` [m].
+double voxelClearance(const VolumetricMap& map, const Eigen::Vector3d& p, double limit) {
+  const double res = map.config().resolution;
+  const int n = static_cast<int>(std::ceil(limit / res)) + 1;
+  double best = limit;
+  const Eigen::Vector3d base = ((p / res).array().floor() + 0.5).matrix() * res;  // p's voxel centre
+  for (int i = -n; i <= n; ++i)
+    for (int j = -n; j <= n; ++j)
+      for (int k = -n; k <= n; ++k) {
+        const Eigen::Vector3d c = base + res * Eigen::Vector3d(i, j, k);
+        const double d = (c - p).norm();
+        if (d < best && map.state(c) == VoxelState::Occupied) best = d;
+      }
+  return best;
+}
+
+}  // namespace
+
+bool Navigator::Impl::stepOut(double t, const VehicleState& state, const std::set<int>& blocked,
+                              const std::string& why) {
+  // The map's clearance (collision_radius + res/2 around voxel centres) is wider than the vehicle's
+  // safety sphere: a vehicle that braked to rest inside it is not in danger, but no plan can start there.
+  const double res = vmap.config().resolution;
+  const double body = config.planning.vehicle_radius + 0.5 * res;
+  const double reach = vmap.config().collision_radius + 2.0 * res;
+  if (voxelClearance(vmap, state.position, body + res) < body) return false;  // really too close
+  configureObstacles(blocked);
+  std::vector<Eigen::Vector3d> directions;
+  for (int i = -1; i <= 1; ++i)
+    for (int j = -1; j <= 1; ++j)
+      for (int k = -1; k <= 1; ++k)
+        if (i != 0 || j != 0 || k != 0) directions.push_back(Eigen::Vector3d(i, j, k).normalized());
+  const double step = 0.5 * res;
+  for (double d = step; d <= reach + 1e-9; d += step) {
+    std::optional<Eigen::Vector3d> best;
+    double best_clearance = 0.0;
+    for (const Eigen::Vector3d& u : directions) {
+      const Eigen::Vector3d p = state.position + d * u;
+      if (!obstacles.isFree(p)) continue;
+      // Every point on the way keeps the vehicle's own sphere clear of mapped voxels.
+      bool clear = true;
+      const int m = std::max(1, static_cast<int>(std::ceil(d / step)));
+      for (int s = 1; s <= m && clear; ++s)
+        clear = voxelClearance(vmap, state.position + (d * s / m) * u, body + res) >= body;
+      if (!clear) continue;
+      const double c = voxelClearance(vmap, p, reach + res);
+      if (!best || c > best_clearance) best = p, best_clearance = c;
+    }
+    if (!best) continue;
+    TrajectoryResult out = generateTrajectory({state.position, *best}, {}, {}, config.planning.limits,
+                                              config.planning.time_allocation);
+    if (!out.ok()) return false;
+    out.trajectory.setYaw(YawProfile::constant(state.yaw, out.trajectory.duration()));
+    ++stats.step_outs;
+    setTrajectory(std::move(out.trajectory), t, NavigatorMode::Following,
+                  detail::concat(why, "; at rest within the map's clearance: stepping out ", d, " m"));
+    stepping_out = true;
+    return true;
+  }
+  return false;
 }
 
 ReplanResult Navigator::Impl::planStandard(const VehicleState& state, std::set<int>& blocked) {
@@ -89,6 +175,10 @@ void Navigator::Impl::decide(double t, const VehicleState& measured, const std::
               why + notes + "; no trajectory from this speed (" + describe(standard) + "): braking first");
         return;
       }
+      if (standard.status == PlanStatus::StartBlocked && !vmap.isFree(state.position) &&
+          state.velocity.norm() <= config.rest_speed &&
+          stepOut(t, state, blocked, why + notes + "; " + describe(standard)))
+        return;
       enterHover(t, measured, why + notes + "; no feasible path: " + describe(standard));
       return;
     }

@@ -9,6 +9,7 @@
 #include "glassnav/planning/safety_check.hpp"
 
 #include <functional>
+#include <map>
 #include <limits>
 #include <set>
 #include <vector>
@@ -63,6 +64,7 @@ struct Navigator::Impl {
 
   // Surfaces treated as obstacles for the current goal, and every one found unreachable so far.
   std::set<int> unreachable;
+  std::map<int, Eigen::Vector3d> unreachable_centroid;  // centroid when found unreachable [m]
   std::set<int> unreachable_ever;
   std::set<int> detoured;
 
@@ -74,6 +76,7 @@ struct Navigator::Impl {
   long checked_surface_version = -1;  // surfaces the safety check of the current trajectory has seen
   double last_check_time = -std::numeric_limits<double>::infinity();
   double next_retry_time = 0.0;
+  bool stepping_out = false;  // flying the short step out of the map's clearance (stepOut)
   std::vector<int> confirmed_observations;  // per id: observations when last written to the glass layer
 
   // --- helpers (navigator.cpp) ---
@@ -110,6 +113,11 @@ struct Navigator::Impl {
   /// Plans a standard trajectory, runs the safety check and decides: follow, touch, detour or hover.
   void decide(double t, const VehicleState& state, const std::string& why);
   void enterHover(double t, const VehicleState& state, const std::string& why);
+  /// Forgets unreachable verdicts on surfaces that moved since (new detections); true if any.
+  bool reconsiderUnreachable();
+  /// At rest within the volumetric map's clearance but physically clear (braked late in front of an
+  /// obstacle seen late): flies straight to the nearest point outside it; false if there is none.
+  bool stepOut(double t, const VehicleState& state, const std::set<int>& blocked, const std::string& why);
   /// firstSurfaceApproach of `trajectory` to the actionable surfaces not in `exclude`, within the
   /// vehicle radius: a pane's edge passed too closely.
   std::optional<SurfaceApproach> firstGraze(const MinSnapTrajectory& trajectory, const std::set<int>& exclude,

@@ -158,6 +158,8 @@ ReplanResult Navigator::Impl::planApproach(const TouchAction& action, const Vehi
 
 std::string Navigator::Impl::monitor(double t, bool approaching) {
   if (!trajectory || t - last_check_time < config.collision_check_interval) return {};
+  // The step out starts inside the map's clearance by definition; stepOut checked its way itself.
+  if (stepping_out) return {};
   // Once anything changed after the trajectory was planned, the look-ahead window keeps sliding with
   // every check: a collision beyond the horizon now comes within it later.
   if (map_version == planned_map_version && surface_version == planned_surface_version) return {};

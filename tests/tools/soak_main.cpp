@@ -3,7 +3,9 @@
 // with an error or past its bound in simulated time. Prints the counts as JSON on stdout.
 //
 //   soak N [first_seed] [threads]        e.g. soak 10 (CI), soak 200 (docs/RELIABILITY.md)
+//   soak --scene SEED OUT.json           writes one random scene, to replay it with glassnav-sim
 #include "glassnav/error.hpp"
+#include "glassnav/io/scene.hpp"
 #include "glassnav/sim/benchmark.hpp"
 #include "glassnav/sim/random_scene.hpp"
 
@@ -33,8 +35,13 @@ nlohmann::json toJson(const Counts& c) {
 
 int main(int argc, char** argv) try {
   if (argc < 2 || std::string(argv[1]) == "--help") {
-    std::cerr << "usage: soak N [first_seed] [threads]\n";
+    std::cerr << "usage: soak N [first_seed] [threads] | soak --scene SEED OUT.json\n";
     return argc < 2 ? 1 : 0;
+  }
+  if (std::string(argv[1]) == "--scene") {
+    if (argc != 4) fail("soak --scene: expected SEED OUT.json");
+    saveScene(randomScene(std::stoull(argv[2])), argv[3]);
+    return 0;
   }
   const int n = std::stoi(argv[1]);
   const std::uint64_t first = argc > 2 ? std::stoull(argv[2]) : 1;

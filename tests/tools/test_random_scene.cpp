@@ -2,6 +2,9 @@
 // the way to the first goal).
 #include "glassnav/error.hpp"
 #include "glassnav/sim/random_scene.hpp"
+#include "glassnav/sim/simulator.hpp"
+
+#include <string>
 
 #include <catch2/catch.hpp>
 
@@ -67,4 +70,45 @@ TEST_CASE("segmentCrossesPane and RandomSceneConfig::validate", "[soak]") {
   c = {};
   c.width = 1.0;
   CHECK_THROWS_WITH(randomScene(1, c), Catch::Contains("RandomSceneConfig.width"));
+}
+
+namespace {
+
+RunResult runPaper(std::uint64_t seed) {
+  SimulatorConfig c;
+  c.method = SimMethod::Proposed;
+  c.policy = TouchPolicy::Paper;
+  c.seed = seed;
+  return Simulator(randomScene(seed), c).run();
+}
+
+bool logSays(const RunResult& r, const std::string& text) {
+  for (const ModeChange& m : r.log)
+    if (m.reason.find(text) != std::string::npos) return true;
+  return false;
+}
+
+}  // namespace
+
+// Two soak findings (docs/RELIABILITY.md), kept as regressions: the paper policy missed a goal the
+// oracle reached.
+TEST_CASE("soak seed 164: an opening judged unreachable from a partial view is judged again", "[soak]") {
+  // From the ready pose of the glass beside it, the opening is seen in part; its touch segment then
+  // meets the frame and it becomes an obstacle. Seen whole, it is touched, invalidated and flown through.
+  const RunResult r = runPaper(164);
+  CHECK(r.reached_all);
+  CHECK(r.collisions == 0);
+  CHECK(logSays(r, "unreachable"));
+  bool invalidated = false;
+  for (const TouchRecord& t : r.touches) invalidated = invalidated || t.outcome == TouchOutcome::Invalidated;
+  CHECK(invalidated);
+}
+
+TEST_CASE("soak seed 175: braked to rest within the map's clearance, the vehicle steps out", "[soak]") {
+  // A doorway post seen late: the vehicle stops 0.32 m from it, inside the map's 0.35 m clearance but
+  // clear of its own 0.25 m sphere; without the step out no plan could start there.
+  const RunResult r = runPaper(175);
+  CHECK(r.reached_all);
+  CHECK(r.collisions == 0);
+  CHECK(logSays(r, "stepping out"));
 }

@@ -107,7 +107,8 @@ struct NavigatorConfig {
   /// where the frame lies within this distance of the detected outline; 0 turns it off [m].
   double confirmed_glass_extension = 1.0;
   /// A touch begins only when the approach ended within this distance of the ready pose, and an
-  /// approach is replanned when its target surface's ready pose moved by more (new detections) [m].
+  /// approach is replanned when its target surface's ready pose moved by more (new detections), and an
+  /// unreachable verdict is dropped once the surface's centroid moved by more [m].
   double ready_tolerance = 0.3;
   /// Dynamics, replanner, safety check, touch action (tab:params). The touch target is set by
   /// `policy` (Paper: Centroid, Smart: Crossing); planning.touch.target is overridden. Defaults are
@@ -159,6 +160,10 @@ struct NavigatorStats {
   int safety_replans = 0;            ///< replans because a new or grown surface crossed the trajectory [-]
   int touches_started = 0;           ///< touch segments begun (finished ones are in `touches`) [-]
   int hover_retries = 0;             ///< planning retries while hovering [-]
+  /// Unreachable verdicts dropped because the surface moved by more than ready_tolerance since [-].
+  int reconsidered_surfaces = 0;
+  /// Steps out of the volumetric map's clearance from rest, where no plan could start [-].
+  int step_outs = 0;
   /// Contact events outside a touch segment: the contact point joins the glass layer as an obstacle [-].
   int unexpected_contacts = 0;
   int ignored_events = 0;  ///< Release events and Contact events after the touch's first one [-]
