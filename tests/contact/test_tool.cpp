@@ -2,18 +2,17 @@
 #ifdef GLASSNAV_CONTACT_TOOL
 
 #include "contact_test_support.hpp"
+#include "spawn.hpp"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 
 #include <fstream>
 #include <sstream>
-
-extern char** environ;
+#include <utility>
 
 using namespace glassnav::test;
 using namespace std::chrono_literals;
@@ -37,18 +36,8 @@ std::vector<std::string> lines(const std::string& text) {
 /// Starts the tool with stdout and stderr going to files.
 pid_t spawnTool(std::vector<std::string> args, const std::string& out, const std::string& err) {
   args.insert(args.begin(), GLASSNAV_CONTACT_TOOL);
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  REQUIRE(rc == 0);
+  const pid_t pid = spawnProcess(std::move(args), out, err);
+  REQUIRE(pid > 0);
   return pid;
 }
 

@@ -3,35 +3,18 @@
 #include "glassnav/error.hpp"
 #include "glassnav/geometry/polygon_ops.hpp"
 
+#include "surface_builders.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <random>
 
 using namespace glassnav;
+using glassnav::test::detection;
+using glassnav::test::rectangle;
 
 namespace {
-
-Polygon2 rectangle(double x0, double y0, double x1, double y1) {
-  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-}
-
-// A detection on the plane through `point` with `normal`, outline `poly` in that plane's frame.
-GlassSurface detection(const Eigen::Vector3d& point, const Eigen::Vector3d& normal, const Polygon2& poly,
-                       bool truncated = false, double confidence = 0.9) {
-  GlassSurface s;
-  PlaneFrame f = PlaneFrame::fromPlane(Plane::fromPointNormal(point, normal), point);
-  const Eigen::Vector2d c = areaCentroid(poly);
-  f.origin = f.to3d(c);
-  for (const auto& q : poly) s.polygon.push_back(q - c);
-  s.frame = f;
-  s.centroid = f.origin;
-  s.normal = f.normal;
-  s.confidence = confidence;
-  s.truncated = truncated;
-  s.cloud = samplePolygonCloud(f, s.polygon, 0.1);
-  return s;
-}
 
 // Window in the wall x = 3 facing -x: in the frame of that plane, u is horizontal and v vertical.
 const Eigen::Vector3d kPoint(3, 0, 1.2);

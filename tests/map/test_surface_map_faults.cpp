@@ -6,35 +6,18 @@
 #include "glassnav/geometry/polygon_ops.hpp"
 #include "glassnav/map/glass_surface_map.hpp"
 
+#include "surface_builders.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <random>
 
 using namespace glassnav;
+using glassnav::test::detection;
+using glassnav::test::rectangle;
 
 namespace {
-
-Polygon2 rectangle(double x0, double y0, double x1, double y1) {
-  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-}
-
-// A detection on the plane through `point` with `normal`, outline `poly` (in that plane's frame).
-GlassSurface detection(const Eigen::Vector3d& point, const Eigen::Vector3d& normal, const Polygon2& poly,
-                       bool truncated = false) {
-  GlassSurface s;
-  PlaneFrame f = PlaneFrame::fromPlane(Plane::fromPointNormal(point, normal), point);
-  const Eigen::Vector2d c = areaCentroid(poly);
-  f.origin = f.to3d(c);
-  for (const auto& q : poly) s.polygon.push_back(q - c);
-  s.frame = f;
-  s.centroid = f.origin;
-  s.normal = f.normal;
-  s.confidence = 0.9;
-  s.truncated = truncated;
-  s.cloud = samplePolygonCloud(f, s.polygon, 0.1);
-  return s;
-}
 
 const Eigen::Vector3d kPoint(3, 0, 1.2);
 const Eigen::Vector3d kNormal(-1, 0, 0);

@@ -137,20 +137,8 @@ std::vector<float> boxDepth(const PinholeIntrinsics& k, const Eigen::Isometry3d&
   for (int v = 0; v < k.height; ++v)
     for (int u = 0; u < k.width; ++u) {
       const Eigen::Vector3d d = T_world_camera.linear() * k.backProject(u, v, 1.0);  // z = 1 along the axis
-      double t0 = 0.0, t1 = max_range;
-      bool hit = true;
-      for (int a = 0; a < 3 && hit; ++a) {
-        if (std::abs(d[a]) < 1e-12) {
-          hit = o[a] >= min[a] && o[a] <= max[a];
-          continue;
-        }
-        double ta = (min[a] - o[a]) / d[a], tb = (max[a] - o[a]) / d[a];
-        if (ta > tb) std::swap(ta, tb);
-        t0 = std::max(t0, ta);
-        t1 = std::min(t1, tb);
-        hit = t0 <= t1;
-      }
-      if (hit && t0 > 0) depth[static_cast<size_t>(v * k.width + u)] = static_cast<float>(t0);
+      const auto t = AxisAlignedBox{min, max}.rayEntry(o, d, max_range);
+      if (t && *t > 0) depth[static_cast<size_t>(v * k.width + u)] = static_cast<float>(*t);
     }
   return depth;
 }

@@ -5,6 +5,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <random>
+
 using namespace glassnav;
 using glassnav::test::wallWorld;
 
@@ -101,4 +103,31 @@ TEST_CASE("prunePath: keeps few points, each kept segment free") {
   const std::vector<Eigen::Vector3d> straight{{1, 1, 1}, {2, 1, 1}, {3, 1, 1}, {4, 1, 1}};
   CHECK(prunePath(world, straight, 0.05) == std::vector<size_t>{0, 3});
   CHECK(prunePath(world, {}, 0.05).empty());
+}
+
+TEST_CASE("AxisAlignedBox::rayEntry: analytic entries, misses, starts inside, axis-parallel rays") {
+  const AxisAlignedBox box{{1, -1, -1}, {2, 1, 1}};
+  CHECK(box.rayEntry({0, 0, 0}, {1, 0, 0}).value() == Approx(1.0));
+  CHECK(box.rayEntry({0, 0, 0}, {2, 0, 0}).value() == Approx(0.5));     // t scales with the direction
+  CHECK(box.rayEntry({0, 0, 0}, {1, 1, 0}).value() == Approx(1.0));     // enters through the x = 1 face
+  CHECK_FALSE(box.rayEntry({0, 0, 0}, {1, 2, 0}));                      // leaves y <= 1 before x = 1
+  CHECK_FALSE(box.rayEntry({0, 0, 0}, {-1, 0, 0}));                     // points away
+  CHECK_FALSE(box.rayEntry({0, 0, 0}, {1, 0, 0}, 0.5));                 // beyond t_max
+  CHECK_FALSE(box.rayEntry({0, 2, 0}, {1, 0, 0}));                      // parallel, outside the y slab
+  CHECK(box.rayEntry({1.5, 0, 0}, {0, 0, 1}).value() == Approx(0.0));   // starts inside
+  CHECK(box.rayEntry({1.5, 0, -3}, {0, 0, 1}).value() == Approx(2.0));  // zero x and y components
+  // Every reported entry lies on the boundary (or at the origin inside), seeded random rays.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-3, 3);
+  int hits = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Vector3d o(u(rng), u(rng), u(rng)), d(u(rng), u(rng), u(rng));
+    const auto t = box.rayEntry(o, d);
+    if (!t) continue;
+    ++hits;
+    const Eigen::Vector3d p = o + *t * d;
+    CHECK(box.grown(1e-9).contains(p));
+    if (*t > 0) CHECK_FALSE(box.grown(-1e-9).contains(o + (*t - 1e-6) * d));
+  }
+  CHECK(hits > 100);
 }

@@ -1,4 +1,4 @@
-#include "../io/temp_dir.hpp"
+#include "temp_dir.hpp"
 #include "glassnav/error.hpp"
 #include "glassnav/io/truth.hpp"
 #include "glassnav/io/tum_sequence.hpp"

@@ -2,12 +2,10 @@
 // Helpers of the simulator tests: small analytic scenes, the bundled scenes, a temporary directory.
 
 #include "glassnav/io/scene.hpp"
+#include "temp_dir.hpp"
 
-#include <atomic>
 #include <filesystem>
 #include <string>
-
-#include <unistd.h>
 
 namespace glassnav::test {
 
@@ -36,27 +34,7 @@ inline Scene paneRoom() {
   return s;
 }
 
-/// A fresh directory under the system temp directory, removed with its contents on destruction.
-class SimTempDir {
- public:
-  SimTempDir() {
-    static std::atomic<int> counter{0};
-    path_ = std::filesystem::temp_directory_path() /
-            ("glassnav_simtest_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~SimTempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  SimTempDir(const SimTempDir&) = delete;
-  SimTempDir& operator=(const SimTempDir&) = delete;
-  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
+/// The simulator tests' temporary directory is the shared one.
+using SimTempDir = TempDir;
 
 }  // namespace glassnav::test

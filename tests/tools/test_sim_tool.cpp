@@ -2,18 +2,16 @@
 #ifdef GLASSNAV_SIM_TOOL
 
 #include "sim_test_support.hpp"
+#include "spawn.hpp"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
-#include <fcntl.h>
-#include <spawn.h>
 #include <sys/wait.h>
 
 #include <fstream>
 #include <sstream>
-
-extern char** environ;
+#include <utility>
 
 using namespace glassnav;
 
@@ -29,19 +27,9 @@ std::string slurp(const std::filesystem::path& path) {
 /// Runs the tool with stdout and stderr into files of `dir`; returns its exit code (-1: killed by a signal).
 int runTool(std::vector<std::string> args, const test::SimTempDir& dir) {
   args.insert(args.begin(), GLASSNAV_SIM_TOOL);
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const std::string out = (dir / "stdout.txt").string(), err = (dir / "stderr.txt").string();
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  REQUIRE(rc == 0);
+  const pid_t pid =
+      test::spawnProcess(std::move(args), (dir / "stdout.txt").string(), (dir / "stderr.txt").string());
+  REQUIRE(pid > 0);
   int status = 0;
   REQUIRE(::waitpid(pid, &status, 0) == pid);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;

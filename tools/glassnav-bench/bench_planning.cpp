@@ -47,15 +47,8 @@ std::vector<std::uint16_t> render(const PinholeIntrinsics& k, const Eigen::Isome
           T_world_camera.linear() * Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
       double best = 30.0;
       for (const auto& b : kRoom) {
-        double t0 = 0, t1 = best;
-        for (int a = 0; a < 3 && t0 <= t1; ++a) {
-          const double inv = 1.0 / d(a);
-          double ta = (b.min(a) - o(a)) * inv, tb = (b.max(a) - o(a)) * inv;
-          if (ta > tb) std::swap(ta, tb);
-          t0 = std::max(t0, ta);
-          t1 = std::min(t1, tb);
-        }
-        if (t0 <= t1 && t0 > 0) best = t0;
+        const auto t = AxisAlignedBox{b.min, b.max}.rayEntry(o, d, best);
+        if (t && *t > 0) best = *t;
       }
       if (best < 30.0)
         depth[static_cast<size_t>(v) * k.width + u] = static_cast<std::uint16_t>(std::lround(best * 1000));

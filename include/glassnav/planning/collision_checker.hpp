@@ -6,7 +6,10 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <limits>
+#include <optional>
+#include <utility>
 #include <vector>
 
 namespace glassnav {
@@ -26,6 +29,24 @@ struct AxisAlignedBox {
   }
   AxisAlignedBox grown(double margin) const {
     return {min - Eigen::Vector3d::Constant(margin), max + Eigen::Vector3d::Constant(margin)};
+  }
+  /// Slab test: the smallest t in [0, t_max] with origin + t·direction inside the box (0 when the ray
+  /// starts inside), or nullopt when the ray misses it there. Zero direction components are allowed.
+  std::optional<double> rayEntry(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                                 double t_max = std::numeric_limits<double>::infinity()) const {
+    double t0 = 0.0, t1 = t_max;
+    for (int a = 0; a < 3; ++a) {
+      if (direction[a] == 0.0) {
+        if (origin[a] < min[a] || origin[a] > max[a]) return std::nullopt;
+        continue;
+      }
+      double ta = (min[a] - origin[a]) / direction[a], tb = (max[a] - origin[a]) / direction[a];
+      if (ta > tb) std::swap(ta, tb);
+      t0 = std::max(t0, ta);
+      t1 = std::min(t1, tb);
+      if (t0 > t1) return std::nullopt;
+    }
+    return t0;
   }
 };
 
