@@ -21,6 +21,8 @@ void GlassSurfaceMapConfig::validate() const {
           "GlassSurfaceMapConfig.partial_overlap_threshold", partial_overlap_threshold, "must be in (0, 1]");
   require(std::isfinite(resolution) && resolution > 0, "GlassSurfaceMapConfig.resolution", resolution,
           "must be > 0 m");
+  require(std::isfinite(duplicate_plane_distance) && duplicate_plane_distance >= 0,
+          "GlassSurfaceMapConfig.duplicate_plane_distance", duplicate_plane_distance, "must be >= 0 m");
 }
 
 const char* toString(AssociationKind kind) {
@@ -118,6 +120,7 @@ IntegrationResult GlassSurfaceMap::integrate(const GlassSurface& detection) {
     update(static_cast<std::size_t>(best.id), detection);
     ++stats_.updated;
     if (best_by_share) ++stats_.updated_by_overlap;
+    resolveDuplicates(static_cast<std::size_t>(best.id));
     return best;
   }
   GlassSurface s = detection;
@@ -130,6 +133,7 @@ IntegrationResult GlassSurfaceMap::integrate(const GlassSurface& detection) {
   surfaces_.push_back(std::move(s));
   extra_.push_back({detection.truncated, std::nullopt});
   ++stats_.created;
+  resolveDuplicates(surfaces_.size() - 1);
   best.kind = AssociationKind::Created;
   best.id = surfaces_.back().id;
   best.iou = 0.0;
@@ -222,11 +226,55 @@ void GlassSurfaceMap::confirm(int id, const Eigen::Vector3d& contact_point) {
   for (auto& p : g.support) p += shift;
   g.state = SurfaceState::Confirmed;
   extra_[static_cast<std::size_t>(id)].contact = contact_point;
+  resolveDuplicates(static_cast<std::size_t>(id));
 }
 
 void GlassSurfaceMap::invalidate(int id) {
   checkId(id, "invalidate");
   surfaces_[static_cast<std::size_t>(id)].state = SurfaceState::Invalidated;
+  resolveDuplicates(static_cast<std::size_t>(id));
+}
+
+bool GlassSurfaceMap::isDuplicate(const GlassSurface& potential, const GlassSurface& touched) const {
+  if (unsignedAngle(potential.normal, touched.normal) > config_.normal_threshold) return false;
+  if (std::abs(touched.normal.dot(potential.centroid - touched.centroid)) > config_.duplicate_plane_distance)
+    return false;
+  const Polygon2 p = projectTo(touched.frame, potential.polygonWorld());
+  if (isDegenerate(p) || !bounds(p).overlaps(bounds(touched.polygon))) return false;
+  const double inter = overlapArea(p, touched.polygon);
+  if (!(inter > 0)) return false;
+  const double a_p = area(p), a_t = area(touched.polygon);
+  // The association test without τ_c: the share is that of the smaller outline (either may be the part).
+  return inter / (a_p + a_t - inter) >= config_.iou_threshold ||
+         inter / std::min(a_p, a_t) >= config_.partial_overlap_threshold;
+}
+
+void GlassSurfaceMap::resolveDuplicates(std::size_t k) {
+  // A wide pane seen in parts farther apart than τ_c starts several surfaces that grow over each other;
+  // association never merges them afterwards. A touch decides the pane, so its outcome is copied onto
+  // the potential duplicates (touched → potential only, so this terminates). Unresolved surfaces neither
+  // give nor take an outcome: they still need a touch.
+  const auto touched = [](SurfaceState s) { return s == SurfaceState::Confirmed || s == SurfaceState::Invalidated; };
+  const auto adopt = [this](std::size_t p, std::size_t t) {
+    ++stats_.duplicates_resolved;
+    const GlassSurface& from = surfaces_[t];
+    if (from.state == SurfaceState::Confirmed)
+      confirm(static_cast<int>(p), from.plane().project(surfaces_[p].centroid));
+    else
+      invalidate(static_cast<int>(p));
+  };
+  if (surfaces_[k].state == SurfaceState::Potential) {
+    for (std::size_t j = 0; j < surfaces_.size(); ++j)
+      if (j != k && touched(surfaces_[j].state) && isDuplicate(surfaces_[k], surfaces_[j])) {
+        adopt(k, j);
+        return;
+      }
+    return;
+  }
+  if (!touched(surfaces_[k].state)) return;
+  for (std::size_t j = 0; j < surfaces_.size(); ++j)
+    if (j != k && surfaces_[j].state == SurfaceState::Potential && isDuplicate(surfaces_[j], surfaces_[k]))
+      adopt(j, k);
 }
 
 void GlassSurfaceMap::markUnresolved(int id) {

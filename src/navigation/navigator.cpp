@@ -103,6 +103,7 @@ void Navigator::Impl::setTrajectory(MinSnapTrajectory t_new, double t0, Navigato
   ++trajectory_version;
   mode = new_mode;
   stepping_out = false;
+  on_detour = false;
   reason = why;
   // The new trajectory has not been checked against anything that arrived after it was planned.
   planned_map_version = map_version;
@@ -227,7 +228,13 @@ NavigatorCommand Navigator::step(double t, const VehicleState& state) {
         } else {
           m.decide(t, state, "trajectory ended away from the goal");
         }
-      } else if (const std::string why = m.monitor(t, false); !why.empty()) {
+      } else if (std::string why = m.monitor(t, false); !why.empty()) {
+        if (m.on_detour && !m.detoured.empty()) {
+          // The detour was chosen with the surfaces and depth known then; what blocks it now (often glass
+          // seen only on the way) changes the comparison: choose again, touching allowed.
+          m.detoured.clear();
+          why += "; the detour is blocked: detour choices lifted";
+        }
         m.decide(t, state, why);
       }
       break;

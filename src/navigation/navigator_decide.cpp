@@ -323,6 +323,7 @@ Navigator::Impl::Choice Navigator::Impl::considerTouch(double t, const VehicleSt
       setTrajectory(detour->trajectory, t, NavigatorMode::Following,
                     detail::concat("detour around surface ", surface.id, " (", d.detour, " s <= ",
                                    config.detour_advantage, " x touch ", d.expected_touch, " s)"));
+      on_detour = true;
       why = reason;
       return Choice::Detour;
     }

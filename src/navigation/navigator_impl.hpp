@@ -77,6 +77,7 @@ struct Navigator::Impl {
   double last_check_time = -std::numeric_limits<double>::infinity();
   double next_retry_time = 0.0;
   bool stepping_out = false;  // flying the short step out of the map's clearance (stepOut)
+  bool on_detour = false;     // flying a Smart detour chosen instead of a touch
   std::vector<int> confirmed_observations;  // per id: observations when last written to the glass layer
 
   // --- helpers (navigator.cpp) ---

@@ -28,6 +28,7 @@ void Navigator::Impl::processEvents(double t, const VehicleState& state) {
           if (insertConfirmed(smap.surface(id)) > 0) ++map_version;
           confirmed_observations.resize(smap.size(), 0);
           confirmed_observations[static_cast<size_t>(id)] = smap.surface(id).observations;
+          refreshConfirmedGlass();  // duplicates of the pane confirmed with it (GlassSurfaceMap)
           ++surface_version;
           record(TouchOutcome::Confirmed, e.point, t);
           touch_confirmed = true;

@@ -232,3 +232,73 @@ TEST_CASE("surface map: seeded sweep of noisy partial views of a row of panes") 
     CHECK(unsignedAngle(s.normal, kNormal) < 2.0 * M_PI / 180);
   }
 }
+
+namespace {
+
+// A 4 m pane in the wall x = 3 seen as two parts whose centroids lie 2.4 m apart (> τ_c): two surfaces.
+GlassSurfaceMap twoPartsOfOnePane() {
+  GlassSurfaceMap map;
+  map.integrate(detection(kPoint, kNormal, rectangle(-2, -1, -0.4, 1)));
+  map.integrate(detection(kPoint, kNormal, rectangle(0.4, -1, 2, 1)));
+  REQUIRE(map.size() == 2);
+  return map;
+}
+
+}  // namespace
+
+TEST_CASE("surface map: a touch decides the potential duplicates of its pane") {
+  GlassSurfaceMap map = twoPartsOfOnePane();
+  // Part 0 grows over part 1 (IoU 0.15 ≥ τ_i); neither is touched, so both stay potential.
+  const auto r = map.integrate(detection(kPoint, kNormal, rectangle(-2, -1, 1, 1)));
+  CHECK(r.id == 0);
+  CHECK(map.surface(1).state == SurfaceState::Potential);
+  CHECK(map.stats().duplicates_resolved == 0);
+
+  SECTION("confirmed: the duplicate is confirmed on the touched plane") {
+    map.confirm(0, kPoint + Eigen::Vector3d(0.02, 0, 0));  // the glass lies 2 cm behind vision's plane
+    CHECK(map.surface(1).state == SurfaceState::Confirmed);
+    CHECK(map.surface(1).centroid.x() == Approx(3.02));
+    REQUIRE(map.contactPoint(1));
+    CHECK(map.contactPoint(1)->x() == Approx(3.02));
+    CHECK(map.stats().duplicates_resolved == 1);
+  }
+  SECTION("invalidated either way round") {
+    map.invalidate(1);
+    CHECK(map.surface(0).state == SurfaceState::Invalidated);
+    CHECK(map.stats().duplicates_resolved == 1);
+  }
+  SECTION("unresolved neither gives nor takes an outcome") {
+    map.markUnresolved(0);
+    CHECK(map.surface(1).state == SurfaceState::Potential);
+    map.invalidate(1);
+    CHECK(map.surface(0).state == SurfaceState::Unresolved);
+    CHECK(map.stats().duplicates_resolved == 0);
+  }
+}
+
+TEST_CASE("surface map: a potential surface that grows onto a confirmed one takes its outcome") {
+  GlassSurfaceMap map = twoPartsOfOnePane();
+  map.confirm(0, kPoint);
+  CHECK(map.surface(1).state == SurfaceState::Potential);  // disjoint parts: nothing says they are one pane
+  // Part 1 grows to overlap part 0 (its centroid stays > τ_c from part 0's): now it is the same pane.
+  const auto r = map.integrate(detection(kPoint, kNormal, rectangle(-1, -1, 2, 1)));
+  CHECK(r.id == 1);
+  CHECK(map.surface(1).state == SurfaceState::Confirmed);
+  CHECK(map.stats().duplicates_resolved == 1);
+}
+
+TEST_CASE("surface map: neighbouring panes keep their own outcome (sliding window halves, stacked panes)") {
+  GlassSurfaceMap map;
+  // Two halves of a sliding window side by side: they share no area.
+  map.integrate(detection(kPoint, kNormal, rectangle(-1.05, -1, -0.05, 1)));
+  map.integrate(detection(kPoint, kNormal, rectangle(0.05, -1, 1.05, 1)));
+  REQUIRE(map.size() == 2);
+  map.confirm(0, kPoint);
+  CHECK(map.surface(1).state == SurfaceState::Potential);
+  // A pane 0.3 m behind a touched one, seen as a surface of its own (its centroid > τ_c away): parallel
+  // planes farther apart than duplicate_plane_distance are different panes.
+  map.integrate(detection(kPoint + Eigen::Vector3d(0.3, 0, 0), kNormal, rectangle(-3.5, -1, -0.6, 1)));
+  REQUIRE(map.size() == 3);
+  CHECK(map.surface(2).state == SurfaceState::Potential);
+  CHECK(map.stats().duplicates_resolved == 0);
+}

@@ -255,3 +255,26 @@ TEST_CASE("glass_door: the flex wire breaks during the touch: aborted, unresolve
   CHECK(r.impacts == 0);
   CHECK(r.contacts == 0);  // aborted before the glass
 }
+
+TEST_CASE("benchmark goal 1, smart: a detour blocked by glass seen on the way is given up", "[scenario]") {
+  // From room B to room E: smart detours round the B|E opening, the detour meets the B|E window, and the
+  // decision is taken again with the window known: touching the opening wins. Kept as an obstacle for the
+  // goal instead, the opening sent the vehicle round three rooms (82 s against the oracle's 20 s).
+  Scene scene = loadScene(test::bundledScene("benchmark"));
+  scene.goals.resize(2);
+  SimulatorConfig c;
+  c.method = SimMethod::Proposed;
+  c.policy = TouchPolicy::Smart;
+  c.seed = 1;
+  const RunResult r = Simulator(scene, c).run();
+  REQUIRE(r.goals.size() == 2);
+  CHECK(r.reached_all);
+  CHECK(r.collisions == 0);
+  CHECK(r.goals[1].duration < 40.0);
+  bool lifted = false;
+  for (const ModeChange& m : r.log) lifted = lifted || m.reason.find("detour choices lifted") != std::string::npos;
+  CHECK(lifted);
+  bool opening = false;
+  for (const TouchRecord& t : r.touches) opening = opening || t.outcome == TouchOutcome::Invalidated;
+  CHECK(opening);
+}

@@ -27,13 +27,13 @@ INNER_COLOR = [0.6, 0.62, 0.7]
 # Features: (kind, from, to, confidence) with kind glass | opening | door (a doorway has no pane).
 R = ROOM
 WALLS = [
-    ("x", R, (0, R), [("door", 0.4, 1.8), ("glass", 2.6, 5.4, 0.92)]),                       # A|B
+    ("x", R, (0, R), [("door", 0.4, 1.8), ("glass", 2.3, 6.2, 0.92)]),                       # A|B
     ("x", R, (R, 2 * R), [("opening", R + 2.2, R + 3.7, 0.88), ("door", 2 * R - 1.9, 2 * R - 0.5)]),  # D|E
     ("x", 2 * R, (0, R), [("door", 0.4, 1.8), ("opening", 2.6, 4.1, 0.9)]),                  # B|C
-    ("x", 2 * R, (R, 2 * R), [("glass", R + 1.0, R + 3.8, 0.9), ("door", R + 4.4, R + 5.8)]),  # E|F
-    ("y", R, (0, R), [("door", 0.4, 1.8), ("glass", 2.6, 5.6, 0.93)]),                       # A|D
-    ("y", R, (R, 2 * R), [("opening", R + 1.0, R + 2.5, 0.86), ("glass", R + 3.4, R + 5.8, 0.91)]),  # B|E
-    ("y", R, (2 * R, 3 * R), [("glass", 2 * R + 1.4, 2 * R + 4.2, 0.9), ("door", 3 * R - 2.0, 3 * R - 0.6)]),  # C|F
+    ("x", 2 * R, (R, 2 * R), [("glass", R + 0.5, R + 3.9, 0.9), ("door", R + 4.4, R + 5.8)]),  # E|F
+    ("y", R, (0, R), [("door", 0.4, 1.8), ("glass", 2.3, 6.2, 0.93)]),                       # A|D
+    ("y", R, (R, 2 * R), [("opening", R + 1.0, R + 2.5, 0.86), ("glass", R + 3.1, R + 6.4, 0.91)]),  # B|E
+    ("y", R, (2 * R, 3 * R), [("glass", 2 * R + 0.6, 2 * R + 4.6, 0.9), ("door", 3 * R - 2.0, 3 * R - 0.6)]),  # C|F
 ]
 
 FURNITURE = [  # (min, max, colour): tables, shelves, a column

@@ -15,6 +15,10 @@
 /// united (glassnav::polygonUnion, the only Boolean operation, run only on accept), simplified at the map
 /// resolution; centroid (area centroid) and cloud recomputed. The stored normal keeps the sign of the
 /// first observation.
+///
+/// Beyond the paper: a wide pane seen in parts farther apart than τ_c becomes several surfaces that later
+/// grow over each other. When a surface is confirmed or invalidated, every potential surface lying on it
+/// (GlassSurfaceMapConfig::duplicate_*) takes the same outcome, so the pane is touched once.
 
 #include "glassnav/geometry/glass_surface.hpp"
 
@@ -35,6 +39,11 @@ struct GlassSurfaceMapConfig {
   /// its IoU is below τ_i [-].
   double partial_overlap_threshold = 0.5;
   double resolution = 0.1;  ///< map resolution: simplification tolerance of P_k and spacing of C_k [m]
+  /// Beyond the paper: a potential surface that passes the association test with a touched one except
+  /// for τ_c (normals within τ_n, IoU ≥ τ_i or overlap share ≥ partial_overlap_threshold) and whose
+  /// centroid lies this close to its plane is the same pane seen as a second surface: it takes the
+  /// touched one's outcome [m].
+  double duplicate_plane_distance = 0.15;
 
   /// Throws glassnav::Error naming the field and value of the first invalid field.
   void validate() const;
@@ -63,6 +72,7 @@ struct GlassSurfaceMapStats {
   std::size_t created = 0;             ///< of which started a surface [-]
   std::size_t updated = 0;             ///< of which updated one [-]
   std::size_t updated_by_overlap = 0;  ///< of the updates, those accepted by overlap share, not IoU [-]
+  std::size_t duplicates_resolved = 0;  ///< potential surfaces that took a touched duplicate's outcome [-]
 };
 
 /// The incremental glass surface list 𝒢. Ids are 0, 1, 2, … in order of creation and never reused;
@@ -113,6 +123,9 @@ class GlassSurfaceMap {
   };
   void checkId(int id, const char* what) const;
   void update(std::size_t k, const GlassSurface& detection);
+  // Potential surfaces lying on a confirmed or invalidated one (or `k` itself on one) take its outcome.
+  void resolveDuplicates(std::size_t k);
+  bool isDuplicate(const GlassSurface& potential, const GlassSurface& touched) const;
 
   GlassSurfaceMapConfig config_;
   std::vector<GlassSurface> surfaces_;
