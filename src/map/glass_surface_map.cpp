@@ -61,6 +61,19 @@ Polygon2 projectTo(const PlaneFrame& frame, const std::vector<Eigen::Vector3d>& 
   return counterClockwise(std::move(out));
 }
 
+// Areas of an outline (world vertices) projected onto a surface's plane, of the surface, and of their
+// intersection there; nullopt when they do not overlap.
+struct PlaneOverlap {
+  double inter, a_outline, a_surface;  // [m²]
+};
+std::optional<PlaneOverlap> overlapOnPlane(const GlassSurface& g, const std::vector<Eigen::Vector3d>& world) {
+  const Polygon2 p = projectTo(g.frame, world);
+  if (isDegenerate(p) || !bounds(p).overlaps(bounds(g.polygon))) return std::nullopt;
+  const double inter = overlapArea(p, g.polygon);
+  if (!(inter > 0)) return std::nullopt;
+  return PlaneOverlap{inter, area(p), area(g.polygon)};
+}
+
 void checkDetection(const GlassSurface& d) {
   if (!d.centroid.allFinite() || !d.normal.allFinite() || !(d.normal.norm() > 0.5))
     fail("GlassSurfaceMap::integrate: detection centroid/normal must be finite with a unit normal (centroid ",
@@ -93,11 +106,9 @@ IntegrationResult GlassSurfaceMap::integrate(const GlassSurface& detection) {
     if ((detection.centroid - g.centroid).norm() > config_.centroid_threshold) continue;
     ++best.candidates;
     // ʲP_i: the detection's polygon on G_j's plane.
-    const Polygon2 pi = projectTo(g.frame, world_i);
-    if (isDegenerate(pi) || !bounds(pi).overlaps(bounds(g.polygon))) continue;
-    const double inter = overlapArea(pi, g.polygon);
-    if (!(inter > 0)) continue;
-    const double a_i = area(pi), a_j = area(g.polygon);
+    const auto o = overlapOnPlane(g, world_i);
+    if (!o) continue;
+    const double inter = o->inter, a_i = o->a_outline, a_j = o->a_surface;
     const double iou = std::clamp(inter / (a_i + a_j - inter), 0.0, 1.0);
     double share = 0.0;
     if (detection.truncated) share = inter / a_i;
@@ -239,14 +250,11 @@ bool GlassSurfaceMap::isDuplicate(const GlassSurface& potential, const GlassSurf
   if (unsignedAngle(potential.normal, touched.normal) > config_.normal_threshold) return false;
   if (std::abs(touched.normal.dot(potential.centroid - touched.centroid)) > config_.duplicate_plane_distance)
     return false;
-  const Polygon2 p = projectTo(touched.frame, potential.polygonWorld());
-  if (isDegenerate(p) || !bounds(p).overlaps(bounds(touched.polygon))) return false;
-  const double inter = overlapArea(p, touched.polygon);
-  if (!(inter > 0)) return false;
-  const double a_p = area(p), a_t = area(touched.polygon);
+  const auto o = overlapOnPlane(touched, potential.polygonWorld());
+  if (!o) return false;
   // The association test without τ_c: the share is that of the smaller outline (either may be the part).
-  return inter / (a_p + a_t - inter) >= config_.iou_threshold ||
-         inter / std::min(a_p, a_t) >= config_.partial_overlap_threshold;
+  return o->inter / (o->a_outline + o->a_surface - o->inter) >= config_.iou_threshold ||
+         o->inter / std::min(o->a_outline, o->a_surface) >= config_.partial_overlap_threshold;
 }
 
 void GlassSurfaceMap::resolveDuplicates(std::size_t k) {
@@ -254,7 +262,9 @@ void GlassSurfaceMap::resolveDuplicates(std::size_t k) {
   // association never merges them afterwards. A touch decides the pane, so its outcome is copied onto
   // the potential duplicates (touched → potential only, so this terminates). Unresolved surfaces neither
   // give nor take an outcome: they still need a touch.
-  const auto touched = [](SurfaceState s) { return s == SurfaceState::Confirmed || s == SurfaceState::Invalidated; };
+  const auto touched = [](SurfaceState s) {
+    return s == SurfaceState::Confirmed || s == SurfaceState::Invalidated;
+  };
   const auto adopt = [this](std::size_t p, std::size_t t) {
     ++stats_.duplicates_resolved;
     const GlassSurface& from = surfaces_[t];

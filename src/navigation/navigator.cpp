@@ -150,7 +150,6 @@ void Navigator::setGoal(const Eigen::Vector3d& goal) {
   impl_->goal_cleared = false;
   // Obstacles chosen for the previous goal (unreachable ready poses, detours) are reconsidered.
   impl_->unreachable.clear();
-  impl_->unreachable_centroid.clear();
   impl_->detoured.clear();
 }
 

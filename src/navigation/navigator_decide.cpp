@@ -24,8 +24,7 @@ std::string describe(const ReplanResult& r) {
 }  // namespace
 
 void Navigator::Impl::markUnreachable(int id) {
-  unreachable.insert(id);
-  unreachable_centroid[id] = smap.surface(id).centroid;
+  unreachable[id] = smap.surface(id).centroid;
   if (unreachable_ever.insert(id).second) ++stats.unreachable_surfaces;
 }
 
@@ -35,11 +34,7 @@ bool Navigator::Impl::reconsiderUnreachable() {
   // approach would be replanned for, the surface is judged again.
   bool any = false;
   for (auto it = unreachable.begin(); it != unreachable.end();) {
-    const auto c = unreachable_centroid.find(*it);
-    const bool moved = !smap.contains(*it) || c == unreachable_centroid.end() ||
-                       (smap.surface(*it).centroid - c->second).norm() > config.ready_tolerance;
-    if (moved) {
-      if (c != unreachable_centroid.end()) unreachable_centroid.erase(c);
+    if ((smap.surface(it->first).centroid - it->second).norm() > config.ready_tolerance) {
       it = unreachable.erase(it);
       ++stats.reconsidered_surfaces;
       any = true;
@@ -79,28 +74,30 @@ bool Navigator::Impl::stepOut(double t, const VehicleState& state, const std::se
   const double reach = vmap.config().collision_radius + 2.0 * res;
   if (voxelClearance(vmap, state.position, body + res) < body) return false;  // really too close
   configureObstacles(blocked);
-  std::vector<Eigen::Vector3d> directions;
+  // Along each of the 26 lattice directions, march outward while the vehicle's own sphere stays clear of
+  // mapped voxels; the first free point is that direction's candidate. The nearest candidate wins, ties
+  // by clearance.
+  const double step = 0.5 * res;
+  const int steps = static_cast<int>(std::floor(reach / step + 1e-9));
+  std::optional<Eigen::Vector3d> best;
+  int best_s = 0;
+  double best_clearance = 0.0;
   for (int i = -1; i <= 1; ++i)
     for (int j = -1; j <= 1; ++j)
-      for (int k = -1; k <= 1; ++k)
-        if (i != 0 || j != 0 || k != 0) directions.push_back(Eigen::Vector3d(i, j, k).normalized());
-  const double step = 0.5 * res;
-  for (double d = step; d <= reach + 1e-9; d += step) {
-    std::optional<Eigen::Vector3d> best;
-    double best_clearance = 0.0;
-    for (const Eigen::Vector3d& u : directions) {
-      const Eigen::Vector3d p = state.position + d * u;
-      if (!obstacles.isFree(p)) continue;
-      // Every point on the way keeps the vehicle's own sphere clear of mapped voxels.
-      bool clear = true;
-      const int m = std::max(1, static_cast<int>(std::ceil(d / step)));
-      for (int s = 1; s <= m && clear; ++s)
-        clear = voxelClearance(vmap, state.position + (d * s / m) * u, body + res) >= body;
-      if (!clear) continue;
-      const double c = voxelClearance(vmap, p, reach + res);
-      if (!best || c > best_clearance) best = p, best_clearance = c;
-    }
-    if (!best) continue;
+      for (int k = -1; k <= 1; ++k) {
+        if (i == 0 && j == 0 && k == 0) continue;
+        const Eigen::Vector3d u = Eigen::Vector3d(i, j, k).normalized();
+        for (int s = 1; s <= steps && (!best || s <= best_s); ++s) {
+          const Eigen::Vector3d p = state.position + (s * step) * u;
+          if (voxelClearance(vmap, p, body + res) < body) break;
+          if (!obstacles.isFree(p)) continue;
+          const double c = voxelClearance(vmap, p, reach + res);
+          if (!best || s < best_s || c > best_clearance) best = p, best_s = s, best_clearance = c;
+          break;
+        }
+      }
+  if (best) {
+    const double d = best_s * step;
     TrajectoryResult out = generateTrajectory({state.position, *best}, {}, {}, config.planning.limits,
                                               config.planning.time_allocation);
     if (!out.ok()) return false;

@@ -63,8 +63,7 @@ struct Navigator::Impl {
   std::string request_reason;
 
   // Surfaces treated as obstacles for the current goal, and every one found unreachable so far.
-  std::set<int> unreachable;
-  std::map<int, Eigen::Vector3d> unreachable_centroid;  // centroid when found unreachable [m]
+  std::map<int, Eigen::Vector3d> unreachable;  // id → its centroid when found unreachable [m]
   std::set<int> unreachable_ever;
   std::set<int> detoured;
 
