@@ -74,6 +74,10 @@ TEST_CASE("glassnav-replay: masks, depth cue and bad arguments on a rendered cor
     CHECK_THAT(log, Catch::Contains("frames: 12 used, 0 skipped"));
     CHECK_THAT(log, Catch::Contains("detections (masks): "));
     CHECK_THAT(log, Catch::Contains("surfaces: 3 (3 potential)"));
+    // Not a terminal: a progress line every 10 % of the frames (here every frame), no bar.
+    CHECK_THAT(log, Catch::Contains("[1/12] replay: 1 frames used\n"));
+    CHECK_THAT(log, Catch::Contains("[12/12] replay: 12 frames used\n"));
+    CHECK(log.find('\r') == std::string::npos);
     const auto j = nlohmann::json::parse(readText(out / "surfaces.json"));
     REQUIRE(j.at("surfaces").size() == 3);
     for (const auto& s : j.at("surfaces")) {
@@ -103,6 +107,7 @@ TEST_CASE("glassnav-replay: masks, depth cue and bad arguments on a rendered cor
     INFO(log);
     REQUIRE(rc == 0);
     CHECK_THAT(log, Catch::Contains("detections (depth-cue): "));
+    CHECK(log.find("[1/12]") == std::string::npos);  // --quiet
     CHECK(nlohmann::json::parse(readText(out / "surfaces.json")).at("surfaces").size() == 3);
   }
   SECTION("bad arguments") {

@@ -1,5 +1,6 @@
 // glassnav-render: render a scene along a trajectory into a TUM-layout RGB-D sequence with glass masks,
 // confidences and truth.json (docs/SEQUENCES.md).
+#include "../common/progress.hpp"
 #include "glassnav/error.hpp"
 #include "glassnav/io/scene.hpp"
 #include "glassnav/io/truth.hpp"
@@ -13,15 +14,6 @@
 #include <iostream>
 
 namespace {
-
-void progressBar(std::size_t done, std::size_t total) {
-  const int width = 40;
-  const double fraction = total ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
-  const int filled = static_cast<int>(fraction * width);
-  std::fprintf(stderr, "\rrender [%.*s%*s] %zu/%zu", filled,
-               "========================================", width - filled, "", done, total);
-  if (done == total) std::fprintf(stderr, "\n");
-}
 
 struct Args {
   std::string scene, trajectory, out;
@@ -55,12 +47,14 @@ int run(const Args& a, glassnav::RgbdCameraConfig config) {
   config.glass_depth = a.glass_holes ? GlassDepth::Invalid : GlassDepth::SeeThrough;
   const RgbdCamera camera(scene, config);
   TumSequenceWriter writer(a.out, SequenceCamera{config.intrinsics, config.depth_scale});
+  tools::Progress progress("render", poses.size(), a.quiet, tools::Progress::tenth(poses.size()));
   for (std::size_t i = 0; i < poses.size(); ++i) {
     RgbdFrame frame = camera.render(poses[i].T_world_camera, i);
     frame.timestamp = poses[i].timestamp;
     writer.write(frame);
-    if (!a.quiet) progressBar(i + 1, poses.size());
+    progress.update(i + 1, "render: frame " + std::to_string(i + 1) + " written");
   }
+  progress.finish();
   writer.close();
   writeTruthJson(std::filesystem::path(a.out) / "truth.json", sceneTruth(scene));
   saveScene(scene, std::filesystem::path(a.out) / "scene.json");
@@ -106,7 +100,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--seed", c.seed, "Seed of depth noise and mask perturbations")->capture_default_str();
   app.add_flag("--force", a.force, "Overwrite an existing sequence in --out");
-  app.add_flag("--quiet", a.quiet, "No progress bar");
+  app.add_flag("--quiet", a.quiet,
+               "No progress output (bar on a terminal, a line every 10 % of frames otherwise)");
   CLI11_PARSE(app, argc, argv);
   try {
     return run(a, c);

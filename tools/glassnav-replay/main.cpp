@@ -1,6 +1,7 @@
 // glassnav-replay: run a segmenter, GlassDetector and GlassSurfaceMap over a TUM-layout sequence and write
 // the glass surfaces (surfaces.json, glass.ply), the OctoMap of the depth frames plus confirmed glass
 // (map.bt) and, with --overlays, one PNG per frame.
+#include "../common/progress.hpp"
 #include "glassnav/error.hpp"
 #include "glassnav/io/tum_sequence.hpp"
 #include "glassnav/map/glass_surface_map.hpp"
@@ -64,6 +65,7 @@ int run(const Args& a) {
   std::filesystem::create_directories(out);
   if (a.overlays) std::filesystem::create_directories(out / "overlays");
 
+  tools::Progress progress("replay", reader.size(), a.quiet, tools::Progress::tenth(reader.size()));
   std::size_t done = 0, invalid_frames = 0;
   std::string first_invalid;
   while (auto frame = reader.next()) {
@@ -82,10 +84,11 @@ int run(const Args& a) {
       if (invalid_frames++ == 0) first_invalid = e.what();
     }
     ++done;
-    if (!a.quiet) replay::progressBar(done + reader.report().skippedTotal(), reader.size());
+    progress.update(done + reader.report().skippedTotal(),
+                    "replay: " + std::to_string(done) + " frames used");
   }
-  if (!a.quiet && done + reader.report().skippedTotal() < reader.size())
-    replay::progressBar(reader.size(), reader.size());
+  progress.update(reader.size(), "replay: " + std::to_string(done) + " frames used");
+  progress.finish();
 
   for (const auto& s : map.surfaces())
     if (s.state == SurfaceState::Confirmed) volume.insertConfirmedGlass(s);
@@ -138,7 +141,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--out", a.out, "Output directory")->required();
   app.add_flag("--overlays", a.overlays, "Write OUT/overlays/<stem>.png per frame");
-  app.add_flag("--quiet", a.quiet, "No progress bar");
+  app.add_flag("--quiet", a.quiet,
+               "No progress output (bar on a terminal, a line every 10 % of frames otherwise)");
   CLI11_PARSE(app, argc, argv);
   try {
     return run(a);

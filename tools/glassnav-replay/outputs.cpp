@@ -111,17 +111,4 @@ void writeOverlay(const std::filesystem::path& file, const RgbdFrame& frame,
   if (!cv::imwrite(file.string(), img)) fail(file.string(), ": cannot write PNG");
 }
 
-void progressBar(std::size_t done, std::size_t total) {
-  const int width = 40;
-  const double fraction = total ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
-  const int filled = static_cast<int>(fraction * width);
-  // Redraw only when the bar or the last frame changes, so logs stay short.
-  static int last = -1;
-  if (filled == last && done < total) return;
-  last = filled;
-  std::fprintf(stderr, "\rreplay [%.*s%*s] %zu/%zu", filled,
-               "========================================", width - filled, "", done, total);
-  if (done >= total) std::fprintf(stderr, "\n");
-}
-
 }  // namespace glassnav::replay

@@ -23,7 +23,5 @@ void writeOverlay(const std::filesystem::path& file, const RgbdFrame& frame,
                   const std::vector<GlassInstance>& instances, const FrameDetections& detections,
                   const std::vector<GlassSurface>& surfaces, const PinholeIntrinsics& intrinsics);
 
-/// Progress bar on stderr.
-void progressBar(std::size_t done, std::size_t total);
 
 }  // namespace glassnav::replay

@@ -73,10 +73,33 @@ void drawOutline(cv::Mat& img, const std::vector<cv::Point>& hull, const cv::Sca
     cv::polylines(img, hull, true, colour, thickness, cv::LINE_AA);
 }
 
-void legend(cv::Mat& img, int x, int& y, const cv::Scalar& colour, const std::string& text) {
-  cv::line(img, {x, y - 4}, {x + 22, y - 4}, colour, 4, cv::LINE_AA);
-  cv::putText(img, text, {x + 28, y}, cv::FONT_HERSHEY_SIMPLEX, 0.42, kText, 1, cv::LINE_AA);
-  y += 17;
+struct LegendEntry {
+  cv::Scalar colour;
+  std::string text;
+};
+
+constexpr double kLegendFont = 0.42, kTitleFont = 0.45;
+constexpr int kLegendRow = 17, kLegendSwatch = 28, kLegendPad = 10;  // [px]
+
+int textWidth(const std::string& text, double scale) {
+  int baseline = 0;
+  return cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, scale, 1, &baseline).width;
+}
+
+// The legend's width from its widest entry, so that no entry is cut at the image's edge [px].
+int legendWidth(const std::vector<LegendEntry>& entries) {
+  int widest = 0;
+  for (const LegendEntry& e : entries) widest = std::max(widest, textWidth(e.text, kLegendFont));
+  return kLegendPad + kLegendSwatch + widest + kLegendPad;
+}
+
+void drawLegend(cv::Mat& img, int x, int y, const std::vector<LegendEntry>& entries) {
+  for (const LegendEntry& e : entries) {
+    cv::line(img, {x, y - 4}, {x + 22, y - 4}, e.colour, 4, cv::LINE_AA);
+    cv::putText(img, e.text, {x + kLegendSwatch, y}, cv::FONT_HERSHEY_SIMPLEX, kLegendFont, kText, 1,
+                cv::LINE_AA);
+    y += kLegendRow;
+  }
 }
 
 }  // namespace
@@ -86,9 +109,31 @@ void plotRun(const Scene& scene, const RunResult& run, const std::string& path) 
   v.min = scene.bounds.min().head<2>();
   const Eigen::Vector2d extent = scene.bounds.max().head<2>() - v.min;
   v.scale = std::clamp(1100.0 / std::max(extent.x(), extent.y()), 20.0, 120.0);
-  const int legend_width = 190;
-  v.width = static_cast<int>(extent.x() * v.scale) + 2 * v.margin + legend_width;
-  v.height = static_cast<int>(extent.y() * v.scale) + 2 * v.margin + 20;
+  const std::vector<LegendEntry> entries{{kWall, "wall / obstacle"},
+                                         {kGlassPane, "glass pane"},
+                                         {kOpeningPane, "opening (seen as glass)"},
+                                         {kConfirmed, "map: confirmed"},
+                                         {kInvalidated, "map: invalidated"},
+                                         {kPotential, "map: potential"},
+                                         {kUnresolved, "map: unresolved"},
+                                         {modeColour(NavigatorMode::Following), "track: following"},
+                                         {modeColour(NavigatorMode::Approaching), "track: approaching"},
+                                         {kTouch, "track: touching / touch"},
+                                         {modeColour(NavigatorMode::Returning), "track: returning"},
+                                         {kGoal, "goals"}};
+  std::string title = run.scene + "  " + toString(run.method);
+  if (run.policy) title += std::string(" (") + toString(*run.policy) + ")";
+  char stats[160];
+  std::snprintf(stats, sizeof stats, "  seed %llu: %.1f s, %.1f m, %d contacts, %d collisions",
+                static_cast<unsigned long long>(run.seed), run.duration_s, run.path_length_m, run.contacts,
+                run.collisions);
+  title += stats;
+  // Everything drawn fits inside: the legend beside the map, the title line under it.
+  const int legend_width = legendWidth(entries);
+  const int map_width = static_cast<int>(extent.x() * v.scale) + 2 * v.margin;
+  const int legend_height = v.margin + 10 + kLegendRow * static_cast<int>(entries.size());
+  v.width = std::max(map_width + legend_width, v.margin + textWidth(title, kTitleFont) + kLegendPad);
+  v.height = std::max(static_cast<int>(extent.y() * v.scale) + 2 * v.margin, legend_height) + 20;
   cv::Mat img(v.height, v.width, CV_8UC3, cv::Scalar(255, 255, 255));
 
   // Boxes that reach into the flyable height (floors and ceilings do not).
@@ -131,28 +176,9 @@ void plotRun(const Scene& scene, const RunResult& run, const std::string& path) 
                 cv::LINE_AA);
   }
 
-  std::string title = run.scene + "  " + toString(run.method);
-  if (run.policy) title += std::string(" (") + toString(*run.policy) + ")";
-  char stats[160];
-  std::snprintf(stats, sizeof stats, "  seed %llu: %.1f s, %.1f m, %d contacts, %d collisions",
-                static_cast<unsigned long long>(run.seed), run.duration_s, run.path_length_m, run.contacts,
-                run.collisions);
-  cv::putText(img, title + stats, {v.margin, v.height - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.45, kText, 1,
+  cv::putText(img, title, {v.margin, v.height - 8}, cv::FONT_HERSHEY_SIMPLEX, kTitleFont, kText, 1,
               cv::LINE_AA);
-  int y = v.margin + 10;
-  const int x = v.width - legend_width + 10;
-  legend(img, x, y, kWall, "wall / obstacle");
-  legend(img, x, y, kGlassPane, "glass pane");
-  legend(img, x, y, kOpeningPane, "opening (seen as glass)");
-  legend(img, x, y, kConfirmed, "map: confirmed");
-  legend(img, x, y, kInvalidated, "map: invalidated");
-  legend(img, x, y, kPotential, "map: potential");
-  legend(img, x, y, kUnresolved, "map: unresolved");
-  legend(img, x, y, modeColour(NavigatorMode::Following), "track: following");
-  legend(img, x, y, modeColour(NavigatorMode::Approaching), "track: approaching");
-  legend(img, x, y, kTouch, "track: touching / touch");
-  legend(img, x, y, modeColour(NavigatorMode::Returning), "track: returning");
-  legend(img, x, y, kGoal, "goals");
+  drawLegend(img, map_width + kLegendPad, v.margin + 10, entries);
   if (!cv::imwrite(path, img)) fail(path, ": cannot write the plot");
 }
 
