@@ -164,26 +164,50 @@ void Navigator::addFrame(const RgbdFrame& frame, const std::vector<GlassInstance
   if (frame.depth.type() != CV_16UC1 || !frame.depth.isContinuous())
     fail("Navigator::addFrame: depth must be a continuous CV_16UC1 image (got type ", frame.depth.type(),
          ")");
-  addDepth(DepthImageView::fromU16(frame.depth.ptr<std::uint16_t>(), frame.depth.cols, frame.depth.rows,
-                                   frame.depth_scale),
-           *frame.T_world_camera);
-  addDetections(impl_->detector.detect(frame, instances).surfaces);
+  NavigatorTiming& timing = impl_->stats.timing;
+  const ScopedTimer total(timing.total);
+  impl_->insertDepth(DepthImageView::fromU16(frame.depth.ptr<std::uint16_t>(), frame.depth.cols,
+                                             frame.depth.rows, frame.depth_scale),
+                     *frame.T_world_camera);
+  std::vector<GlassSurface> detections;
+  {
+    const ScopedTimer detect(timing.detection);
+    detections = impl_->detector.detect(frame, instances).surfaces;
+  }
+  impl_->integrateDetections(detections);
 }
 
 void Navigator::addDepth(const DepthImageView& depth, const Eigen::Isometry3d& T_world_camera) {
-  const InsertStats s = impl_->vmap.insertDepth(depth, impl_->intrinsics, T_world_camera);
-  if (s.changed_voxels > 0) ++impl_->map_version;
-  // The frame of a confirmed pane may be mapped only now (it was outside the image at the touch).
-  if (s.changed_voxels > 0 && impl_->config.confirmed_glass_extension > 0)
-    for (const GlassSurface* g : impl_->smap.withState(SurfaceState::Confirmed))
-      if (impl_->extendToFrame(*g) > 0) ++impl_->map_version;
+  const ScopedTimer total(impl_->stats.timing.total);
+  impl_->insertDepth(depth, T_world_camera);
 }
 
 void Navigator::addDetections(const std::vector<GlassSurface>& detections) {
+  const ScopedTimer total(impl_->stats.timing.total);
+  impl_->integrateDetections(detections);
+}
+
+void Navigator::Impl::insertDepth(const DepthImageView& depth, const Eigen::Isometry3d& T_world_camera) {
+  InsertStats s;
+  {
+    const ScopedTimer insertion(stats.timing.depth_insertion);
+    s = vmap.insertDepth(depth, intrinsics, T_world_camera);
+  }
+  if (s.changed_voxels > 0) ++map_version;
+  // The frame of a confirmed pane may be mapped only now (it was outside the image at the touch).
+  if (s.changed_voxels > 0 && config.confirmed_glass_extension > 0)
+    for (const GlassSurface* g : smap.withState(SurfaceState::Confirmed))
+      if (extendToFrame(*g) > 0) ++map_version;
+}
+
+void Navigator::Impl::integrateDetections(const std::vector<GlassSurface>& detections) {
   if (detections.empty()) return;
-  impl_->smap.integrate(detections);
-  ++impl_->surface_version;
-  impl_->refreshConfirmedGlass();
+  {
+    const ScopedTimer fusion(stats.timing.surface_map);
+    smap.integrate(detections);
+  }
+  ++surface_version;
+  refreshConfirmedGlass();
 }
 
 void Navigator::addContactEvent(const ContactEvent& event, const Eigen::Isometry3d& T_world_body) {
@@ -198,6 +222,7 @@ void Navigator::addContactEvent(const ContactEvent& event, const Eigen::Isometry
 
 NavigatorCommand Navigator::step(double t, const VehicleState& state) {
   Impl& m = *impl_;
+  const ScopedTimer total(m.stats.timing.total);
   if (!std::isfinite(t)) fail("Navigator::step: time must be finite (got ", t, ")");
   if (!finiteState(state)) fail("Navigator::step: vehicle state must be finite");
   const long version = m.trajectory_version;

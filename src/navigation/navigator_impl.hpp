@@ -9,8 +9,8 @@
 #include "glassnav/planning/safety_check.hpp"
 
 #include <functional>
-#include <map>
 #include <limits>
+#include <map>
 #include <set>
 #include <vector>
 
@@ -75,11 +75,15 @@ struct Navigator::Impl {
   long checked_surface_version = -1;  // surfaces the safety check of the current trajectory has seen
   double last_check_time = -std::numeric_limits<double>::infinity();
   double next_retry_time = 0.0;
-  bool stepping_out = false;  // flying the short step out of the map's clearance (stepOut)
-  bool on_detour = false;     // flying a Smart detour chosen instead of a touch
+  bool stepping_out = false;                // flying the short step out of the map's clearance (stepOut)
+  bool on_detour = false;                   // flying a Smart detour chosen instead of a touch
   std::vector<int> confirmed_observations;  // per id: observations when last written to the glass layer
 
   // --- helpers (navigator.cpp) ---
+  /// Depth into the volumetric map, then confirmed glass extended to frames mapped only now.
+  void insertDepth(const DepthImageView& depth, const Eigen::Isometry3d& T_world_camera);
+  /// Single-frame detections into the surface map, then grown confirmed surfaces into the glass layer.
+  void integrateDetections(const std::vector<GlassSurface>& detections);
   bool faulted() const { return !faulted_modules.empty(); }
   /// Potential or unresolved and seen often enough to act on.
   bool actionable(const GlassSurface& s) const;
@@ -98,7 +102,8 @@ struct Navigator::Impl {
   void refreshConfirmedGlass();
   // Puts a confirmed surface into the glass layer, extended to its frame; returns the voxels added.
   long insertConfirmed(const GlassSurface& s);
-  // The in-plane extension of a confirmed surface up to its frame (NavigatorConfig::confirmed_glass_extension).
+  // The in-plane extension of a confirmed surface up to its frame
+  // (NavigatorConfig::confirmed_glass_extension).
   long extendToFrame(const GlassSurface& s);
 
   /// Runs `plan` on the replanner with the bounds margin, retrying as NavigatorConfig::bounds_margin says.

@@ -20,6 +20,7 @@ std::string describe(const ReplanResult& r) {
 }  // namespace
 
 ReplanResult Navigator::Impl::plan(const std::function<ReplanResult()>& run) {
+  const ScopedTimer timer(stats.timing.planning);
   obstacles.setBoundsMargin(config.bounds_margin);
   ReplanResult r = run();
   if (config.bounds_margin > 0 && r.status == PlanStatus::OutOfBounds) {
@@ -36,6 +37,7 @@ ReplanResult Navigator::Impl::plan(const std::function<ReplanResult()>& run) {
 
 ReplanResult Navigator::Impl::withMovingEnds(const ReplanResult& rest, const VehicleState& start,
                                              const GoalOptions& options) {
+  const ScopedTimer timer(stats.timing.planning);
   // The rest-to-rest plan's time scaling is exact; with the real end derivatives the same path is
   // solved again in closed form at a few uniform scales of its durations, the first within the limits
   // and free taken. Bounded work, unlike the time-scaling search with moving ends (see "Notes").

@@ -73,7 +73,11 @@ struct ContactBasedNavigator::Impl {
     last_attempt = t;
     last_check = t;
     ++stats.replans;
-    ReplanResult r = replanner.plan(state, *goal);
+    ReplanResult r;
+    {
+      const ScopedTimer timer(stats.timing.planning);
+      r = replanner.plan(state, *goal);
+    }
     if (r.ok()) {
       mode = NavigatorMode::Following;
       trajectory = std::make_shared<MinSnapTrajectory>(std::move(r.trajectory));
@@ -144,6 +148,7 @@ void ContactBasedNavigator::clearGoal() {
 }
 
 void ContactBasedNavigator::addDepth(const DepthImageView& depth, const Eigen::Isometry3d& T_world_camera) {
+  const ScopedTimer total(impl_->stats.timing.total), insertion(impl_->stats.timing.depth_insertion);
   impl_->map.insertDepth(depth, impl_->intrinsics, T_world_camera);
 }
 
@@ -155,6 +160,7 @@ void ContactBasedNavigator::addBumperContact(double t, const Eigen::Vector3d& co
 
 NavigatorCommand ContactBasedNavigator::step(double t, const VehicleState& state) {
   Impl& m = *impl_;
+  const ScopedTimer total(m.stats.timing.total);
   if (!m.goal) {
     if (m.mode != NavigatorMode::Idle || !m.trajectory) {
       m.mode = NavigatorMode::Idle;

@@ -142,7 +142,12 @@ void RunLoop::senseContact(double t) {
 void RunLoop::renderFrame(double t) {
   if (t < next_frame_ - 1e-9) return;
   next_frame_ += 1.0 / config_.camera_rate;
-  camera_.render(T_world_body_ * T_body_camera_, static_cast<std::uint64_t>(r_.frames), frame_);
+  std::vector<GlassInstance> instances;
+  {
+    const ScopedTimer timer(render_s_);
+    camera_.render(T_world_body_ * T_body_camera_, static_cast<std::uint64_t>(r_.frames), frame_);
+    if (!cb_) instances = instancesFromLabels(frame_.mask, frame_.confidence);
+  }
   frame_.timestamp = t;
   ++r_.frames;
   if (cb_) {  // vision ignored: depth only
@@ -151,7 +156,6 @@ void RunLoop::renderFrame(double t) {
                   *frame_.T_world_camera);
     return;
   }
-  std::vector<GlassInstance> instances = instancesFromLabels(frame_.mask, frame_.confidence);
   if (config_.method == SimMethod::Oracle) {  // the oracle's segmenter knows which panes are glass
     const auto opening = [&](const GlassInstance& g) {
       return !scene_.panes[static_cast<std::size_t>(g.label - 1)].glass;
@@ -251,6 +255,15 @@ RunResult RunLoop::run(const SimProgressFn& progress) {
   finishRun();
   r_.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   r_.peak_rss_mb = peakRssMb();
+  const NavigatorTiming& n = nav_ ? nav_->stats().timing : cb_->stats().timing;
+  RunTiming& timing = r_.timing;
+  timing.render = render_s_;
+  timing.depth_insertion = n.depth_insertion;
+  timing.detection = n.detection;
+  timing.surface_map = n.surface_map;
+  timing.planning = n.planning;
+  timing.navigator = n.own();
+  timing.other = r_.wall_time_s - render_s_ - n.total;
   return std::move(r_);
 }
 

@@ -61,6 +61,7 @@ class RunLoop {
   double goal_start_ = 0.0, goal_path_start_ = 0.0, hover_since_ = -1.0, first_goal_time_ = 0.0;
   bool in_collision_ = false, glass_contact_ = false, bumper_contact_ = false;
   double last_glass_contact_ = -1e300;
+  double render_s_ = 0.0;  // RunTiming::render [s]
 };
 
 }  // namespace glassnav::sim_detail

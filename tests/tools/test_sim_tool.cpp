@@ -6,6 +6,7 @@
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include <sys/wait.h>
 
@@ -53,6 +54,43 @@ void checkRunObject(const nlohmann::json& j) {
     CHECK((outcome == "confirmed" || outcome == "invalidated" || outcome == "aborted"));
   }
   CHECK(j.at("peak_rss_mb").get<double>() > 0);
+  // The wall time by stage: every stage non-negative, together the run's wall time.
+  const auto& timing = j.at("timing");
+  double sum = 0;
+  for (const char* key :
+       {"render", "depth_insertion", "detection", "surface_map", "planning", "navigator", "other"}) {
+    REQUIRE(timing.contains(key));
+    CHECK(timing.at(key).get<double>() >= -0.002);
+    sum += timing.at(key).get<double>();
+  }
+  CHECK(sum == Approx(j.at("wall_time_s").get<double>()).margin(0.01));
+  if (j.at("method") != "contact-based") CHECK(timing.at("detection").get<double>() > 0);
+  CHECK(timing.at("render").get<double>() > 0);
+  CHECK(timing.at("depth_insertion").get<double>() > 0);
+}
+
+// The progress lines of a tool's stderr ("[k/n] ..."; OctoMap writes its own notes there too).
+std::vector<std::string> progressLines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream is(text);
+  for (std::string line; std::getline(is, line);)
+    if (line.rfind("[", 0) == 0) out.push_back(line);
+  return out;
+}
+
+// The plot keeps everything it draws inside the image: its outermost columns and rows are background.
+void checkPlotBorder(const std::filesystem::path& png) {
+  const cv::Mat img = cv::imread(png.string(), cv::IMREAD_COLOR);
+  REQUIRE(!img.empty());
+  const int border = 3;
+  long drawn = 0;
+  for (int v = 0; v < img.rows; ++v)
+    for (int u = 0; u < img.cols; ++u) {
+      const bool edge = u >= img.cols - border || v >= img.rows - border || u < border || v < border;
+      if (edge && img.at<cv::Vec3b>(v, u) != cv::Vec3b(255, 255, 255)) ++drawn;
+    }
+  INFO(png.string() << ": " << img.cols << "x" << img.rows);
+  CHECK(drawn == 0);
 }
 
 }  // namespace
@@ -82,17 +120,37 @@ TEST_CASE("glassnav-sim: one run writes the JSON, the plot and the octomap", "[t
   }
   CHECK(invalidated == 1);
   CHECK(std::filesystem::file_size(dir / "run.png") > 1000);
+  checkPlotBorder(dir / "run.png");
   CHECK(std::filesystem::file_size(dir / "map.bt") > 100);
   CHECK(slurp(dir / "stdout.txt").find("reached") != std::string::npos);
+  // stderr is a file, not a terminal: one progress line per finished goal, no carriage returns.
+  const std::string err = slurp(dir / "stderr.txt");
+  CHECK(err.find('\r') == std::string::npos);
+  const std::size_t goals = j.at("goals").size();
+  const auto progress = progressLines(err);
+  REQUIRE(progress.size() == goals);
+  for (std::size_t i = 0; i < goals; ++i)
+    CHECK(progress[i].rfind("[" + std::to_string(i + 1) + "/" + std::to_string(goals) + "] ", 0) == 0);
 }
 
 TEST_CASE("glassnav-sim --benchmark: results.json, benchmark.md and one plot per method", "[tool]") {
   test::SimTempDir dir;
   const int rc = runTool({test::bundledScene("glass_door").string(), "--benchmark", "--runs", "1", "--out",
-                          (dir / "bench").string(), "--quiet"},
+                          (dir / "bench").string()},
                          dir);
-  INFO(slurp(dir / "stderr.txt"));
+  const std::string err = slurp(dir / "stderr.txt");
+  INFO(err);
   CHECK(rc == 0);
+  // Without a terminal: one line per finished run, e.g. "[3/5] proposed/paper seed 1: 31.2 s simulated, ...".
+  CHECK(err.find('\r') == std::string::npos);
+  const auto progress = progressLines(err);
+  REQUIRE(progress.size() == 5);
+  for (std::size_t i = 0; i < progress.size(); ++i) {
+    CHECK(progress[i].rfind("[" + std::to_string(i + 1) + "/5] ", 0) == 0);
+    CHECK(progress[i].find(" seed 1: ") != std::string::npos);
+    CHECK(progress[i].find(" s simulated, ") != std::string::npos);
+    CHECK(progress[i].find(", reached 1/1") != std::string::npos);
+  }
   const auto j = nlohmann::json::parse(slurp(dir / "bench" / "results.json"));
   CHECK(j.at("scene") == "glass_door");
   REQUIRE(j.at("runs").size() == 5);
@@ -111,8 +169,13 @@ TEST_CASE("glassnav-sim --benchmark: results.json, benchmark.md and one plot per
   CHECK(md.find("proposed (smart)") != std::string::npos);
   CHECK(slurp(dir / "stdout.txt").find("| contact-based |") != std::string::npos);
   for (const char* png :
-       {"non-contact.png", "contact-based.png", "proposed_paper.png", "proposed_smart.png", "oracle.png"})
-    CHECK(std::filesystem::exists(dir / "bench" / png));
+       {"non-contact.png", "contact-based.png", "proposed_paper.png", "proposed_smart.png", "oracle.png"}) {
+    REQUIRE(std::filesystem::exists(dir / "bench" / png));
+    checkPlotBorder(dir / "bench" / png);
+  }
+  CHECK(j.at("cpu_time_s").get<double>() > 0);
+  CHECK(j.at("timing").contains("render"));
+  CHECK(md.find("time by stage") != std::string::npos);
 }
 
 TEST_CASE("glassnav-sim: a collision makes the exit code non-zero; bad input is exit code 1", "[tool]") {
@@ -121,7 +184,8 @@ TEST_CASE("glassnav-sim: a collision makes the exit code non-zero; bad input is 
   Scene scene = loadScene(test::bundledScene("glass_door"));
   scene.start = Eigen::Vector3d(1.5, 0.8, 1.2);
   saveScene(scene, dir / "scene.json");
-  CHECK(runTool({(dir / "scene.json").string(), "--json", (dir / "run.json").string()}, dir) == 2);
+  CHECK(runTool({(dir / "scene.json").string(), "--json", (dir / "run.json").string(), "--quiet"}, dir) == 2);
+  CHECK(slurp(dir / "stderr.txt").empty());  // --quiet: no progress lines
   const auto j = nlohmann::json::parse(slurp(dir / "run.json"));
   CHECK(j.at("collisions").get<int>() >= 1);
   CHECK(j.at("terminated_safely") == false);

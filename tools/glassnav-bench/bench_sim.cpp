@@ -41,15 +41,29 @@ bench::StageResult runStage(const bench::Options& o, SimMethod method) {
   c.seed = o.seed;
   Simulator sim(doorScene(), c);
   double sim_time = 0, wall = 0, frames = 0;
+  RunTiming t;  // summed over the runs
   bench::StageResult r;
   r.samples_us = bench::timeIt(bench::count(o, 3, 1), [&] {
     const RunResult run = sim.run();
     sim_time += run.sim_time_s;
     wall += run.wall_time_s;
     frames += static_cast<double>(run.frames);
+    const RunTiming& x = run.timing;
+    t.render += x.render, t.depth_insertion += x.depth_insertion, t.detection += x.detection;
+    t.surface_map += x.surface_map, t.planning += x.planning, t.navigator += x.navigator, t.other += x.other;
   });
+  const double n = static_cast<double>(r.samples_us.size());
   r.extra.emplace_back("sim_seconds_per_wall_second", wall > 0 ? sim_time / wall : 0.0);
-  r.extra.emplace_back("frames_per_run", frames / static_cast<double>(r.samples_us.size()));
+  r.extra.emplace_back("frames_per_run", frames / n);
+  // Where a run's wall time goes (RunResult::timing), per run [s].
+  for (const auto& [name, seconds] : {std::pair{"render_s", t.render},
+                                      {"depth_insertion_s", t.depth_insertion},
+                                      {"detection_s", t.detection},
+                                      {"surface_map_s", t.surface_map},
+                                      {"planning_s", t.planning},
+                                      {"navigator_s", t.navigator},
+                                      {"other_s", t.other}})
+    r.extra.emplace_back(std::string("timing_") + name, seconds / n);
   return r;
 }
 

@@ -1,6 +1,7 @@
 // glassnav-sim: closed-loop simulation of one method over a scene, or the benchmark of tab:sim (every
 // method × runs). See docs/SIMULATION.md. Exit code 0; 1 on invalid input; 2 when any run collided; 3 when
 // a run ended early because the navigator or a planner failed (its "error" field says why).
+#include "../common/progress.hpp"
 #include "output.hpp"
 
 #include "glassnav/error.hpp"
@@ -11,6 +12,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -46,14 +48,20 @@ int exitCode(const std::vector<RunResult>& runs) {
   return collided ? 2 : failed ? 3 : 0;
 }
 
-bool showProgress(const Args& a) {
-  return !a.quiet && ::isatty(STDERR_FILENO);
+// User + system CPU time of this process so far [s].
+double cpuSeconds() {
+  rusage u{};
+  if (getrusage(RUSAGE_SELF, &u) != 0) return 0.0;
+  const auto sec = [](const timeval& v) {
+    return static_cast<double>(v.tv_sec) + 1e-6 * static_cast<double>(v.tv_usec);
+  };
+  return sec(u.ru_utime) + sec(u.ru_stime);
 }
 
-void bar(const char* what, double fraction, const std::string& tail) {
-  const int width = 30, filled = static_cast<int>(std::clamp(fraction, 0.0, 1.0) * width);
-  std::fprintf(stderr, "\r%s [%.*s%*s] %s\033[K", what, filled,
-               "==============================", width - filled, "", tail.c_str());
+std::string runLabel(const RunResult& r) {
+  std::string s = toString(r.method);
+  if (r.policy) s += std::string("/") + toString(*r.policy);
+  return s;
 }
 
 Scene loadWithGoals(const Args& a) {
@@ -75,15 +83,17 @@ int single(const Args& a) {
   c.policy = touchPolicyFromString(a.policy);
   c.seed = a.seed;
   Simulator sim(scene, c);
-  const bool progress = showProgress(a);
+  tools::Progress progress("sim", scene.goals.size(), a.quiet);
   const RunResult r = sim.run([&](const SimProgress& p) {
-    if (!progress) return;
     char tail[128];
-    std::snprintf(tail, sizeof tail, "goal %d/%d  t = %.0f s  %s", std::min(p.goal + 1, p.goals), p.goals,
-                  p.t, toString(p.mode));
-    bar("sim", static_cast<double>(p.goal) / p.goals, tail);
+    std::snprintf(tail, sizeof tail, "goal %d/%d, t = %.0f s simulated, %s", std::min(p.goal + 1, p.goals),
+                  p.goals, p.t, toString(p.mode));
+    progress.update(static_cast<std::size_t>(p.goal), tail);
   });
-  if (progress) std::fputs("\n", stderr);
+  const int reached = static_cast<int>(
+      std::count_if(r.goals.begin(), r.goals.end(), [](const GoalResult& g) { return g.reached; }));
+  progress.update(scene.goals.size(), "done, reached " + std::to_string(reached) + " goals");
+  progress.finish();
   std::cout << sim_tool::runSummary(r);
   if (!a.json.empty()) sim_tool::writeText(a.json, sim_tool::runToJson(r).dump(1) + "\n");
   if (!a.plot.empty()) sim_tool::plotRun(scene, r, a.plot);
@@ -105,30 +115,43 @@ int benchmark(const Args& a) {
   bc.threads = a.threads;
   bc.seed = a.seed;
   bc.simulator = baseConfig(a);
-  const bool progress = showProgress(a);
-  const auto start = std::chrono::steady_clock::now();
-  if (progress) bar("benchmark", 0.0, "starting");
-  const BenchmarkResult b = runBenchmark(scene, bc, [&](int done, int total, const RunResult& last) {
-    if (!progress) return;
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    char tail[160];
-    std::snprintf(tail, sizeof tail, "%d/%d runs  %.0f s elapsed, ~%.0f s left  (last: %s, %.0f m)", done,
-                  total, elapsed, elapsed / done * (total - done), toString(last.method), last.path_length_m);
-    bar("benchmark", static_cast<double>(done) / total, tail);
+  const std::size_t total = bc.methods.size() * static_cast<std::size_t>(std::max(0, bc.runs));
+  tools::Progress progress("benchmark", total, a.quiet);
+  const double cpu_start = cpuSeconds();
+  progress.update(0, "starting");
+  const BenchmarkResult b = runBenchmark(scene, bc, [&](int done, int, const RunResult& last) {
+    const auto reached =
+        std::count_if(last.goals.begin(), last.goals.end(), [](const GoalResult& g) { return g.reached; });
+    char line[200];
+    std::snprintf(line, sizeof line, "%s seed %llu: %.1f s simulated, %.1f s wall, reached %lld/%zu",
+                  runLabel(last).c_str(), static_cast<unsigned long long>(last.seed), last.sim_time_s,
+                  last.wall_time_s, static_cast<long long>(reached), last.goals.size());
+    progress.update(static_cast<std::size_t>(done), line);
   });
-  if (progress) std::fputs("\n", stderr);
+  progress.finish();
   const std::string table = sim_tool::markdownTable(b.summary);
   std::cout << table;
   char line[200];
+  const double cpu = cpuSeconds() - cpu_start;
   std::snprintf(line, sizeof line,
-                "\n%zu runs in %.1f s wall: %.0f simulated s, %.1f simulated s per wall s\n", b.runs.size(),
-                b.wall_time_s, b.sim_time_s, b.wall_time_s > 0 ? b.sim_time_s / b.wall_time_s : 0.0);
-  std::cout << line;
+                "\n%zu runs in %.1f s wall, %.1f s CPU: %.0f simulated s, %.1f simulated s per wall s\n",
+                b.runs.size(), b.wall_time_s, cpu, b.sim_time_s,
+                b.wall_time_s > 0 ? b.sim_time_s / b.wall_time_s : 0.0);
+  const RunTiming t = sim_tool::totalTiming(b.runs);
+  char stages[300];
+  std::snprintf(stages, sizeof stages,
+                "time by stage, summed over runs [s]: render %.1f, depth insertion %.1f, detection %.1f, "
+                "surface map %.1f, planning %.1f, navigator %.1f, other %.1f\n",
+                t.render, t.depth_insertion, t.detection, t.surface_map, t.planning, t.navigator, t.other);
+  std::cout << line << stages;
   std::filesystem::create_directories(a.out);
   const std::filesystem::path dir(a.out);
-  sim_tool::writeText((dir / "results.json").string(), sim_tool::benchmarkToJson(b).dump(1) + "\n");
+  nlohmann::json results = sim_tool::benchmarkToJson(b);
+  results["cpu_time_s"] = cpu;
+  sim_tool::writeText((dir / "results.json").string(), results.dump(1) + "\n");
   sim_tool::writeText((dir / "benchmark.md").string(), "# " + b.scene + ": " + std::to_string(bc.runs) +
-                                                           " runs per method\n\n" + table + line);
+                                                           " runs per method\n\n" + table + line + "\n" +
+                                                           stages);
   // fig:sim: the first run of each method.
   for (const BenchmarkMethod& m : bc.methods)
     for (const RunResult& r : b.runs)
@@ -168,7 +191,8 @@ int main(int argc, char** argv) {
   app.add_option("--camera-rate", a.camera_rate, "RGB-D frame rate [Hz] (0: the simulator default)");
   app.add_option("--max-memory-mb", a.max_memory_mb, "Address-space limit of the process (0: none) [MB]")
       ->capture_default_str();
-  app.add_flag("--quiet", a.quiet, "No progress bar");
+  app.add_flag("--quiet", a.quiet,
+               "No progress output (a bar on a terminal; otherwise one line per finished run or goal)");
   CLI11_PARSE(app, argc, argv);
   limitMemory(a.max_memory_mb);
   try {

@@ -41,6 +41,13 @@ nlohmann::json surfaceJson(const SurfaceRecord& s) {
 
 }  // namespace
 
+nlohmann::json timingToJson(const RunTiming& t) {  // declared in output.hpp
+  return {{"render", round3(t.render)},       {"depth_insertion", round3(t.depth_insertion)},
+          {"detection", round3(t.detection)}, {"surface_map", round3(t.surface_map)},
+          {"planning", round3(t.planning)},   {"navigator", round3(t.navigator)},
+          {"other", round3(t.other)}};
+}
+
 nlohmann::json runToJson(const RunResult& r) {
   nlohmann::json goals = nlohmann::json::array();
   for (const GoalResult& g : r.goals)
@@ -105,6 +112,7 @@ nlohmann::json runToJson(const RunResult& r) {
           {"frames", r.frames},
           {"sim_time_s", round3(r.sim_time_s)},
           {"wall_time_s", round3(r.wall_time_s)},
+          {"timing", timingToJson(r.timing)},
           {"log", log},
           {"track", track}};
 }
@@ -134,7 +142,19 @@ nlohmann::json benchmarkToJson(const BenchmarkResult& b) {
           {"summary", summary},
           {"wall_time_s", b.wall_time_s},
           {"sim_time_s", b.sim_time_s},
-          {"sim_seconds_per_wall_second", b.wall_time_s > 0 ? b.sim_time_s / b.wall_time_s : 0.0}};
+          {"sim_seconds_per_wall_second", b.wall_time_s > 0 ? b.sim_time_s / b.wall_time_s : 0.0},
+          {"timing", timingToJson(totalTiming(b.runs))}};
+}
+
+RunTiming totalTiming(const std::vector<RunResult>& runs) {
+  RunTiming sum;
+  for (const RunResult& r : runs) {
+    const RunTiming& t = r.timing;
+    sum.render += t.render, sum.depth_insertion += t.depth_insertion, sum.detection += t.detection;
+    sum.surface_map += t.surface_map, sum.planning += t.planning, sum.navigator += t.navigator;
+    sum.other += t.other;
+  }
+  return sum;
 }
 
 std::string markdownTable(const std::vector<MethodSummary>& summary) {

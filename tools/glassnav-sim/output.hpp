@@ -11,6 +11,10 @@ namespace glassnav::sim_tool {
 
 /// The one-run object of docs/SIMULATION.md.
 nlohmann::json runToJson(const RunResult& run);
+/// RunResult::timing as {"render": s, "depth_insertion": s, ...} [s].
+nlohmann::json timingToJson(const RunTiming& timing);
+/// The stages of every run added up (worker-thread seconds, so they exceed the wall time with threads) [s].
+RunTiming totalTiming(const std::vector<RunResult>& runs);
 /// results.json: {"scene", "runs", "summary"} plus timing.
 nlohmann::json benchmarkToJson(const BenchmarkResult& result);
 /// tab:sim as a markdown table (duration, path length, contacts avg/std, impacts, collisions, ratios).

@@ -13,6 +13,7 @@
 #include "glassnav/contact/contact_geometry.hpp"
 #include "glassnav/map/glass_surface_map.hpp"
 #include "glassnav/map/volumetric_map.hpp"
+#include "glassnav/navigation/timing.hpp"
 #include "glassnav/perception/glass_detector.hpp"
 #include "glassnav/planning/replanner.hpp"
 #include "glassnav/planning/touch_action.hpp"
@@ -169,6 +170,7 @@ struct NavigatorStats {
   int ignored_events = 0;  ///< Release events and Contact events after the touch's first one [-]
   int faults = 0;          ///< Fault events [-]
   std::vector<SmartDecision> smart_decisions;  ///< every Smart touch-or-detour decision
+  NavigatorTiming timing;                      ///< where the navigator's time went [s]
 };
 
 /// The navigator of fig:system. Not thread-safe: call from one loop.

@@ -41,6 +41,7 @@ struct ContactBasedStats {
   int collision_replans = 0;  ///< replans because new depth hit the trajectory [-]
   int bumper_contacts = 0;    ///< contacts reported by the bumper [-]
   long marked_voxels = 0;     ///< voxels marked occupied around contact points [-]
+  NavigatorTiming timing;     ///< where its time went (no detection, no surface map) [s]
 };
 
 /// The baseline's navigator: the same step()/NavigatorCommand contract as Navigator (modes Following,

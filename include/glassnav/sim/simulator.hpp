@@ -136,6 +136,17 @@ struct SurfaceRecord {
   bool pane_glass = false;  ///< whether that pane is real glass
 };
 
+/// Where the wall time of one run went (results.json `timing`) [s]. The stages add up to wall_time_s.
+struct RunTiming {
+  double render = 0.0;           ///< synthetic camera and glass instances from its labels [s]
+  double depth_insertion = 0.0;  ///< VolumetricMap::insertDepth [s]
+  double detection = 0.0;        ///< GlassDetector::detect [s]
+  double surface_map = 0.0;      ///< GlassSurfaceMap::integrate [s]
+  double planning = 0.0;         ///< A*, minimum-snap, time allocation and their collision checks [s]
+  double navigator = 0.0;        ///< the navigator's own logic (safety checks, decisions, glass layer) [s]
+  double other = 0.0;            ///< the rest: vehicle, ground truth, flex modules, contact detector [s]
+};
+
 /// Everything one run records (the JSON of glassnav-sim, docs/SIMULATION.md).
 struct RunResult {
   std::string scene;  ///< Scene::name
@@ -166,6 +177,7 @@ struct RunResult {
   double sim_time_s = 0.0;            ///< simulated time including calibration [s]
   double wall_time_s = 0.0;           ///< wall-clock time of the run [s]
   double peak_rss_mb = 0.0;           ///< peak resident memory of the process at the end of the run [MB]
+  RunTiming timing;                   ///< wall_time_s by stage [s]
   /// Non-empty when the run ended early because the navigator or a planner threw (the goals left are
   /// timeouts): the time and the exception's message.
   std::string error;
