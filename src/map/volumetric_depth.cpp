@@ -6,7 +6,9 @@
 #include "glassnav/map/volumetric_map.hpp"
 #include "volumetric_internal.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace glassnav {
 
@@ -44,29 +46,144 @@ void classify(VolumetricMap::Impl& m, const VolumetricMapConfig& c, const Eigen:
   ++st.used;
 }
 
-void integrate(VolumetricMap::Impl& m, const Eigen::Vector3d& origin, InsertStats& st) {
-  m.free_cells.clear();
-  const octomap::point3d o = toOcto(origin);
-  auto castTo = [&](std::uint64_t packed) {
-    if (!m.tree.computeRayKeys(o, m.tree.keyToCoord(unpackKey(packed)), m.ray)) return;
-    for (const auto& k : m.ray) m.free_cells.insert(packKey(k));
-  };
-  for (std::uint64_t h : m.hits.keys()) castTo(h);
-  for (std::uint64_t e : m.ends.keys()) {
-    castTo(e);
-    m.free_cells.insert(e);  // a clipped ray passes through its last voxel
+// Inserts the voxels of OcTree::computeRayKeys(origin, end) into `cells`: the same Amanatides–Woo
+// traversal with the same float and double arithmetic, so the same voxels. Inside the cube of `cells`
+// (every ray of a frame) it steps a cell index along with the key.
+void castRay(const octomap::OcTree& tree, const octomap::OcTreeKey& key_origin,
+             const octomap::point3d& origin, const octomap::point3d& end, LocalKeySet& cells) {
+  octomap::OcTreeKey key_end;
+  if (!tree.coordToKeyChecked(end, key_end) || key_origin == key_end) return;
+  // One voxel of margin: a traversal stays within a voxel of the box spanned by its two ends.
+  const long i_origin = cells.index(key_origin, 1), i_end = cells.index(key_end, 1);
+  const bool indexed = i_origin >= 0 && i_end >= 0;
+  const std::array<long, 3> strides = cells.strides();
+  if (indexed)
+    cells.insertAt(i_origin, key_origin);
+  else
+    cells.insert(key_origin);
+  octomap::point3d direction = end - origin;
+  const auto length = static_cast<float>(direction.norm());
+  direction /= length;
+  const double resolution = tree.getResolution();
+  int step[3];
+  double t_max[3], t_delta[3];
+  octomap::OcTreeKey current = key_origin;
+  for (unsigned i = 0; i < 3; ++i) {
+    step[i] = direction(i) > 0.0 ? 1 : direction(i) < 0.0 ? -1 : 0;
+    if (step[i] != 0) {
+      double border = tree.keyToCoord(current[i]);
+      border += static_cast<float>(step[i] * resolution * 0.5);
+      t_max[i] = (border - origin(i)) / direction(i);
+      t_delta[i] = resolution / std::fabs(direction(i));
+    } else {
+      t_max[i] = t_delta[i] = std::numeric_limits<double>::max();
+    }
   }
+  const long index_step[3] = {step[0] * strides[0], step[1] * strides[1], step[2] * strides[2]};
+  // OctoMap's choice of axis (the smallest t_max, ties to the later axis) without branches: the choice is
+  // data-dependent and would mispredict on every other step of an oblique ray.
+  const auto argmin = [&t_max] {
+    const bool first = t_max[0] < t_max[1];
+    const unsigned d01 = first ? 0u : 1u;
+    const double m01 = first ? t_max[0] : t_max[1];
+    return m01 < t_max[2] ? d01 : 2u;
+  };
+  long i = i_origin;
+  unsigned dim = argmin();
+  for (;;) {
+    current[dim] = static_cast<octomap::key_type>(current[dim] + step[dim]);
+    i += index_step[dim];
+    t_max[dim] += t_delta[dim];
+    if (indexed ? i == i_end : current == key_end) return;
+    dim = argmin();                   // t_max[dim] is now min(t_max), OctoMap's dist_from_origin
+    if (t_max[dim] > length) return;  // rounding missed key_end
+    if (indexed)
+      cells.insertAt(i, current);
+    else
+      cells.insert(current);
+  }
+}
+
+// Morton order with the tree's top level most significant: sorted keys are grouped by subtree at every
+// depth.
+std::uint64_t mortonCode(std::uint64_t packed) {
+  const auto spread = [](std::uint64_t v) {  // 16 bits → every third of 48
+    v &= 0xffff;
+    v = (v | (v << 16)) & 0x0000ff0000ffULL;
+    v = (v | (v << 8)) & 0x00f00f00f00fULL;
+    v = (v | (v << 4)) & 0x0c30c30c30c3ULL;
+    v = (v | (v << 2)) & 0x249249249249ULL;
+    return v;
+  };
+  return spread(packed) | (spread(packed >> 16) << 1) | (spread(packed >> 32) << 2);
+}
+
+// After lazy updates the inner nodes above the updated voxels are stale. This settles each of them the
+// way OcTree::updateNode does after every single update on its way back up (prune the node when its
+// eight children are equal leaves, else give it the maximum of its children), but once per inner node
+// instead of once per voxel and level. `codes` are the sorted Morton codes of the updated voxels.
+void settleInnerNodes(octomap::OcTree& tree, octomap::OcTreeNode* node, unsigned depth,
+                      const std::uint64_t* begin, const std::uint64_t* end) {
+  const unsigned tree_depth = tree.getTreeDepth();
+  if (depth >= tree_depth || !tree.nodeHasChildren(node)) return;
+  const unsigned shift = 3 * (tree_depth - 1 - depth);
+  for (const std::uint64_t* group = begin; group != end;) {
+    const auto child = static_cast<unsigned>((*group >> shift) & 7);
+    const std::uint64_t* next = group;
+    while (next != end && ((*next >> shift) & 7) == child) ++next;
+    if (tree.nodeChildExists(node, child))
+      settleInnerNodes(tree, tree.getNodeChild(node, child), depth + 1, group, next);
+    group = next;
+  }
+  if (!tree.pruneNode(node)) node->updateOccupancyChildren();
+}
+
+void integrate(VolumetricMap::Impl& m, const VolumetricMapConfig& c, const Eigen::Vector3d& origin,
+               InsertStats& st) {
+  const octomap::point3d o = toOcto(origin);
+  octomap::OcTreeKey key_origin;
+  if (!m.tree.coordToKeyChecked(o, key_origin)) return;  // checked by the callers already
+  m.free_cells.reset(key_origin, static_cast<int>(std::ceil(c.max_range / m.tree.getResolution())) + 2);
+  for (std::uint64_t h : m.hits.keys()) m.free_cells.markHit(h);
+  for (std::uint64_t h : m.hits.keys())
+    castRay(m.tree, key_origin, o, m.tree.keyToCoord(unpackKey(h)), m.free_cells);
+  for (std::uint64_t e : m.ends.keys()) {
+    const octomap::OcTreeKey k = unpackKey(e);
+    castRay(m.tree, key_origin, o, m.tree.keyToCoord(k), m.free_cells);
+    m.free_cells.insert(k);  // a clipped ray passes through its last voxel
+  }
+  // A voxel already at a clamping threshold does not change when updated toward it (OctoMap returns
+  // early after a search from the root): `saturation` remembers those voxels,
+  // so most of the voxels a moving camera sees again cost one hash probe. The tree is exactly the same.
+  // The voxels are updated lazily (leaves only) and their inner nodes settled once at the end.
+  const float clamp_min = m.tree.getClampingThresMinLog(), clamp_max = m.tree.getClampingThresMaxLog();
+  m.updated.clear();
   for (std::uint64_t f : m.free_cells.keys()) {
-    if (m.hits.contains(f)) continue;
-    const octomap::OcTreeNode* node = m.tree.updateNode(unpackKey(f), false, false);
+    if (m.free_cells.hit(f)) continue;
     ++st.free_voxels;
+    const SaturationFlags::State was = m.saturation.get(f);
+    if (was == SaturationFlags::Free) continue;
+    const octomap::OcTreeNode* node = m.tree.updateNode(unpackKey(f), false, true);
+    m.updated.push_back(mortonCode(f));
+    const bool saturated = node != nullptr && node->getLogOdds() <= clamp_min;
+    if (saturated || was != SaturationFlags::None)
+      m.saturation.set(f, saturated ? SaturationFlags::Free : SaturationFlags::None);
     if (m.refresh(f, node != nullptr && m.tree.isNodeOccupied(node))) ++st.changed_voxels;
   }
   for (std::uint64_t h : m.hits.keys()) {
-    const octomap::OcTreeNode* node = m.tree.updateNode(unpackKey(h), true, false);
     ++st.hit_voxels;
+    const SaturationFlags::State was = m.saturation.get(h);
+    if (was == SaturationFlags::Occupied) continue;
+    const octomap::OcTreeNode* node = m.tree.updateNode(unpackKey(h), true, true);
+    m.updated.push_back(mortonCode(h));
+    const bool saturated = node != nullptr && node->getLogOdds() >= clamp_max;
+    if (saturated || was != SaturationFlags::None)
+      m.saturation.set(h, saturated ? SaturationFlags::Occupied : SaturationFlags::None);
     if (m.refresh(h, node != nullptr && m.tree.isNodeOccupied(node))) ++st.changed_voxels;
   }
+  if (m.updated.empty() || m.tree.getRoot() == nullptr) return;
+  std::sort(m.updated.begin(), m.updated.end());
+  settleInnerNodes(m.tree, m.tree.getRoot(), 0, m.updated.data(), m.updated.data() + m.updated.size());
 }
 
 void checkOrigin(const octomap::OcTree& tree, const Eigen::Vector3d& origin, const char* who) {
@@ -133,7 +250,7 @@ InsertStats VolumetricMap::insertDepth(const DepthImageView& depth, const Pinhol
       classify(m, config_, origin, r * p_cam + origin, p_cam.norm(), st);
     }
   }
-  integrate(m, origin, st);
+  integrate(m, config_, origin, st);
   return st;
 }
 
@@ -164,7 +281,7 @@ InsertStats VolumetricMap::insertPointCloud(const std::vector<Eigen::Vector3d>& 
     }
     classify(m, config_, sensor_origin, p, (p - sensor_origin).norm(), st);
   }
-  integrate(m, sensor_origin, st);
+  integrate(m, config_, sensor_origin, st);
   return st;
 }
 

@@ -6,6 +6,7 @@
 
 #include <octomap/OcTree.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <unordered_map>
@@ -80,6 +81,85 @@ class FlatKeySet {
       slots_[j] = i;
     }
   }
+};
+
+/// Insertion-ordered set of the voxel keys the rays of one depth frame pass, plus the frame's hit voxels:
+/// a bit per cell of a cube of side 2·radius + 1 voxels centred on the sensor's voxel (every ray of a
+/// frame ends within max_range, so inside it), and FlatKeySets for keys outside it. The rays of a frame
+/// cross the voxels near the sensor thousands of times; a bit test in a cube that fits the cache is what
+/// keeps that cheap.
+class LocalKeySet {
+ public:
+  /// Empties the set and centres its cube on `centre`; `radius` [voxels] is clamped to kMaxRadius.
+  void reset(const octomap::OcTreeKey& centre, int radius) {
+    radius = std::clamp(radius, 0, kMaxRadius);
+    side_ = 2 * radius + 1;
+    const size_t words = (static_cast<size_t>(side_) * side_ * side_ + 63) / 64;
+    cells_.assign(words, 0);
+    hits_.assign(words, 0);
+    for (int a = 0; a < 3; ++a) lo_[a] = static_cast<int>(centre[a]) - radius;
+    keys_.clear();
+    far_cells_.clear();
+    far_hits_.clear();
+  }
+  /// Adds a voxel a ray passes; true when it was not in the set yet.
+  bool insert(const octomap::OcTreeKey& k) {
+    const long i = index(k);
+    if (i >= 0) return insertAt(i, k);
+    if (!far_cells_.insert(packKey(k))) return false;
+    keys_.push_back(packKey(k));
+    return true;
+  }
+  /// Marks a voxel that a reading ends in.
+  void markHit(std::uint64_t packed) {
+    const long i = index(unpackKey(packed));
+    if (i >= 0)
+      testAndSet(hits_, i);
+    else
+      far_hits_.insert(packed);
+  }
+  bool hit(std::uint64_t packed) const {
+    const long i = index(unpackKey(packed));
+    return i >= 0 ? (hits_[static_cast<size_t>(i) >> 6] >> (i & 63)) & 1u : far_hits_.contains(packed);
+  }
+  /// The voxels passed, in the order first inserted.
+  const std::vector<std::uint64_t>& keys() const { return keys_; }
+
+  /// Cell index of `k` when it lies inside the cube at least `margin` voxels from its faces, else −1.
+  long index(const octomap::OcTreeKey& k, int margin = 0) const {
+    const unsigned x = static_cast<unsigned>(k[0] - lo_[0] - margin),
+                   y = static_cast<unsigned>(k[1] - lo_[1] - margin),
+                   z = static_cast<unsigned>(k[2] - lo_[2] - margin);
+    const auto inner = static_cast<unsigned>(side_ - 2 * margin);
+    if (side_ - 2 * margin <= 0 || x >= inner || y >= inner || z >= inner) return -1;
+    const auto side = static_cast<size_t>(side_);
+    return static_cast<long>(((z + margin) * side + (y + margin)) * side + (x + margin));
+  }
+  /// Index steps of one voxel along x, y and z.
+  std::array<long, 3> strides() const { return {1L, side_, static_cast<long>(side_) * side_}; }
+  /// insert() for a key whose index(k) is `i` >= 0.
+  bool insertAt(long i, const octomap::OcTreeKey& k) {
+    if (testAndSet(cells_, i)) return false;
+    keys_.push_back(packKey(k));
+    return true;
+  }
+
+  static constexpr int kMaxRadius = 100;  // 201³ bits, 1 MB per bit set at most
+
+ private:
+  static bool testAndSet(std::vector<std::uint64_t>& bits, long i) {
+    std::uint64_t& word = bits[static_cast<size_t>(i) >> 6];
+    const std::uint64_t bit = std::uint64_t{1} << (i & 63);
+    const bool was = word & bit;
+    word |= bit;
+    return was;
+  }
+
+  std::vector<std::uint64_t> cells_, hits_;
+  int side_ = 0;
+  std::array<int, 3> lo_{0, 0, 0};
+  std::vector<std::uint64_t> keys_;
+  FlatKeySet far_cells_, far_hits_;
 };
 
 /// Open-addressing hash set of packed keys with deletion (backward-shift, no tombstones): the
@@ -157,6 +237,62 @@ class FlatHashSet {
   }
 };
 
+/// The voxels whose octree value sits at a clamping threshold (volumetric_depth.cpp): 2 bits per voxel
+/// over the map's bounds when it has them (spatially coherent, unlike a hash table), hash sets for the
+/// voxels outside.
+class SaturationFlags {
+ public:
+  enum State : unsigned { None = 0, Free = 1, Occupied = 2 };
+  /// Dense flags over keys [lo, hi] (inclusive) when they need at most `max_voxels`.
+  void enableDense(const octomap::OcTreeKey& lo, const octomap::OcTreeKey& hi, std::uint64_t max_voxels) {
+    std::uint64_t n = 1;
+    for (int a = 0; a < 3; ++a) {
+      lo_[a] = lo[a];
+      size_[a] = static_cast<int>(hi[a]) - static_cast<int>(lo[a]) + 1;
+      if (size_[a] <= 0) return;
+      n *= static_cast<std::uint64_t>(size_[a]);
+    }
+    if (n > max_voxels) return;
+    bits_.assign(static_cast<size_t>((n + 31) / 32), 0);
+  }
+  State get(std::uint64_t packed) const {
+    const long i = index(packed);
+    if (i >= 0) return static_cast<State>((bits_[static_cast<size_t>(i) >> 5] >> (2 * (i & 31))) & 3u);
+    return free_.contains(packed) ? Free : occupied_.contains(packed) ? Occupied : None;
+  }
+  void set(std::uint64_t packed, State state) {
+    const long i = index(packed);
+    if (i >= 0) {
+      std::uint64_t& word = bits_[static_cast<size_t>(i) >> 5];
+      const unsigned shift = 2 * static_cast<unsigned>(i & 31);
+      word = (word & ~(std::uint64_t{3} << shift)) | (std::uint64_t{state} << shift);
+      return;
+    }
+    if (state == Free)
+      free_.insert(packed);
+    else
+      free_.erase(packed);
+    if (state == Occupied)
+      occupied_.insert(packed);
+    else
+      occupied_.erase(packed);
+  }
+
+ private:
+  long index(std::uint64_t packed) const {
+    if (bits_.empty()) return -1;
+    const int x = static_cast<int>(packed & 0xffff) - lo_[0],
+              y = static_cast<int>((packed >> 16) & 0xffff) - lo_[1],
+              z = static_cast<int>((packed >> 32) & 0xffff) - lo_[2];
+    if (x < 0 || y < 0 || z < 0 || x >= size_[0] || y >= size_[1] || z >= size_[2]) return -1;
+    return (static_cast<long>(z) * size_[1] + y) * size_[0] + x;
+  }
+
+  std::vector<std::uint64_t> bits_;  // 2 bits per voxel of [lo_, lo_ + size_), empty when disabled
+  std::array<int, 3> lo_{0, 0, 0}, size_{0, 0, 0};
+  FlatHashSet free_, occupied_;
+};
+
 /// Inflated occupancy: for every voxel, how many occupied voxels have their centre within the
 /// inflation radius of its centre. A voxel with a non-zero count blocks the vehicle. Counts (rather than
 /// flags) let a voxel that turns free be removed exactly. Stored in 8³ bricks in a hash map, so memory
@@ -214,9 +350,11 @@ struct VolumetricMap::Impl {
   FlatHashSet glass;     // the confirmed-glass layer
   FlatHashSet occupied;  // keys occupied in tree or glass: what the cache holds
   InflationCache cache;
+  SaturationFlags saturation;  // voxels at a clamping threshold (volumetric_depth.cpp)
   // Per-insertion scratch, kept to avoid re-allocation.
-  FlatKeySet hits, ends, free_cells;
-  octomap::KeyRay ray;
+  FlatKeySet hits, ends;
+  LocalKeySet free_cells;
+  std::vector<std::uint64_t> updated;  // Morton codes of the voxels updated in the frame
 
   /// Re-evaluates the combined occupancy of `k` after an update and keeps the cache in step; true
   /// when it flipped.

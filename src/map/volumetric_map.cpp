@@ -162,10 +162,14 @@ VolumetricMap::VolumetricMap(VolumetricMapConfig config) : config_(std::move(con
   config_.validate();
   impl_ = std::make_unique<Impl>(config_);
   octomap::OcTreeKey lo, hi;
-  // 2^28 bits (32 MiB) covers e.g. 100 × 100 × 25 m at 0.1 m; larger bounds use the bricks alone.
+  // 2^28 bits (32 MiB) covers e.g. 100 × 100 × 25 m at 0.1 m; larger bounds use the bricks alone (and
+  // the saturation flags their hash sets).
   if (config_.bounds.bounded() && impl_->tree.coordToKeyChecked(toOcto(config_.bounds.min), lo) &&
       impl_->tree.coordToKeyChecked(toOcto(config_.bounds.max), hi))
+  {
     impl_->cache.enableDense(lo, hi, std::uint64_t{1} << 28);
+    impl_->saturation.enableDense(lo, hi, std::uint64_t{1} << 27);  // 32 MiB at most
+  }
 }
 
 VolumetricMap::~VolumetricMap() = default;

@@ -1,0 +1,160 @@
+// Depth integration is an optimised form of the plain OctoMap one (OcTree::computeRayKeys for every ray,
+// a non-lazy updateNode for every voxel): the octree it builds must be the same, node for node and value
+// for value, over frames that saturate voxels, prune space and clip rays at max_range.
+#include "glassnav/map/volumetric_map.hpp"
+
+#include <octomap/OcTree.h>
+#include <catch2/catch.hpp>
+
+#include <random>
+#include <sstream>
+#include <unordered_set>
+
+#include "../../src/map/volumetric_internal.hpp"
+
+using namespace glassnav;
+
+namespace {
+
+// The integration as OctoMap's own calls write it, with VolumetricMap's discretised rays and order.
+void referenceInsert(octomap::OcTree& tree, const VolumetricMapConfig& c,
+                     const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin) {
+  const octomap::point3d o(static_cast<float>(origin.x()), static_cast<float>(origin.y()),
+                           static_cast<float>(origin.z()));
+  std::vector<octomap::OcTreeKey> hits, ends, free_cells;
+  std::unordered_set<std::uint64_t> hit_set, end_set, free_set;
+  for (const Eigen::Vector3d& p : points) {
+    const double range = (p - origin).norm();
+    if (range < c.min_range) continue;
+    const Eigen::Vector3d q =
+        range > c.max_range ? Eigen::Vector3d(origin + (p - origin) * (c.max_range / range)) : p;
+    octomap::OcTreeKey k;
+    if (!tree.coordToKeyChecked(
+            octomap::point3d(static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())),
+            k))
+      continue;
+    if (range > c.max_range) {
+      if (end_set.insert(packKey(k)).second) ends.push_back(k);
+    } else if (hit_set.insert(packKey(k)).second) {
+      hits.push_back(k);
+    }
+  }
+  octomap::KeyRay ray;
+  const auto cast = [&](const octomap::OcTreeKey& k) {
+    if (!tree.computeRayKeys(o, tree.keyToCoord(k), ray)) return;
+    for (const auto& r : ray)
+      if (free_set.insert(packKey(r)).second) free_cells.push_back(r);
+  };
+  for (const auto& h : hits) cast(h);
+  for (const auto& e : ends) {
+    cast(e);
+    if (free_set.insert(packKey(e)).second) free_cells.push_back(e);
+  }
+  for (const auto& f : free_cells)
+    if (!hit_set.count(packKey(f))) tree.updateNode(f, false, false);
+  for (const auto& h : hits) tree.updateNode(h, true, false);
+}
+
+std::string serialise(const octomap::OcTree& tree) {
+  std::ostringstream os;
+  tree.write(os);  // the .ot format: structure and every node's log-odds
+  return os.str();
+}
+
+// A room with a wall, a pillar and free space beyond max_range, seen from `origin`: points on the
+// surfaces a ray toward each of `n` random directions meets first, or far away when it meets none.
+std::vector<Eigen::Vector3d> view(const Eigen::Vector3d& origin, int n, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector3d d(1.0, 0.8 * u(rng), 0.5 * u(rng));
+    d.normalize();
+    double t = 12.0;                                                // open: beyond max_range
+    if (d.x() > 1e-6) t = std::min(t, (6.0 - origin.x()) / d.x());  // wall x = 6 m
+    if (d.z() < -1e-6) t = std::min(t, -origin.z() / d.z());        // floor
+    // Pillar x ∈ [3, 3.4], y ∈ [0.5, 0.9] (slab test).
+    double t0 = 0.0, t1 = t;
+    for (int a = 0; a < 2; ++a) {
+      const double lo = a == 0 ? 3.0 : 0.5, hi = a == 0 ? 3.4 : 0.9;
+      if (std::abs(d[a]) < 1e-12) {
+        if (origin[a] < lo || origin[a] > hi) t1 = -1;
+        continue;
+      }
+      double ta = (lo - origin[a]) / d[a], tb = (hi - origin[a]) / d[a];
+      if (ta > tb) std::swap(ta, tb);
+      t0 = std::max(t0, ta), t1 = std::min(t1, tb);
+    }
+    if (t0 <= t1 && t0 > 0) t = t0;
+    points.push_back(origin + d * (t + noise(rng)));
+  }
+  return points;
+}
+
+}  // namespace
+
+TEST_CASE("VolumetricMap: depth integration builds exactly the octree of OctoMap's per-ray updates") {
+  VolumetricMapConfig c;
+  // 5 m: rays clipped at max_range; 15 m: rays longer than the dense cube (LocalKeySet::kMaxRadius).
+  c.max_range = GENERATE(5.0, 15.0);
+  // Bounded: dense saturation flags over part of the scene (the rest in hash sets); unbounded: hash sets.
+  if (GENERATE(false, true))
+    c.bounds = AxisAlignedBox{Eigen::Vector3d(-1, -3, -0.5), Eigen::Vector3d(4, 3, 3)};
+  VolumetricMap map(c);
+  octomap::OcTree reference(c.resolution);
+  reference.setProbHit(c.prob_hit);
+  reference.setProbMiss(c.prob_miss);
+  reference.setClampingThresMin(c.clamp_min);
+  reference.setClampingThresMax(c.clamp_max);
+  reference.setOccupancyThres(c.occupancy_threshold);
+
+  std::mt19937_64 rng(2024);
+  for (int frame = 0; frame < 40; ++frame) {
+    // A slow pass along y with the same views repeated, so that voxels saturate and free space prunes.
+    const Eigen::Vector3d origin(0.5 + 0.01 * frame, -1.0 + 0.05 * (frame / 2), 1.2 + 0.03 * (frame % 3));
+    const auto points = view(origin, 4000, rng);
+    map.insertPointCloud(points, origin);
+    referenceInsert(reference, c, points, origin);
+    INFO("max_range " << c.max_range << ", bounded " << c.bounds.bounded() << ", frame " << frame);
+    REQUIRE(map.octree().size() == reference.size());
+    REQUIRE(serialise(map.octree()) == serialise(reference));
+  }
+  // The test means something: the frames saturated voxels both ways, and the tree was pruned.
+  std::size_t saturated_free = 0, saturated_occupied = 0;
+  for (auto it = reference.begin_leafs(); it != reference.end_leafs(); ++it) {
+    saturated_free += it->getLogOdds() <= reference.getClampingThresMinLog();
+    saturated_occupied += it->getLogOdds() >= reference.getClampingThresMaxLog();
+  }
+  CHECK(saturated_free > 1000);
+  CHECK(saturated_occupied > 100);
+  CHECK(reference.getNumLeafNodes() < reference.calcNumNodes());
+  octomap::OcTree unpruned(reference);
+  unpruned.expand();
+  CHECK(unpruned.getNumLeafNodes() > reference.getNumLeafNodes());
+}
+
+TEST_CASE("LocalKeySet: insertion order and membership as a plain set, inside and outside its cube") {
+  std::mt19937_64 rng(7);
+  LocalKeySet set;
+  for (int round = 0; round < 3; ++round) {
+    const octomap::OcTreeKey centre(32768 + 10 * round, 32768, 32768 - 5 * round);
+    set.reset(centre, 6);
+    std::vector<std::uint64_t> order;
+    std::unordered_set<std::uint64_t> reference, hits;
+    std::uniform_int_distribution<int> off(-9, 9);  // the cube is ±6: some keys fall outside
+    for (int i = 0; i < 5000; ++i) {
+      const octomap::OcTreeKey k(static_cast<octomap::key_type>(centre[0] + off(rng)),
+                                 static_cast<octomap::key_type>(centre[1] + off(rng)),
+                                 static_cast<octomap::key_type>(centre[2] + off(rng)));
+      const bool added = reference.insert(packKey(k)).second;
+      CHECK(set.insert(k) == added);
+      if (added) order.push_back(packKey(k));
+      if (i % 7 == 0) {
+        set.markHit(packKey(k));
+        hits.insert(packKey(k));
+      }
+    }
+    CHECK(set.keys() == order);
+    for (std::uint64_t k : order) CHECK(set.hit(k) == (hits.count(k) == 1));
+  }
+}
