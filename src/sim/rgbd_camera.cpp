@@ -134,6 +134,7 @@ void RgbdCamera::render(const Eigen::Isometry3d& T_world_camera, std::uint64_t f
   makeOwn(f.mask);
   sim_detail::TraceStyle style;
   style.glass_tint = config_.glass_tint;
+  style.shade = config_.render_rgb;
   // Scratch images stay allocated per thread: fresh pages for every frame cost more than tracing.
   static thread_local sim_detail::TraceOutput t;
   const bool edge_noise = config_.mask_edge_noise > 0;

@@ -125,7 +125,10 @@ void traceScene(const SceneRaycaster& rc, const PinholeIntrinsics& K, const Eige
   out.depth.create(H, W, CV_32FC1);
   out.glass.create(H, W, CV_8UC1);
   out.labels.create(H, W, CV_16UC1);
-  out.rgb.create(H, W, CV_8UC3);
+  if (style.shade)
+    out.rgb.create(H, W, CV_8UC3);
+  else
+    out.rgb.release();
 
   // Bin solids and panes into tiles.
   const auto& solids = rc.solids();
@@ -201,7 +204,7 @@ void traceScene(const SceneRaycaster& rc, const PinholeIntrinsics& K, const Eige
         auto* drow = out.depth.ptr<float>(v);
         auto* grow = out.glass.ptr<std::uint8_t>(v);
         auto* lrow = out.labels.ptr<std::uint16_t>(v);
-        auto* crow = out.rgb.ptr<cv::Vec3b>(v);
+        auto* crow = style.shade ? out.rgb.ptr<cv::Vec3b>(v) : nullptr;
         const Eigen::Vector3d row_dir = R.col(2) + R.col(1) * ys[static_cast<std::size_t>(v)];
         for (int u = tx * kTile; u < std::min(W, (tx + 1) * kTile); ++u) {
           const Eigen::Vector3d d = row_dir + R.col(0) * xs[static_cast<std::size_t>(u)];
@@ -272,6 +275,7 @@ void traceScene(const SceneRaycaster& rc, const PinholeIntrinsics& K, const Eige
           drow[u] = best < inf ? static_cast<float>(best) : 0.0f;
           grow[u] = glass_crossed > 0;
           lrow[u] = static_cast<std::uint16_t>(label);
+          if (!crow) continue;
           Eigen::Vector3f c = background;
           if (hit) {
             c = hit_face >= 0 ? hit->face_color[static_cast<std::size_t>(hit_face)] : hit->inside_color;

@@ -14,6 +14,7 @@ struct TraceStyle {
   Eigen::Vector3d background{0.62, 0.66, 0.72};  // RGB where nothing is hit [-]
   Eigen::Vector3d tint{0.70, 0.86, 0.92};        // glass tint RGB [-]
   double glass_tint = 0.15;                      // blend weight per glass pane crossed [-]
+  bool shade = true;                             // false: out.rgb is released, not computed
 };
 
 struct TraceOutput {

@@ -51,6 +51,7 @@ RgbdCameraConfig simulatorCameraDefaults() {
   c.intrinsics.fx = c.intrinsics.fy = 160.0 / std::tan(87.0 / 2 * M_PI / 180.0);
   c.max_range = 8.0;
   c.depth_noise = true;
+  c.render_rgb = false;  // the simulated segmenter reads the labels; nothing in the loop reads colour
   return c;
 }
 

@@ -261,3 +261,21 @@ TEST_CASE("camera: configuration is validated") {
   bad.panes[0].confidence = 2;
   CHECK_THROWS_WITH(RgbdCamera(bad), "panes[0].confidence: must be in [0, 1] (got 2)");
 }
+
+TEST_CASE("camera: without RGB shading depth, mask and confidences are the same; rgb is empty") {
+  RgbdCameraConfig c;
+  c.mask_edge_noise = 2.0;  // every stream of the camera's noise in play
+  c.mask_dropout = 0.2;
+  RgbdCameraConfig no_rgb = c;
+  no_rgb.render_rgb = false;
+  const Scene s = paneScene(true);
+  for (std::uint64_t frame = 0; frame < 5; ++frame) {
+    const RgbdFrame a = RgbdCamera(s, c).render(lookingAlongX(), frame);
+    const RgbdFrame b = RgbdCamera(s, no_rgb).render(lookingAlongX(), frame);
+    CHECK(!a.rgb.empty());
+    CHECK(b.rgb.empty());
+    CHECK(cv::norm(a.depth, b.depth, cv::NORM_INF) == 0);
+    CHECK(cv::norm(a.mask, b.mask, cv::NORM_INF) == 0);
+    CHECK(a.confidence == b.confidence);
+  }
+}

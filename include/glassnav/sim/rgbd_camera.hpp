@@ -36,6 +36,10 @@ struct RgbdCameraConfig {
   double mask_dropout = 0.0;     ///< probability that a visible instance is missing from a frame's mask [-]
   double mask_edge_noise = 0.0;  ///< amplitude of the smooth random displacement of mask edges [px]
   std::uint64_t seed = 1;        ///< seed of depth noise and mask perturbations
+  /// Shade the RGB image. A consumer of depth and labels only (the closed-loop simulator, whose segmenter
+  /// reads the labels) turns it off: the frame's rgb is then empty and depth, mask and confidences are
+  /// the same as with it on.
+  bool render_rgb = true;
 
   /// Throws glassnav::Error naming the field and value.
   void validate() const;
