@@ -79,7 +79,6 @@ void castRay(const octomap::OcTree& tree, const octomap::OcTreeKey& key_origin,
       t_max[i] = t_delta[i] = std::numeric_limits<double>::max();
     }
   }
-  const long index_step[3] = {step[0] * strides[0], step[1] * strides[1], step[2] * strides[2]};
   // OctoMap's choice of axis (the smallest t_max, ties to the later axis) without branches: the choice is
   // data-dependent and would mispredict on every other step of an oblique ray.
   const auto argmin = [&t_max] {
@@ -88,19 +87,42 @@ void castRay(const octomap::OcTree& tree, const octomap::OcTreeKey& key_origin,
     const double m01 = first ? t_max[0] : t_max[1];
     return m01 < t_max[2] ? d01 : 2u;
   };
-  long i = i_origin;
   unsigned dim = argmin();
+  if (indexed) {
+    // The cell index and the packed key advance by constants per axis (keys stay inside the cube); t_max
+    // stays in registers (adding 0.0 leaves a value unchanged), which keeps the step-to-step dependency
+    // off the stack.
+    const long index_step[3] = {step[0] * strides[0], step[1] * strides[1], step[2] * strides[2]};
+    const std::uint64_t key_step[3] = {
+        static_cast<std::uint64_t>(static_cast<std::int64_t>(step[0])),
+        static_cast<std::uint64_t>(static_cast<std::int64_t>(step[1]) * 65536),
+        static_cast<std::uint64_t>(static_cast<std::int64_t>(step[2]) * 65536 * 65536)};
+    double tx = t_max[0], ty = t_max[1], tz = t_max[2];
+    const double dx = t_delta[0], dy = t_delta[1], dz = t_delta[2];
+    long i = i_origin;
+    std::uint64_t packed = packKey(key_origin);
+    for (;;) {
+      i += index_step[dim];
+      packed += key_step[dim];
+      tx += dim == 0 ? dx : 0.0;
+      ty += dim == 1 ? dy : 0.0;
+      tz += dim == 2 ? dz : 0.0;
+      if (i == i_end) return;
+      const bool first = tx < ty;
+      const double m01 = first ? tx : ty;
+      const bool third = !(m01 < tz);
+      dim = third ? 2u : (first ? 0u : 1u);
+      if ((third ? tz : m01) > length) return;  // rounding missed key_end (OctoMap's dist_from_origin)
+      cells.insertPackedAt(i, packed);
+    }
+  }
   for (;;) {
     current[dim] = static_cast<octomap::key_type>(current[dim] + step[dim]);
-    i += index_step[dim];
     t_max[dim] += t_delta[dim];
-    if (indexed ? i == i_end : current == key_end) return;
-    dim = argmin();                   // t_max[dim] is now min(t_max), OctoMap's dist_from_origin
-    if (t_max[dim] > length) return;  // rounding missed key_end
-    if (indexed)
-      cells.insertAt(i, current);
-    else
-      cells.insert(current);
+    if (current == key_end) return;
+    dim = argmin();
+    if (t_max[dim] > length) return;
+    cells.insert(current);
   }
 }
 
@@ -163,7 +185,7 @@ void integrate(VolumetricMap::Impl& m, const VolumetricMapConfig& c, const Eigen
     ++st.free_voxels;
     const SaturationFlags::State was = m.saturation.get(f);
     if (was == SaturationFlags::Free) continue;
-    const octomap::OcTreeNode* node = m.tree.updateNode(unpackKey(f), false, true);
+    const octomap::OcTreeNode* node = m.tree.updateLeafLazily(unpackKey(f), false);
     m.updated.push_back(mortonCode(f));
     const bool saturated = node != nullptr && node->getLogOdds() <= clamp_min;
     if (saturated || was != SaturationFlags::None)
@@ -174,7 +196,7 @@ void integrate(VolumetricMap::Impl& m, const VolumetricMapConfig& c, const Eigen
     ++st.hit_voxels;
     const SaturationFlags::State was = m.saturation.get(h);
     if (was == SaturationFlags::Occupied) continue;
-    const octomap::OcTreeNode* node = m.tree.updateNode(unpackKey(h), true, true);
+    const octomap::OcTreeNode* node = m.tree.updateLeafLazily(unpackKey(h), true);
     m.updated.push_back(mortonCode(h));
     const bool saturated = node != nullptr && node->getLogOdds() >= clamp_max;
     if (saturated || was != SaturationFlags::None)

@@ -138,9 +138,11 @@ class LocalKeySet {
   /// Index steps of one voxel along x, y and z.
   std::array<long, 3> strides() const { return {1L, side_, static_cast<long>(side_) * side_}; }
   /// insert() for a key whose index(k) is `i` >= 0.
-  bool insertAt(long i, const octomap::OcTreeKey& k) {
+  bool insertAt(long i, const octomap::OcTreeKey& k) { return insertPackedAt(i, packKey(k)); }
+  /// The same with the key packed (packKey).
+  bool insertPackedAt(long i, std::uint64_t packed) {
     if (testAndSet(cells_, i)) return false;
-    keys_.push_back(packKey(k));
+    keys_.push_back(packed);
     return true;
   }
 
@@ -293,6 +295,25 @@ class SaturationFlags {
   FlatHashSet free_, occupied_;
 };
 
+/// The octree, with a lazy update for voxels not known to sit at a clamping threshold (volumetric_depth.cpp)
+/// that skips OcTree::updateNode's early-abort search from the root. Where that search would have
+/// returned early (a voxel at the threshold the flags did not know of), the update leaves the value at
+/// the threshold and at most expands a pruned node, which settling the inner nodes prunes again: the
+/// tree ends the same.
+class DepthOcTree : public octomap::OcTree {
+ public:
+  using octomap::OcTree::OcTree;
+  octomap::OcTreeNode* updateLeafLazily(const octomap::OcTreeKey& key, bool occupied) {
+    bool created_root = false;
+    if (root == nullptr) {
+      root = new octomap::OcTreeNode();
+      ++tree_size;
+      created_root = true;
+    }
+    return updateNodeRecurs(root, created_root, key, 0, occupied ? prob_hit_log : prob_miss_log, true);
+  }
+};
+
 /// Inflated occupancy: for every voxel, how many occupied voxels have their centre within the
 /// inflation radius of its centre. A voxel with a non-zero count blocks the vehicle. Counts (rather than
 /// flags) let a voxel that turns free be removed exactly. Stored in 8³ bricks in a hash map, so memory
@@ -346,7 +367,7 @@ struct VolumetricMap::Impl {
   /// The sphere check of isFree() for one voxel.
   bool keyFree(const octomap::OcTreeKey& k, bool unknown_is_free) const;
 
-  octomap::OcTree tree;
+  DepthOcTree tree;
   FlatHashSet glass;     // the confirmed-glass layer
   FlatHashSet occupied;  // keys occupied in tree or glass: what the cache holds
   InflationCache cache;
