@@ -27,6 +27,10 @@ void YoloSegConfig::validate() const {
   require(mask_threshold > 0 && mask_threshold < 1, "YoloSegConfig.mask_threshold", mask_threshold,
           "must be in (0, 1)");
   require(max_detections >= 1, "YoloSegConfig.max_detections", max_detections, "must be >= 1");
+  require(std::isfinite(check_box_tolerance) && check_box_tolerance > 0, "YoloSegConfig.check_box_tolerance",
+          check_box_tolerance, "must be > 0 px");
+  require(std::isfinite(check_score_tolerance) && check_score_tolerance > 0,
+          "YoloSegConfig.check_score_tolerance", check_score_tolerance, "must be > 0");
 }
 
 Letterbox Letterbox::compute(cv::Size original, cv::Size input) {

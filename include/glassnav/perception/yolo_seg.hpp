@@ -34,6 +34,10 @@ struct YoloSegConfig {
   double nms_iou_threshold = 0.45;  ///< boxes overlapping a better one by more than this IoU are dropped [-]
   double mask_threshold = 0.5;      ///< sigmoid mask value above which a pixel is glass [-]
   int max_detections = 100;         ///< instances kept per image at most [-]
+  /// Load-time check: output0's boxes may differ from the raw head decoded in C++ by this much [px] and
+  /// its scores by check_score_tolerance [-]; more means OpenCV ran the head wrongly (e.g. a mis-split).
+  double check_box_tolerance = 0.01;
+  double check_score_tolerance = 1e-4;  ///< see check_box_tolerance [-]
 
   /// Throws glassnav::Error naming the field and value of the first invalid field.
   void validate() const;
@@ -72,12 +76,27 @@ struct YoloSegDecoded {
 YoloSegDecoded decodeYoloSeg(const cv::Mat& output0, const cv::Mat& output1, const Letterbox& lb,
                              const YoloSegConfig& config);
 
+/// What YoloSegSegmenter's loader did to the graph and what its load-time check measured.
+struct YoloSegModelInfo {
+  int splits_to_slices = 0;    ///< Split nodes with sizes rewritten as one Slice per part [-]
+  int constants_expanded = 0;  ///< broadcast constants written out at the full output shape [-]
+  int num_classes = 0;         ///< nc of the output layout [-]
+  int anchors = 0;             ///< N of output0 [1, 4 + nc + 32, N] [-]
+  /// True when the graph has the raw head [1, 64 + nc, N] (every YOLOv8 export) and output0 was
+  /// compared with it, decoded in C++ (DFL softmax, dist2bbox, strides 8/16/32, sigmoid).
+  bool head_checked = false;
+  double head_box_error = 0.0;    ///< largest box difference in that check [px]
+  double head_score_error = 0.0;  ///< largest score difference in that check [-]
+};
+
 /// YOLOv8-seg through cv::dnn. Not thread-safe (one network per instance).
 class YoloSegSegmenter : public GlassSegmenter {
  public:
-  /// Loads `model` (.onnx) and runs it once on a grey image to check its outputs. Throws glassnav::Error
-  /// naming the file for a missing, empty or unreadable model, and naming the shapes for outputs that are
-  /// not the YOLOv8-seg layout.
+  /// Loads `model` (.onnx, an Ultralytics export as written), rewrites what OpenCV 4.5–4.6 cannot run
+  /// (Splits with sizes → Slices, broadcast constants → full shape), and checks on a seeded noise image
+  /// that output0 equals the raw head decoded in C++, then runs it once on a grey image. Throws
+  /// glassnav::Error naming the file for a missing, empty or unreadable model, the node and op for one
+  /// it cannot serve, and the shapes for outputs that are not the YOLOv8-seg layout.
   explicit YoloSegSegmenter(const std::filesystem::path& model, YoloSegConfig config = {});
   ~YoloSegSegmenter() override;
   YoloSegSegmenter(YoloSegSegmenter&&) noexcept;
@@ -89,11 +108,14 @@ class YoloSegSegmenter : public GlassSegmenter {
   YoloSegDecoded segmentImage(const cv::Mat& bgr);
   std::string name() const override { return "yolo-seg"; }
   const YoloSegConfig& config() const { return config_; }
+  const YoloSegModelInfo& modelInfo() const { return info_; }
 
  private:
   struct Net;
+  void checkHead();
   std::filesystem::path model_;
   YoloSegConfig config_;
+  YoloSegModelInfo info_;
   std::unique_ptr<Net> net_;
 };
 
