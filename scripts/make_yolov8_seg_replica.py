@@ -31,7 +31,7 @@ Outputs (OUT_DIR/NAME.*):
 
 The weights, image and expected outputs are the same at every opset (one forward pass serves them all).
 
-Usage: make_yolov8_seg_replica.py OUT_DIR NAME --opsets 12,17 --nc 1|80 [--seed 1]
+Usage: make_yolov8_seg_replica.py OUT_DIR NAME --opsets 12,17 --nc 1|80 [--seed 1] [--variant ok]
 """
 import argparse
 import json
@@ -125,7 +125,7 @@ def emit_softmax_bins(g, x):
     return g.op("Transpose", [g.op("Softmax", [t], axis=3)], perm=[0, 3, 2, 1])
 
 
-def emit_head(g, feats, p, nc, n_anchor):
+def emit_head(g, feats, p, nc, n_anchor, variant="ok"):
     no = 4 * REG_MAX + nc
     levels, coefs = [], []
     for i, f in enumerate(feats):
@@ -151,8 +151,12 @@ def emit_head(g, feats, p, nc, n_anchor):
     x2y2 = g.op("Add", [a, rb])
     c_xy = g.op("Div", [g.op("Add", [x1y1, x2y2]), g.const(np.array(2.0, np.float32), "two")])
     wh = g.op("Sub", [x2y2, x1y1])
-    dbox = g.op("Mul", [g.op("Concat", [c_xy, wh], axis=1), g.const(strides[None].astype(np.float32), "strides")])
-    y = g.op("Concat", [dbox, g.op("Sigmoid", [cls])], axis=1)
+    s = g.const(strides[None].astype(np.float32), "strides")
+    if variant == "computed-broadcast":  # the strides as a computed tensor: a broadcast OpenCV 4.6 cannot run
+        s = g.op("Identity", [g.const(strides[None].astype(np.float32), "strides")])
+    dbox = g.op("Mul", [g.op("Concat", [c_xy, wh], axis=1), s])
+    scores = cls if variant == "no-sigmoid" else g.op("Sigmoid", [cls])  # no-sigmoid: output0 breaks its layout
+    y = g.op("Concat", [dbox, scores], axis=1)
     return g.op("Concat", [y, mc], axis=1)
 
 
@@ -164,7 +168,7 @@ def emit_proto(g, x, p):
     return emit_conv(g, emit_conv(g, y, p["cv2"]), p["cv3"])
 
 
-def build(params, nc, opset):
+def build(params, nc, opset, variant="ok"):
     g = Graph(opset)
     b = params["backbone"]
     x = "images"
@@ -179,7 +183,7 @@ def build(params, nc, opset):
     n4 = emit_c2f(g, g.op("Concat", [emit_conv(g, p3, h["conv16"], stride=2), p4], axis=1), h["c2f18"])
     n5 = emit_c2f(g, g.op("Concat", [emit_conv(g, n4, h["conv19"], stride=2), feats[9]], axis=1), h["c2f21"])
     n_anchor = ref.make_anchors(SIZE)[0].shape[1]
-    out0 = emit_head(g, [p3, n4, n5], params["head"], nc, n_anchor)
+    out0 = emit_head(g, [p3, n4, n5], params["head"], nc, n_anchor, variant)
     out1 = emit_proto(g, p3, params["proto"])
     for node in g.nodes:  # the export names the last Concat's and the last Mul's outputs
         node.output[:] = [{out0: "output0", out1: "output1"}.get(o, o) for o in node.output]
@@ -217,6 +221,8 @@ def main():
     parser.add_argument("--opsets", default="12,17", help="comma-separated opsets in [12, 17]")
     parser.add_argument("--nc", type=int, required=True, help="number of classes (1..1000)")
     parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--variant", choices=["ok", "no-sigmoid", "computed-broadcast"], default="ok",
+                        help="ok: the export; others: broken graphs for the loader's error tests (model only)")
     args = parser.parse_args()
     if not 1 <= args.nc <= 1000:
         raise SystemExit(f"--nc must be in [1, 1000] (got {args.nc})")
@@ -225,13 +231,17 @@ def main():
         raise SystemExit(f"--opsets must lie in [12, 17], python3-onnx 1.12's range (got {args.opsets})")
     os.makedirs(args.out_dir, exist_ok=True)
     base = os.path.join(args.out_dir, args.name)
-    params = ref.make_params(args.nc, args.seed)
+    params = ref.make_params(args.nc, args.seed, calibrate=args.variant == "ok")
     for opset in opsets:
-        onnx.save(build(params, args.nc, opset), f"{base}_op{opset}.onnx")
+        onnx.save(build(params, args.nc, opset, args.variant), f"{base}_op{opset}.onnx")
+    if args.variant != "ok":
+        return
 
     rgb = ref.crafted_image(SIZE)
     write_ppm(base + ".ppm", rgb)
-    out0, out1 = ref.forward(params, rgb.transpose(2, 0, 1)[None].astype(np.float64) / 255.0)
+    # The input exactly as the network gets it (cv::dnn::blobFromImage: float32 pixel × float32 1/255).
+    images = (rgb.transpose(2, 0, 1)[None].astype(np.float32) * np.float32(1.0 / 255.0)).astype(np.float64)
+    out0, out1 = ref.forward(params, images)
     out0.astype("<f4").tofile(base + ".output0.f32")
     out1.astype("<f4").tofile(base + ".output1.f32")
     threshold, dets = ref.decode(out0, out1, glass_class=0)

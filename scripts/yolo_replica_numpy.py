@@ -8,13 +8,15 @@ NM = 32
 REG_MAX = 16
 NMS_IOU = 0.45
 MASK_THRESHOLD = 0.5
+HIDDEN_STD = 0.6  # pre-activation spread of hidden convs: SiLU's smooth range keeps float32 errors small
 
 
 # ---------------------------------------------------------------- weights (YOLOv8n-seg widths)
-def conv_p(rng, c1, c2, k, std=1.0, mean=0.0):
+def conv_p(rng, c1, c2, k, std=None, mean=0.0):
     """Random weights; the first forward pass rescales each output channel to `std` around `mean` plus a
     seeded offset (as trained BatchNorm, folded, keeps activations in range)."""
     w = rng.standard_normal((c2, c1, k, k)) / np.sqrt(c1 * k * k)
+    std = HIDDEN_STD if std is None else std
     target = (std, mean + rng.standard_normal(c2) * 0.2 * std)
     return {"w": w.astype(np.float32), "b": np.zeros(c2, np.float32), "target": target}
 
@@ -29,7 +31,7 @@ def sppf_p(rng, c1, c2):
     return {"cv1": conv_p(rng, c1, c1 // 2, 1), "cv2": conv_p(rng, c1 // 2 * 4, c2, 1)}
 
 
-def make_params(nc, seed, size=640):
+def make_params(nc, seed, size=640, calibrate=True):
     rng = np.random.default_rng(seed)
     backbone = [("conv", conv_p(rng, 3, 16, 3)), ("conv", conv_p(rng, 16, 32, 3)), ("c2f", c2f_p(rng, 32, 32, 1, True)),
                 ("conv", conv_p(rng, 32, 64, 3)), ("c2f", c2f_p(rng, 64, 64, 2, True)),
@@ -42,7 +44,7 @@ def make_params(nc, seed, size=640):
     c2, c3, c4 = 64, max(64, min(nc, 100)), 32
     head = {"cv2": [], "cv3": [], "cv4": []}
     for ch in (64, 128, 256):
-        head["cv2"].append([conv_p(rng, ch, c2, 3), conv_p(rng, c2, c2, 3), conv_p(rng, c2, 4 * REG_MAX, 1, 1.5)])
+        head["cv2"].append([conv_p(rng, ch, c2, 3), conv_p(rng, c2, c2, 3), conv_p(rng, c2, 4 * REG_MAX, 1, 0.8)])
         cls = conv_p(rng, c3, nc, 1, 1.5, -3.0)
         cls["target"][1][0] += 1.5 if nc > 1 else 0.0  # glass (class 0) wins often enough among 80
         head["cv3"].append([conv_p(rng, ch, c3, 3), conv_p(rng, c3, c3, 3), cls])
@@ -51,7 +53,8 @@ def make_params(nc, seed, size=640):
           "b": (rng.standard_normal(64) * 0.05).astype(np.float32)}
     proto = {"cv1": conv_p(rng, 64, 64, 3), "up": up, "cv2": conv_p(rng, 64, 64, 3), "cv3": conv_p(rng, 64, NM, 1)}
     params = {"backbone": backbone, "neck": neck, "head": head, "proto": proto}
-    forward(params, crafted_image(size).transpose(2, 0, 1)[None] / 255.0)  # calibrates every conv
+    if calibrate:  # the first pass folds each conv's BatchNorm (broken variants for error tests skip it)
+        forward(params, crafted_image(size).transpose(2, 0, 1)[None] / 255.0)
     return params
 
 
@@ -90,8 +93,10 @@ def conv(x, p, act=True, stride=1):
     y = (p["w"].astype(np.float64).reshape(c2, -1) @ cols).reshape(c2, h, wd)
     if "target" in p:  # first pass: fold a BatchNorm that maps this channel to its target statistics
         std, mean = p.pop("target")
-        scale = std / np.maximum(y.std(axis=(1, 2)), 1e-6)
-        p["w"] = (p["w"] * scale[:, None, None, None]).astype(np.float32)
+        # One scale per layer, not per channel: a channel that hardly varies on the calibration image
+        # must not be amplified (that would make the replica ill-conditioned against float32 rounding).
+        scale = std / max(float(y.std()), 1e-6)
+        p["w"] = (p["w"] * scale).astype(np.float32)
         p["b"] = (mean - y.mean(axis=(1, 2)) * scale).astype(np.float32)
         y = (p["w"].astype(np.float64).reshape(c2, -1) @ cols).reshape(c2, h, wd)
     y = y + p["b"].astype(np.float64)[:, None, None]
@@ -166,13 +171,12 @@ def forward(params, images):
 
 
 # ---------------------------------------------------------------- decoding (docs/PERCEPTION.md)
-def choose_threshold(scores):
-    """A threshold keeping 8..30 candidates, in the widest gap between sorted scores (robust to 1e-5)."""
+def thresholds(scores):
+    """Thresholds keeping 8..30 candidates, each in a gap between sorted scores that float32 rounding
+    cannot close (>= 1e-4), widest gap first."""
     s = np.sort(scores)[::-1]
-    best_k = max(range(8, min(30, len(s) - 1)), key=lambda k: s[k - 1] - s[k])
-    if s[best_k - 1] - s[best_k] < 1e-4:
-        raise SystemExit("no threshold with a safe gap between scores")
-    return float((s[best_k - 1] + s[best_k]) / 2)
+    ks = sorted(range(8, min(30, len(s) - 1)), key=lambda k: s[k] - s[k - 1])
+    return [float((s[k - 1] + s[k]) / 2) for k in ks if s[k - 1] - s[k] >= 1e-4]
 
 
 def upsample_linear(m, factor):
@@ -193,22 +197,33 @@ def box_iou(a, b):
     return inter / (a[2] * a[3] + b[2] * b[3] - inter)
 
 
-def decode(out0, out1, glass_class):
-    o = out0[0]
-    nc = o.shape[0] - 4 - NM
-    cls = o[4:4 + nc]
-    best = cls.argmax(axis=0) == glass_class
-    threshold = choose_threshold(cls[glass_class][best])
-    cand = [a for a in np.flatnonzero(best) if cls[glass_class, a] >= threshold]
+def nms(o, cls, glass_class, threshold):
+    """Greedy NMS as glassnav's; None when an IoU lies within 1e-3 of the threshold (not robust)."""
+    cand = [a for a in np.flatnonzero(cls.argmax(axis=0) == glass_class) if cls[glass_class, a] >= threshold]
     cand.sort(key=lambda a: -cls[glass_class, a])
     kept = []
     for a in cand:
         box = (o[0, a] - o[2, a] / 2, o[1, a] - o[3, a] / 2, o[2, a], o[3, a])
         ious = [box_iou(box, k[1]) for k in kept]
         if any(abs(i - NMS_IOU) < 1e-3 for i in ious):
-            raise SystemExit("an IoU lies too close to the NMS threshold for a robust test")
+            return None
         if all(i <= NMS_IOU for i in ious) and len(kept) < 100:
             kept.append((a, box))
+    return kept
+
+
+def decode(out0, out1, glass_class):
+    """(threshold, detections): the first robust threshold and its detections with masks."""
+    o = out0[0]
+    nc = o.shape[0] - 4 - NM
+    cls = o[4:4 + nc]
+    best = cls.argmax(axis=0) == glass_class
+    for threshold in thresholds(cls[glass_class][best]):
+        kept = nms(o, cls, glass_class, threshold)
+        if kept is not None:
+            break
+    else:
+        raise SystemExit("no confidence threshold gives a robust NMS for the test")
     protos = out1[0].reshape(NM, -1)
     size = out1.shape[2] * 4
     dets = []

@@ -91,6 +91,25 @@ std::vector<Eigen::Vector2d> maskOutlineHull(const cv::Mat& mask, const cv::Rect
   return convexHull(std::move(corners));
 }
 
+InteriorDepth interiorOnPlane(const cv::Mat& mask, const cv::Rect& box, const DepthView& depth,
+                              const PinholeIntrinsics& intrinsics, const Plane& plane, double base,
+                              double quadratic, int max_points) {
+  // A pixel grid step that keeps about max_points samples of the box (the mask fills most of it).
+  const double cells = static_cast<double>(box.area()) / std::max(max_points, 1);
+  const int step = std::max(1, static_cast<int>(std::ceil(std::sqrt(cells))));
+  InteriorDepth out;
+  for (int v = box.y + step / 2; v < box.y + box.height; v += step)
+    for (int u = box.x + step / 2; u < box.x + box.width; u += step) {
+      if (!mask.at<std::uint8_t>(v, u)) continue;
+      const double z = depth.at(u, v);
+      if (z <= 0) continue;
+      ++out.valid;
+      const Eigen::Vector3d p = pixelRay(intrinsics, u, v) * z;
+      if (std::abs(plane.signedDistance(p)) <= base + quadratic * z * z) ++out.on_plane;
+    }
+  return out;
+}
+
 double medianDepth(const std::vector<Eigen::Vector3d>& points) {
   if (points.empty()) return 0.0;
   std::vector<double> z;

@@ -57,6 +57,20 @@ double medianDepth(const std::vector<Eigen::Vector3d>& points);
 /// RANSAC on ring points with the inlier threshold base + quadratic·z̄² (z̄ the median depth).
 PlaneFit fitRingPlane(const std::vector<Eigen::Vector3d>& points, RansacConfig ransac, double quadratic);
 
+/// Valid depth inside a mask measured against a plane.
+struct InteriorDepth {
+  int valid = 0;     ///< sampled mask pixels with valid depth [-]
+  int on_plane = 0;  ///< of which within the distance threshold of the plane [-]
+  double share() const { return valid > 0 ? static_cast<double>(on_plane) / valid : 0.0; }
+};
+
+/// Samples the mask's pixels (evenly, at most `max_points`), back-projects their valid depth and counts
+/// those within base + quadratic·z² of `plane` (camera frame): a solid surface lies on its ring's plane,
+/// glass shows depth behind it or none.
+InteriorDepth interiorOnPlane(const cv::Mat& mask, const cv::Rect& box, const DepthView& depth,
+                              const PinholeIntrinsics& intrinsics, const Plane& plane, double base,
+                              double quadratic, int max_points);
+
 /// Camera-frame ray through pixel (u, v) with unit z component.
 inline Eigen::Vector3d pixelRay(const PinholeIntrinsics& k, double u, double v) {
   return {(u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0};

@@ -45,6 +45,14 @@ void GlassDetectorConfig::validate() const {
           "must be >= 0 m^2");
   require(border_margin >= 1 && border_margin <= 64, "GlassDetectorConfig.border_margin", border_margin,
           "must be in [1, 64] px");
+  require(std::isfinite(solid_plane_distance) && solid_plane_distance > 0,
+          "GlassDetectorConfig.solid_plane_distance", solid_plane_distance, "must be > 0 m");
+  require(max_on_plane_share > 0 && max_on_plane_share <= 1, "GlassDetectorConfig.max_on_plane_share",
+          max_on_plane_share, "must be in (0, 1] (1: only all-solid interiors are rejected)");
+  require(min_interior_points >= 1, "GlassDetectorConfig.min_interior_points", min_interior_points,
+          "must be >= 1");
+  require(max_interior_points >= min_interior_points, "GlassDetectorConfig.max_interior_points",
+          max_interior_points, "must be >= min_interior_points");
 }
 
 const char* toString(DetectionRejection reason) {
@@ -65,6 +73,8 @@ const char* toString(DetectionRejection reason) {
       return "grazing_view";
     case DetectionRejection::DegeneratePolygon:
       return "degenerate_polygon";
+    case DetectionRejection::SolidSurface:
+      return "solid_surface";
   }
   return "unknown";
 }
@@ -187,6 +197,16 @@ FrameDetections GlassDetector::detectScaled(const cv::Mat& depth, double depth_s
     // Camera frame: the plane's normal toward the camera (at the origin), the side it is seen from.
     Plane plane_c = fit.plane;
     if (plane_c.offset < 0) plane_c = plane_c.flipped();
+    const InteriorDepth interior =
+        interiorOnPlane(inst.mask, box, view, intrinsics_, plane_c, config_.solid_plane_distance,
+                        config_.inlier_threshold_quadratic, config_.max_interior_points);
+    if (interior.valid >= config_.min_interior_points && interior.share() >= config_.max_on_plane_share) {
+      reject(DetectionRejection::SolidSurface,
+             detail::concat(interior.on_plane, " of ", interior.valid,
+                            " interior depth samples on the ring's plane (", interior.share(),
+                            " >= ", config_.max_on_plane_share, ")"));
+      continue;
+    }
 
     std::vector<Eigen::Vector3d> outline_c;
     bool grazing = false;

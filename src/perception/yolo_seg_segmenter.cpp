@@ -137,15 +137,23 @@ void YoloSegSegmenter::checkHead() {
   info_.head_checked = true;
 }
 
-YoloSegDecoded YoloSegSegmenter::segmentImage(const cv::Mat& bgr) {
+YoloSegTensors YoloSegSegmenter::infer(const cv::Mat& bgr) {
   if (bgr.empty() || bgr.type() != CV_8UC3)
     fail("YoloSegSegmenter: colour image must be non-empty CV_8UC3 BGR (got ", bgr.cols, "x", bgr.rows,
          ", OpenCV type ", bgr.type(), ")");
-  const Letterbox lb = Letterbox::compute(bgr.size(), cv::Size(config_.input_width, config_.input_height));
-  const auto outs = runNet(net_->net, inputBlob(letterboxImage(bgr, lb)), net_->outputs, config_);
-  YoloSegDecoded decoded = decodeYoloSeg(outs[0], outs[1], lb, config_);
-  info_.num_classes = outs[0].dims == 3 ? outs[0].size[1] - 4 - outs[1].size[1] : 0;
-  info_.anchors = outs[0].dims == 3 ? outs[0].size[2] : 0;
+  YoloSegTensors t;
+  t.letterbox = Letterbox::compute(bgr.size(), cv::Size(config_.input_width, config_.input_height));
+  auto outs = runNet(net_->net, inputBlob(letterboxImage(bgr, t.letterbox)), net_->outputs, config_);
+  t.output0 = std::move(outs[0]);
+  t.output1 = std::move(outs[1]);
+  return t;
+}
+
+YoloSegDecoded YoloSegSegmenter::segmentImage(const cv::Mat& bgr) {
+  const YoloSegTensors t = infer(bgr);
+  YoloSegDecoded decoded = decodeYoloSeg(t.output0, t.output1, t.letterbox, config_);
+  info_.num_classes = t.output0.dims == 3 ? t.output0.size[1] - 4 - t.output1.size[1] : 0;
+  info_.anchors = t.output0.dims == 3 ? t.output0.size[2] : 0;
   ++stats_.frames;
   stats_.instances += decoded.instances.size();
   stats_.suppressed += decoded.suppressed;

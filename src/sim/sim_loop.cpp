@@ -39,6 +39,11 @@ RgbdCameraConfig seeded(RgbdCameraConfig c, std::uint64_t seed) {
   return c;
 }
 
+SegmenterNoiseConfig seeded(SegmenterNoiseConfig c, std::uint64_t seed) {
+  c.seed = seed ^ 0x51ed270b27a1f3c5ULL;  // its own stream
+  return c;
+}
+
 SimFlexSensorConfig seeded(SimFlexSensorConfig c, std::uint64_t seed) {
   c.seed = seed ^ 0x9e3779b97f4a7c15ULL;  // a stream of its own, apart from the camera's
   return c;
@@ -61,6 +66,7 @@ RunLoop::RunLoop(const Scene& scene, const SimulatorConfig& config, const Naviga
       cb_(cb),
       camera_config_(seeded(config.camera, config.seed)),
       camera_(scene, camera_config_),
+      segmenter_noise_(seeded(config.segmenter_noise, config.seed)),
       truth_(scene),
       flex_(truth_, navigator.contact, seeded(config.flex, config.seed)),
       detector_(flex_.modules(), config.flex_detector),
@@ -158,6 +164,7 @@ void RunLoop::renderFrame(double t) {
     };
     instances.erase(std::remove_if(instances.begin(), instances.end(), opening), instances.end());
   }
+  instances = segmenter_noise_.apply(std::move(instances), frame_.mask, frame_.depth);  // off: unchanged
   nav_->addFrame(frame_, instances);
 }
 

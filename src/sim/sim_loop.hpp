@@ -34,6 +34,7 @@ class RunLoop {
   ContactBasedNavigator* cb_;
   RgbdCameraConfig camera_config_;
   RgbdCamera camera_;
+  SegmenterNoise segmenter_noise_;
   SceneTruth truth_;
   SimulatedFlexSensor flex_;
   FlexContactDetector detector_;

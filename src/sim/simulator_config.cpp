@@ -102,6 +102,7 @@ void SimulatorConfig::validate() const {
   require(std::isfinite(record_interval) && record_interval > 0, "SimulatorConfig.record_interval",
           record_interval, "must be finite and > 0 s");
   camera.validate();
+  segmenter_noise.validate();
   flex.validate();
   flex_detector.validate();
   navigator.validate();

@@ -291,3 +291,67 @@ TEST_CASE("detector: metric CV_32F depth gives the same result as scaled CV_16U"
   REQUIRE(b.surfaces.size() == 1);
   CHECK((a.surfaces[0].centroid - b.surfaces[0].centroid).norm() < 1e-6);
 }
+
+TEST_CASE("detector: a proposal whose interior depth lies on its ring's plane is a solid surface") {
+  SynthPane pane;
+  test::SynthOptions o;
+  o.wall = true;  // the pane's plane continues as a wall around the frame
+  o.noise_sigma = 0.003, o.noise_quadratic = 0.002;
+  const RgbdFrame f = test::renderSynthetic({pane}, test::lookAtPose({0, 0.4, 1.2}, pane.center), o);
+  MaskSegmenter seg;
+  std::vector<GlassInstance> inst = seg.segment(f);
+  REQUIRE(inst.size() == 1);
+  // A confident false positive on the wall beside the pane (as a segmenter fires on a textured wall).
+  GlassInstance blob;
+  blob.mask = cv::Mat::zeros(f.depth.size(), CV_8UC1);
+  blob.box = cv::Rect(20, 120, 110, 160);
+  blob.mask(blob.box).setTo(255);
+  blob.confidence = 0.95;
+  blob.label = 7;
+  inst.push_back(blob);
+  GlassDetector det{o.intrinsics};
+  const auto out = det.detect(f, inst);
+  REQUIRE(out.surfaces.size() == 1);  // the pane, its background 3 m behind the glass
+  CHECK(out.labels[0] == 1);
+  REQUIRE(out.rejected.size() == 1);
+  CHECK(out.rejected[0].label == 7);
+  CHECK(out.rejected[0].reason == DetectionRejection::SolidSurface);
+  CHECK_THAT(out.rejected[0].detail, Catch::Contains("interior depth samples on the ring's plane"));
+  CHECK(det.stats().rejected[static_cast<size_t>(DetectionRejection::SolidSurface)] == 1);
+  CHECK(std::string(toString(DetectionRejection::SolidSurface)) == "solid_surface");
+
+  // An opaque panel in the frame (depth 1 cm behind its plane) is no glass either; furniture 0.3 m
+  // behind a pane and glass with invalid depth stay glass.
+  for (double behind : {0.01, 0.3}) {
+    test::SynthOptions near = o;
+    near.wall = false;
+    near.background_distance = behind;
+    const RgbdFrame g = test::renderSynthetic({pane}, test::lookAtPose({0, 0.4, 1.2}, pane.center), near);
+    GlassDetector d{near.intrinsics};
+    const auto r = detectFrame(d, g);
+    CHECK(r.surfaces.size() == (behind > 0.1 ? 1u : 0u));
+  }
+  SynthPane invalid = pane;
+  invalid.glass_depth_invalid = true;
+  GlassDetector d{o.intrinsics};
+  CHECK(detectFrame(d, test::renderSynthetic({invalid}, test::lookAtPose({0, 0.4, 1.2}, pane.center), o))
+            .surfaces.size() == 1);
+}
+
+TEST_CASE("detector: solid-surface fields are validated") {
+  GlassDetectorConfig c;
+  c.solid_plane_distance = 0;
+  CHECK_THROWS_WITH(c.validate(), "GlassDetectorConfig.solid_plane_distance must be > 0 m (got 0)");
+  c = {};
+  c.max_on_plane_share = 1.5;
+  CHECK_THROWS_WITH(c.validate(),
+                    "GlassDetectorConfig.max_on_plane_share must be in (0, 1] (1: only "
+                    "all-solid interiors are rejected) (got 1.5)");
+  c = {};
+  c.min_interior_points = 0;
+  CHECK_THROWS_WITH(c.validate(), "GlassDetectorConfig.min_interior_points must be >= 1 (got 0)");
+  c = {};
+  c.max_interior_points = 10;
+  CHECK_THROWS_WITH(c.validate(),
+                    "GlassDetectorConfig.max_interior_points must be >= min_interior_points (got 10)");
+}

@@ -8,6 +8,8 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -119,5 +121,58 @@ TEST_CASE("glassnav-replay: masks, depth cue and bad arguments on a rendered cor
     CHECK_THAT(readText(dir.path / "log.txt"), Catch::Contains("empty.onnx' is empty"));
   }
 }
+
+#ifdef GLASSNAV_YOLO_REPLICA_DIR
+// Every YOLOv8n-seg replica (test_yolo_replica.cpp) through the tool as a user runs it: --model M.onnx on
+// a one-frame sequence of the crafted image; the instances it writes equal the numpy truth.
+TEST_CASE("glassnav-replay: --model runs every YOLOv8n-seg replica and decodes it exactly") {
+  const std::filesystem::path replicas = GLASSNAV_YOLO_REPLICA_DIR;
+  Dir dir("glassnav_test_replay_replica");
+  std::stringstream list(GLASSNAV_YOLO_REPLICAS);
+  for (std::string nc; std::getline(list, nc, ',');) {
+    const std::string name = "yolov8n_seg_nc" + nc;
+    const auto meta = nlohmann::json::parse(readText(replicas / (name + ".json")));
+    const auto seq = dir.path / ("seq_" + nc);
+    PinholeIntrinsics k;
+    k.width = k.height = 640;
+    k.cx = k.cy = 319.5;
+    TumSequenceWriter writer(seq, SequenceCamera{k, 5000.0});
+    RgbdFrame f;
+    f.rgb = cv::imread((replicas / (name + ".ppm")).string());
+    f.depth = cv::Mat::zeros(640, 640, CV_16UC1);
+    f.depth_scale = 5000.0;
+    f.T_world_camera = Eigen::Isometry3d::Identity();
+    writer.write(f);
+    writer.close();
+    for (const char* opset : {"12", "17"}) {
+      const auto out = dir.path / ("out_" + nc + "_" + opset);
+      const std::string model = (replicas / (name + "_op" + opset + ".onnx")).string();
+      std::ostringstream args;
+      args.precision(17);
+      args << seq.string() << " --model " << model << " --imgsz 640 --confidence "
+           << meta.at("confidence_threshold").get<double>() << " --instances --quiet --out " << out.string();
+      const int rc = runTool(args.str(), dir.path / "log.txt");
+      INFO(name << " opset " << opset << ": " << readText(dir.path / "log.txt"));
+      REQUIRE(rc == 0);
+      std::vector<std::filesystem::path> jsons;
+      for (const auto& e : std::filesystem::directory_iterator(out / "instances"))
+        if (e.path().extension() == ".json") jsons.push_back(e.path());
+      REQUIRE(jsons.size() == 1);
+      const auto got = nlohmann::json::parse(readText(jsons[0])).at("instances");
+      const auto& truth = meta.at("detections");
+      REQUIRE(got.size() == truth.size());
+      for (std::size_t i = 0; i < truth.size(); ++i) {
+        CHECK(std::abs(got[i].at("confidence").get<double>() - truth[i].at("score").get<double>()) <= 1e-5);
+        const cv::Mat a = cv::imread((out / "instances" / got[i].at("mask").get<std::string>()).string(),
+                                     cv::IMREAD_GRAYSCALE) > 0;
+        const cv::Mat b = cv::imread((replicas / truth[i].at("mask").get<std::string>()).string(),
+                                     cv::IMREAD_GRAYSCALE) > 0;
+        const double inter = cv::countNonZero(a & b), uni = cv::countNonZero(a | b);
+        CHECK(inter / uni >= 0.99);
+      }
+    }
+  }
+}
+#endif  // GLASSNAV_YOLO_REPLICA_DIR
 
 #endif  // GLASSNAV_REPLAY_TOOL

@@ -3,7 +3,7 @@
 find_package(nlohmann_json 3.2 REQUIRED)
 glassnav_add_test(tools
   SOURCES test_scene_truth.cpp test_flex_sim.cpp test_contact_based.cpp test_scenarios.cpp test_sim_tool.cpp
-          test_random_scene.cpp
+          test_random_scene.cpp test_segmenter_noise.cpp
   LINK glassnav::sim nlohmann_json::nlohmann_json)
 if(TARGET glassnav-sim)
   # The end-to-end tests run the built tool.
@@ -19,3 +19,8 @@ target_link_libraries(soak PRIVATE glassnav::sim nlohmann_json::nlohmann_json)
 glassnav_target_defaults(soak)
 add_test(NAME tools.soak COMMAND soak ${GLASSNAV_SOAK_SCENES})
 set_tests_properties(tools.soak PROPERTIES LABELS "tools;soak" TIMEOUT 1500)
+# The same with a real segmenter's errors on the masks (SegmenterNoiseConfig): also fails on more than
+# 0.2 wall touches per proposed run.
+set(GLASSNAV_SOAK_NOISE_SCENES 3 CACHE STRING "Random scenes in the ctest soak run with segmenter noise")
+add_test(NAME tools.soak_segmenter_noise COMMAND soak ${GLASSNAV_SOAK_NOISE_SCENES} 1 2 --segmenter-noise)
+set_tests_properties(tools.soak_segmenter_noise PROPERTIES LABELS "tools;soak" TIMEOUT 1500)

@@ -2,9 +2,13 @@
 // when the proposed method collides or impacts, misses a goal that the oracle reached, or a run ends
 // with an error or past its bound in simulated time. Prints the counts as JSON on stdout.
 //
-//   soak N [first_seed] [threads]        e.g. soak 10 (CI), soak 200 (docs/RELIABILITY.md)
+//   soak N [first_seed] [threads] [--segmenter-noise]   e.g. soak 10 (CI), soak 200 (docs/RELIABILITY.md)
+//     --segmenter-noise: a real segmenter's errors on the masks (SegmenterNoiseConfig defaults); then it
+//     also fails when proposed touches walls (a touch aimed at no pane) more than 0.2 times per run on
+//     average, and reports goals the oracle reached but proposed missed without failing on them
 //   soak --scene SEED OUT.json           writes one random scene, to replay it with glassnav-sim
 #include "glassnav/error.hpp"
+#include "glassnav/geometry/polygon.hpp"
 #include "glassnav/io/scene.hpp"
 #include "glassnav/sim/benchmark.hpp"
 #include "glassnav/sim/random_scene.hpp"
@@ -12,8 +16,8 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
-#include <map>
 #include <iostream>
+#include <map>
 #include <string>
 
 using namespace glassnav;
@@ -22,20 +26,41 @@ namespace {
 
 struct Counts {
   int runs = 0, goals = 0, reached = 0, collisions = 0, impacts = 0, contacts = 0, errors = 0, overtime = 0;
+  int wall_touches = 0;
   double sim_time = 0.0;
 };
 
+// A touch aimed at no pane (glass or opening) of the scene: at a false positive on a wall or a box.
+// Its point is the contact point or the aim point; a pane within 0.3 m of it, frame included, owns it.
+int wallTouches(const Scene& scene, const RunResult& r) {
+  int n = 0;
+  for (const TouchRecord& t : r.touches) {
+    bool on_pane = false;
+    for (const ScenePane& pane : scene.panes) {
+      const PaneGeometry g = paneGeometry(pane);
+      const Eigen::Vector2d q = g.plane_frame.to2d(t.point);
+      const bool near_plane = std::abs(g.plane().signedDistance(t.point)) < 0.3;
+      if (near_plane && (contains(g.frame_outline, q) || distanceToPolygon(g.frame_outline, q) < 0.3))
+        on_pane = true;
+    }
+    n += on_pane ? 0 : 1;
+  }
+  return n;
+}
+
 nlohmann::json toJson(const Counts& c) {
-  return {{"runs", c.runs},         {"goals", c.goals},       {"reached", c.reached},
-          {"collisions", c.collisions}, {"impacts", c.impacts}, {"contacts", c.contacts},
-          {"errors", c.errors},     {"overtime", c.overtime}, {"sim_time_s", c.sim_time}};
+  return {{"runs", c.runs},           {"goals", c.goals},
+          {"reached", c.reached},     {"collisions", c.collisions},
+          {"impacts", c.impacts},     {"contacts", c.contacts},
+          {"errors", c.errors},       {"overtime", c.overtime},
+          {"sim_time_s", c.sim_time}, {"wall_touches", c.wall_touches}};
 }
 
 }  // namespace
 
 int main(int argc, char** argv) try {
   if (argc < 2 || std::string(argv[1]) == "--help") {
-    std::cerr << "usage: soak N [first_seed] [threads] | soak --scene SEED OUT.json\n";
+    std::cerr << "usage: soak N [first_seed] [threads] [--segmenter-noise] | soak --scene SEED OUT.json\n";
     return argc < 2 ? 1 : 0;
   }
   if (std::string(argv[1]) == "--scene") {
@@ -43,11 +68,16 @@ int main(int argc, char** argv) try {
     saveScene(randomScene(std::stoull(argv[2])), argv[3]);
     return 0;
   }
-  const int n = std::stoi(argv[1]);
-  const std::uint64_t first = argc > 2 ? std::stoull(argv[2]) : 1;
+  std::vector<std::string> pos;
+  bool noise = false;
+  for (int i = 1; i < argc; ++i)
+    (std::string(argv[i]) == "--segmenter-noise" ? (void)(noise = true) : pos.push_back(argv[i]));
+  const int n = std::stoi(pos.at(0));
+  const std::uint64_t first = pos.size() > 1 ? std::stoull(pos[1]) : 1;
   BenchmarkConfig bc;
   bc.runs = 1;
-  bc.threads = argc > 3 ? std::stoi(argv[3]) : 2;
+  bc.threads = pos.size() > 2 ? std::stoi(pos[2]) : 2;
+  bc.simulator.segmenter_noise.enabled = noise;
   bc.validate();
   const double bound_per_goal = bc.simulator.goal_timeout + 10.0;  // a goal never runs past its timeout
 
@@ -71,6 +101,7 @@ int main(int argc, char** argv) try {
       c.collisions += r.collisions;
       c.impacts += r.impacts;
       c.contacts += r.contacts;
+      c.wall_touches += wallTouches(scene, r);
       c.sim_time += r.sim_time_s;
       const auto fail_run = [&](const std::string& why) {
         ++violations;
@@ -85,8 +116,14 @@ int main(int argc, char** argv) try {
       for (size_t k = 0; oracle && k < r.goals.size() && k < oracle->goals.size(); ++k)
         if (oracle->goals[k].reached && !r.goals[k].reached) {
           ++proposed_missed;
-          fail_run("goal " + std::to_string(k) + " reached by the oracle but not here (" +
-                   toString(r.goals[k].status) + ")");
+          const std::string why = "goal " + std::to_string(k) + " reached by the oracle but not here (" +
+                                  toString(r.goals[k].status) + ")";
+          // With segmenter noise the oracle keeps its knowledge of which panes are glass while missed
+          // frames and false positives cost proposed goals: reported, not a violation (safety still is).
+          if (noise)
+            std::cerr << "soak: seed " << seed << ", " << label << ": " << why << " [noise: reported]\n";
+          else
+            fail_run(why);
         }
     }
     for (size_t k = 0; oracle && k < oracle->goals.size(); ++k) {
@@ -96,9 +133,16 @@ int main(int argc, char** argv) try {
     std::fprintf(stderr, "\rsoak: %d/%d scenes, %d violation(s)", i + 1, n, violations);
   }
   std::fputs("\n", stderr);
+  for (const auto& [label, c] : per_method)
+    if (noise && label.rfind("proposed", 0) == 0 && c.wall_touches > 0.2 * c.runs) {
+      ++violations;
+      std::cerr << "soak: " << label << ": " << c.wall_touches << " wall touches in " << c.runs
+                << " runs (> 0.2 per run)\n";
+    }
   nlohmann::json out;
   out["scenes"] = n;
   out["first_seed"] = first;
+  out["segmenter_noise"] = noise;
   out["violations"] = violations;
   out["oracle_goals"] = oracle_goals;
   out["oracle_reached"] = oracle_reached;

@@ -7,3 +7,6 @@ foreach(part IN ITEMS core contact planning perception io map sim navigation)
     target_link_libraries(glassnav-bench PRIVATE glassnav::${part})
   endif()
 endforeach()
+# The YOLO stage's default model: the replica the perception tests generate (tests/perception).
+target_compile_definitions(glassnav-bench PRIVATE
+  GLASSNAV_BENCH_YOLO_MODEL="${PROJECT_BINARY_DIR}/tests/perception/replicas/yolov8n_seg_nc1_op17.onnx")

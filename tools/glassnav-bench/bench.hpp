@@ -21,6 +21,7 @@ struct Options {
   int repeat = 0;          ///< 0: the stage's own default sample count
   bool quick = false;      ///< fewer samples (CI smoke run)
   std::uint64_t seed = 1;  ///< RNG seed
+  std::string yolo_model;  ///< YOLOv8-seg export (640) for perception/yolo_seg_*; empty: the build's replica
 };
 
 using StageFn = std::function<StageResult(const Options&)>;

@@ -7,10 +7,13 @@
 #include "glassnav/map/glass_surface_map.hpp"
 #include "glassnav/map/volumetric_map.hpp"
 #include "glassnav/perception/glass_detector.hpp"
+#include "glassnav/perception/yolo_seg.hpp"
 #include "glassnav/sim/camera_paths.hpp"
 #include "glassnav/sim/rgbd_camera.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <filesystem>
 #include <random>
 
 namespace {
@@ -125,6 +128,43 @@ GLASSNAV_BENCH_STAGE("perception/map_update_100_surfaces", [](const bench::Optio
   r.samples_us = bench::timeIt(n, [&] { map.integrate(detections[static_cast<size_t>(i++)]); });
   r.extra.emplace_back("surfaces", static_cast<double>(map.size()));
   r.extra.emplace_back("updated", static_cast<double>(map.stats().updated));
+  return r;
+});
+
+// The YOLO path per 640x480 frame: a YOLOv8n-seg export at 640x640 (default: the tests' replica) through
+// YoloSegSegmenter, then the GlassDetector. Samples are the whole path; "inference_median_us" is the
+// letterbox + cv::dnn forward, "glassnav_median_us" the rest (decode: candidates, NMS, masks; detector).
+GLASSNAV_BENCH_STAGE("perception/yolo_seg_640x640_per_640x480_frame", [](const bench::Options& o) {
+  const std::string model = o.yolo_model.empty() ? std::string(GLASSNAV_BENCH_YOLO_MODEL) : o.yolo_model;
+  bench::StageResult r;
+  if (!std::filesystem::exists(model)) {  // no replica built (no python3-onnx): reported, not timed
+    r.extra.emplace_back("skipped_no_model", 1.0);
+    return r;
+  }
+  const Frame& f = benchFrame();
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  YoloSegSegmenter seg(model);
+  const double load_ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+  GlassDetector det(f.camera.config().intrinsics);
+  std::vector<double> infer_us, own_us;
+  std::size_t instances = 0;
+  r.samples_us = bench::timeIt(bench::count(o, 20, 3), [&] {
+    const auto a = clock::now();
+    const YoloSegTensors t = seg.infer(f.frame.rgb);
+    const auto b = clock::now();
+    const YoloSegDecoded d = decodeYoloSeg(t.output0, t.output1, t.letterbox, seg.config());
+    instances += det.detect(f.frame, d.instances).surfaces.size() + d.instances.size();
+    const auto c = clock::now();
+    infer_us.push_back(std::chrono::duration<double, std::micro>(b - a).count());
+    own_us.push_back(std::chrono::duration<double, std::micro>(c - b).count());
+  });
+  r.extra.emplace_back("load_ms", load_ms);
+  r.extra.emplace_back("inference_median_us", median(infer_us));
+  r.extra.emplace_back("glassnav_median_us", median(own_us));
+  r.extra.emplace_back("splits_to_slices", seg.modelInfo().splits_to_slices);
+  r.extra.emplace_back("constants_expanded", seg.modelInfo().constants_expanded);
+  r.extra.emplace_back("instances_total", static_cast<double>(instances));
   return r;
 });
 

@@ -39,6 +39,8 @@ int main(int argc, char** argv) {
   app.add_option("--repeat", options.repeat, "Samples per stage (default: each stage's own)");
   app.add_flag("--quick", options.quick, "Fewer samples, for a smoke run");
   app.add_option("--seed", options.seed, "RNG seed for generated inputs");
+  app.add_option("--yolo-model", options.yolo_model,
+                 "YOLOv8-seg ONNX export (imgsz 640) for the yolo_seg stage (default: the tests' replica)");
   app.add_flag("--list", list, "List stage names and exit");
   CLI11_PARSE(app, argc, argv);
 

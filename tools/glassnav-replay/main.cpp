@@ -20,7 +20,7 @@ namespace {
 
 struct Args {
   std::string sequence, out, model;
-  bool masks = false, depth_cue = false, overlays = false, quiet = false;
+  bool masks = false, depth_cue = false, overlays = false, instances = false, quiet = false;
   int imgsz = 640, glass_class = 0;
   double confidence = 0.75, resolution = 0.1;
 };
@@ -63,12 +63,14 @@ int run(const Args& a) {
   const std::filesystem::path out(a.out);
   std::filesystem::create_directories(out);
   if (a.overlays) std::filesystem::create_directories(out / "overlays");
+  if (a.instances) std::filesystem::create_directories(out / "instances");
 
   std::size_t done = 0, invalid_frames = 0;
   std::string first_invalid;
   while (auto frame = reader.next()) {
     try {
       const auto instances = segmenter->segment(*frame);
+      if (a.instances) replay::writeInstances(out / "instances", stem(frame->rgb_file), instances);
       const auto found = detector.detect(*frame, instances);
       map.integrate(found.surfaces);
       const cv::Mat& d = frame->depth;
@@ -138,6 +140,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--out", a.out, "Output directory")->required();
   app.add_flag("--overlays", a.overlays, "Write OUT/overlays/<stem>.png per frame");
+  app.add_flag("--instances", a.instances,
+               "Write the segmenter's instances per frame: OUT/instances/<stem>.json and masks");
   app.add_flag("--quiet", a.quiet, "No progress bar");
   CLI11_PARSE(app, argc, argv);
   try {

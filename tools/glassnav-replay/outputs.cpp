@@ -124,4 +124,20 @@ void progressBar(std::size_t done, std::size_t total) {
   if (done >= total) std::fprintf(stderr, "\n");
 }
 
+void writeInstances(const std::filesystem::path& dir, const std::string& stem,
+                    const std::vector<GlassInstance>& instances) {
+  nlohmann::json list = nlohmann::json::array();
+  for (std::size_t k = 0; k < instances.size(); ++k) {
+    const GlassInstance& g = instances[k];
+    const std::string mask = stem + "." + std::to_string(k) + ".png";
+    if (!cv::imwrite((dir / mask).string(), g.mask)) fail((dir / mask).string(), ": cannot write");
+    list.push_back({{"label", g.label},
+                    {"confidence", g.confidence},
+                    {"box", {g.box.x, g.box.y, g.box.width, g.box.height}},
+                    {"pixels", cv::countNonZero(g.mask)},
+                    {"mask", mask}});
+  }
+  openOut(dir / (stem + ".json")) << nlohmann::json{{"instances", list}}.dump(1) << "\n";
+}
+
 }  // namespace glassnav::replay

@@ -23,6 +23,11 @@ void writeOverlay(const std::filesystem::path& file, const RgbdFrame& frame,
                   const std::vector<GlassInstance>& instances, const FrameDetections& detections,
                   const std::vector<GlassSurface>& surfaces, const PinholeIntrinsics& intrinsics);
 
+/// The segmenter's instances of one frame: `dir/<stem>.json` {"instances": [{"label", "confidence", "box":
+/// [x, y, w, h] px, "pixels", "mask"}]} and one PNG mask per instance (`<stem>.<k>.png`, 255 inside).
+void writeInstances(const std::filesystem::path& dir, const std::string& stem,
+                    const std::vector<GlassInstance>& instances);
+
 /// Progress bar on stderr.
 void progressBar(std::size_t done, std::size_t total);
 

@@ -51,6 +51,14 @@ struct GlassDetectorConfig {
   double max_view_angle = 1.4;  ///< an outline ray further than this from π_i's normal is grazing [rad]
   double min_area = 0.01;       ///< polygons smaller than this are degenerate: rejected [m²]
   int border_margin = 1;        ///< a mask within this of the image border is truncated [px]
+  /// Solid-surface test (beyond the paper): glass shows depth behind its ring's plane or none, so a
+  /// proposal whose valid interior depth lies on that plane is a wall, a door or a poster that the
+  /// segmenter took for glass. Interior depth within solid_plane_distance + inlier_threshold_quadratic·z²
+  /// of π_i is on the plane [m].
+  double solid_plane_distance = 0.05;
+  double max_on_plane_share = 0.6;  ///< this share of valid interior depth on π_i or more: rejected [-]
+  int min_interior_points = 30;     ///< fewer valid interior depth samples: the test is skipped [-]
+  int max_interior_points = 2000;   ///< interior pixels sampled evenly at most (speed) [-]
 
   /// Throws glassnav::Error naming the field and value of the first invalid field.
   void validate() const;
@@ -66,8 +74,9 @@ enum class DetectionRejection {
   NarrowSupport,         ///< inliers spread less than min_support_spread across their main direction
   GrazingView,           ///< an outline ray meets π_i at more than max_view_angle from its normal
   DegeneratePolygon,     ///< polygon area < min_area
+  SolidSurface,          ///< ≥ max_on_plane_share of the valid interior depth lies on π_i: not glass
 };
-inline constexpr std::size_t kDetectionRejectionCount = 8;
+inline constexpr std::size_t kDetectionRejectionCount = 9;
 const char* toString(DetectionRejection reason);
 
 /// One rejected instance.

@@ -89,6 +89,13 @@ struct YoloSegModelInfo {
   double head_score_error = 0.0;  ///< largest score difference in that check [-]
 };
 
+/// The network's outputs for one image, before decoding.
+struct YoloSegTensors {
+  cv::Mat output0;      ///< [1, 4 + nc + nm, N], CV_32F
+  cv::Mat output1;      ///< [1, nm, H/4, W/4], CV_32F
+  Letterbox letterbox;  ///< how the image was fitted to the input
+};
+
 /// YOLOv8-seg through cv::dnn. Not thread-safe (one network per instance).
 class YoloSegSegmenter : public GlassSegmenter {
  public:
@@ -106,6 +113,8 @@ class YoloSegSegmenter : public GlassSegmenter {
   std::vector<GlassInstance> segment(const RgbdFrame& frame) override;
   /// Segments a BGR image; the full decode result with its counts.
   YoloSegDecoded segmentImage(const cv::Mat& bgr);
+  /// Letterbox and inference only (segmentImage = infer + decodeYoloSeg); throws like segmentImage.
+  YoloSegTensors infer(const cv::Mat& bgr);
   std::string name() const override { return "yolo-seg"; }
   const YoloSegConfig& config() const { return config_; }
   const YoloSegModelInfo& modelInfo() const { return info_; }

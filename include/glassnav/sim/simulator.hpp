@@ -16,6 +16,7 @@
 #include "glassnav/sim/flex_sensor_sim.hpp"
 #include "glassnav/sim/rgbd_camera.hpp"
 #include "glassnav/sim/scene_truth.hpp"
+#include "glassnav/sim/segmenter_noise.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -65,6 +66,8 @@ struct SimulatorConfig {
   double time_step = 0.02;                  ///< fixed simulation step: vehicle, ground truth, navigator [s]
   double camera_rate = 5.0;                 ///< RGB-D frames per second [Hz]
   RgbdCameraConfig camera = simulatorCameraDefaults();  ///< its seed is replaced by `seed`
+  /// A real segmenter's errors on the exact masks (off by default: the benchmark); seed replaced by `seed`.
+  SegmenterNoiseConfig segmenter_noise;
   /// The vehicle rests at the start this long before the first goal, so the flex detector calibrates [s].
   double calibration_time = 1.2;
   double goal_timeout = 150.0;      ///< a goal not resolved after this long is a timeout [s]
