@@ -65,7 +65,8 @@ std::size_t rejectedFor(const GlassDetector& det, DetectionRejection r) {
 
 TEST_CASE("faults: dropped depth frames raise Error, count nothing, and the next frame works") {
   SynthPane pane;
-  const RgbdFrame good = test::renderSynthetic({pane}, test::lookAtPose({0, 0, 1.2}, pane.center), smallOptions());
+  const RgbdFrame good =
+      test::renderSynthetic({pane}, test::lookAtPose({0, 0, 1.2}, pane.center), smallOptions());
   MaskSegmenter seg;
   const auto inst = seg.segment(good);
   GlassDetector det{smallCamera()};
@@ -95,12 +96,17 @@ TEST_CASE("faults: dropped depth frames raise Error, count nothing, and the next
 
 TEST_CASE("faults: NaN, inf, negative and zero depth are invalid pixels, never points") {
   SynthPane pane;
-  const RgbdFrame good = test::renderSynthetic({pane}, test::lookAtPose({0, 0, 1.2}, pane.center), smallOptions());
+  const RgbdFrame good =
+      test::renderSynthetic({pane}, test::lookAtPose({0, 0, 1.2}, pane.center), smallOptions());
   MaskSegmenter seg;
   const auto inst = seg.segment(good);
   const cv::Mat metres = good.depthMetres();
-  const float bad_values[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
-                              -std::numeric_limits<float>::infinity(), -1.0f, 0.0f, 1e30f};
+  const float bad_values[] = {std::numeric_limits<float>::quiet_NaN(),
+                              std::numeric_limits<float>::infinity(),
+                              -std::numeric_limits<float>::infinity(),
+                              -1.0f,
+                              0.0f,
+                              1e30f};
   for (float bad : bad_values) {
     INFO("bad depth value " << bad);
     {  // everywhere
@@ -148,7 +154,8 @@ TEST_CASE("faults: NaN, inf, negative and zero depth are invalid pixels, never p
 
 TEST_CASE("faults: masks covering the whole image are rejected, never a giant surface") {
   SynthPane pane;
-  const RgbdFrame good = test::renderSynthetic({pane}, test::lookAtPose({0, 0, 1.2}, pane.center), smallOptions());
+  const RgbdFrame good =
+      test::renderSynthetic({pane}, test::lookAtPose({0, 0, 1.2}, pane.center), smallOptions());
   GlassDetector det{smallCamera()};
   SECTION("one instance with every pixel set") {
     GlassInstance all;
@@ -275,7 +282,8 @@ TEST_CASE("faults: pose jumps move the detection with the pose; a bad rotation i
   // Scaled or sheared rotations are not poses.
   Eigen::Isometry3d scaled = T;
   scaled.linear() *= 1.01;
-  CHECK_THROWS_WITH(det.detect(f.depth, scaled, inst), Catch::StartsWith("GlassDetector: T_world_camera rotation is not orthonormal"));
+  CHECK_THROWS_WITH(det.detect(f.depth, scaled, inst),
+                    Catch::StartsWith("GlassDetector: T_world_camera rotation is not orthonormal"));
   Eigen::Isometry3d inf_pose = T;
   inf_pose.translation().z() = INFINITY;
   CHECK_THROWS_AS(det.detect(f.depth, inf_pose, inst), Error);
@@ -327,6 +335,9 @@ TEST_CASE("faults: seeded garbage frames (random depth, random masks) never cras
   }
   CHECK(det.stats().frames == 25);
   CHECK(det.stats().instances == instances);
-  CHECK(det.stats().accepted > 0);
+  // Blobs on the flat wall pass every geometric test (they were the accepted ones before the solid-surface
+  // test) and are now rejected at the last one, as the solid surfaces they are.
+  CHECK(det.stats().accepted == 0);
+  CHECK(rejectedFor(det, DetectionRejection::SolidSurface) > 0);
   CHECK(rejectedFor(det, DetectionRejection::LowConfidence) > 0);
 }
