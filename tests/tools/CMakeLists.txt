@@ -4,7 +4,7 @@ find_package(nlohmann_json 3.2 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
 glassnav_add_test(tools
   SOURCES test_scene_truth.cpp test_flex_sim.cpp test_contact_based.cpp test_scenarios.cpp test_sim_tool.cpp
-          test_random_scene.cpp
+          test_random_scene.cpp test_segmenter_noise.cpp
   LINK glassnav::sim nlohmann_json::nlohmann_json opencv_imgcodecs)
 if(TARGET glassnav-sim)
   # The end-to-end tests run the built tool.
@@ -20,3 +20,10 @@ target_link_libraries(soak PRIVATE glassnav::sim nlohmann_json::nlohmann_json)
 glassnav_target_defaults(soak)
 add_test(NAME tools.soak COMMAND soak ${GLASSNAV_SOAK_SCENES})
 set_tests_properties(tools.soak PROPERTIES LABELS "tools;soak" TIMEOUT 1500)
+# The same with a real segmenter's errors on the masks (SegmenterNoiseConfig): safety (no collision, no
+# impact, no error) must hold; wall touches are counted and reported. Issue 15's target of at most 0.2 wall
+# touches per proposed run is not met yet (seeds 1-20: paper 0.6, smart 0.25); check it by hand with
+# `soak 20 1 2 --segmenter-noise --wall-touch-limit 0.2`.
+set(GLASSNAV_SOAK_NOISE_SCENES 3 CACHE STRING "Random scenes in the ctest soak run with segmenter noise")
+add_test(NAME tools.soak_segmenter_noise COMMAND soak ${GLASSNAV_SOAK_NOISE_SCENES} 1 2 --segmenter-noise)
+set_tests_properties(tools.soak_segmenter_noise PROPERTIES LABELS "tools;soak" TIMEOUT 1500)
