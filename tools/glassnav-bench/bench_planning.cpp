@@ -1,4 +1,4 @@
-// Planning and volumetric-map stages: minimum-snap solves with fixed durations (10 and 100 segments),
+// Planning and volumetric-map stages: minimum-snap solves with fixed durations (10, 100 and 1000 segments),
 // depth-frame insertion (640×480 at 0.1 m), the sphere collision check, and a full replan (A* +
 // minimum-snap + collision check + glass safety check) to a goal 15 m away behind a wall in a
 // 20 × 20 × 3 m map built from synthetic depth frames rendered here.
@@ -96,7 +96,8 @@ const VolumetricMap& roomMap() {
   return *map;
 }
 
-bench::StageResult minSnap(const bench::Options& o, int segments) {
+// `samples` solves (`quick` with --quick) of a random walk with `segments` pieces.
+bench::StageResult minSnap(const bench::Options& o, int segments, int samples, int quick) {
   std::mt19937_64 rng(o.seed);
   std::uniform_real_distribution<double> step(-1, 1), dur(0.5, 1.5);
   std::vector<Eigen::Vector3d> w{Eigen::Vector3d::Zero()};
@@ -108,7 +109,7 @@ bench::StageResult minSnap(const bench::Options& o, int segments) {
   double sink = 0;
   bench::StageResult r;
   r.samples_us =
-      bench::timeIt(bench::count(o, 2000, 100), [&] { sink += MinSnapTrajectory::solve(w, d).duration(); });
+      bench::timeIt(bench::count(o, samples, quick), [&] { sink += MinSnapTrajectory::solve(w, d).duration(); });
   std::vector<double> sorted = r.samples_us;
   std::sort(sorted.begin(), sorted.end());
   r.extra.emplace_back("segments", segments);
@@ -117,9 +118,12 @@ bench::StageResult minSnap(const bench::Options& o, int segments) {
   return r;
 }
 
-GLASSNAV_BENCH_STAGE("planning/min_snap_10_segments", [](const bench::Options& o) { return minSnap(o, 10); });
+GLASSNAV_BENCH_STAGE("planning/min_snap_10_segments",
+                     [](const bench::Options& o) { return minSnap(o, 10, 2000, 100); });
 GLASSNAV_BENCH_STAGE("planning/min_snap_100_segments",
-                     [](const bench::Options& o) { return minSnap(o, 100); });
+                     [](const bench::Options& o) { return minSnap(o, 100, 2000, 100); });
+GLASSNAV_BENCH_STAGE("planning/min_snap_1000_segments",
+                     [](const bench::Options& o) { return minSnap(o, 1000, 300, 20); });
 
 GLASSNAV_BENCH_STAGE("planning/time_allocation_10m_leg", [](const bench::Options& o) {
   bench::StageResult r;
