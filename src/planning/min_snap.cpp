@@ -87,9 +87,13 @@ MinSnapTrajectory::MinSnapTrajectory(std::vector<PolynomialSegment> segments)
   }
 }
 
-MinSnapTrajectory MinSnapTrajectory::solve(const std::vector<Eigen::Vector3d>& waypoints,
-                                           const std::vector<double>& durations,
-                                           const EndpointDerivatives& start, const EndpointDerivatives& end) {
+namespace {
+
+using SnapSystem = detail::BandedCholesky;
+using SnapRhs = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+
+void checkSolveInput(const std::vector<Eigen::Vector3d>& waypoints, const std::vector<double>& durations,
+                     const EndpointDerivatives& start, const EndpointDerivatives& end) {
   if (waypoints.size() < 2)
     fail("MinSnapTrajectory::solve: need at least 2 waypoints (got ", waypoints.size(), ")");
   if (durations.size() + 1 != waypoints.size())
@@ -103,73 +107,154 @@ MinSnapTrajectory MinSnapTrajectory::solve(const std::vector<Eigen::Vector3d>& w
   if (!finite(start.velocity) || !finite(start.acceleration) || !finite(end.velocity) ||
       !finite(end.acceleration))
     fail("MinSnapTrajectory::solve: start/end velocity and acceleration must be finite");
+}
 
-  const int m = static_cast<int>(durations.size());
-  const int n = 3 * (m - 1) + 2;
-  // Unknowns, waypoint by waypoint: jerk at the start; velocity, acceleration, jerk at interior
-  // waypoints; jerk at the end. Neighbouring waypoints couple, so |i − j| ≤ 5.
-  auto index = [m](int k, int d) -> int {
+// The problem and where its unknowns sit: jerk at the start; velocity, acceleration, jerk at interior
+// waypoints; jerk at the end. Neighbouring waypoints couple, so |i − j| ≤ 5.
+struct SnapProblem {
+  const std::vector<Eigen::Vector3d>& waypoints;
+  const std::vector<double>& durations;
+  const EndpointDerivatives& start;
+  const EndpointDerivatives& end;
+  int m;  // segments
+
+  // Unknown of derivative d at waypoint k, or −1 where it is given.
+  int index(int k, int d) const {
     if (k == 0) return d == 3 ? 0 : -1;
     if (k == m) return d == 3 ? 1 + 3 * (m - 1) : -1;
     return d >= 1 ? 1 + 3 * (k - 1) + (d - 1) : -1;
-  };
-  auto fixedValue = [&](int k, int d) -> Eigen::Vector3d {
+  }
+  Eigen::Vector3d fixedValue(int k, int d) const {
     if (d == 0) return waypoints[k];
     const EndpointDerivatives& e = k == 0 ? start : end;
     return d == 1 ? e.velocity : e.acceleration;
-  };
+  }
+};
 
-  const auto& h1 = detail::unitHermiteSnapCost();
-  detail::BandedCholesky system(n, 5);
-  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> rhs = Eigen::MatrixXd::Zero(n, 3);
-  std::vector<std::array<double, 8>> scale(m);
+// Segment i costs T⁻⁷ (S d)ᵀ H₁ (S d) with S = diag(1, T, T², T³, 1, T, T², T³); entry (a, b) is
+// w·H₁(a, b)·S_a·S_b, multiplied in that order.
+struct SegmentScale {
+  double t;                     // T
+  std::array<double, 8> power;  // T^k, k = 0…7, by repeated multiplication
+  double w;                     // T⁻⁷
+
+  explicit SegmentScale(double duration) : t(duration) {
+    power[0] = 1.0;
+    for (int k = 1; k < kOrder; ++k) power[k] = power[k - 1] * t;
+    w = 1.0 / (power[3] * power[3] * t);
+  }
+  // All 64 entries at once (vectorised), each with the three products in the order above.
+  Eigen::Matrix<double, 8, 8> cost() const {
+    Eigen::Array<double, 8, 1> s;
+    s << 1.0, power[1], power[2], power[3], 1.0, power[1], power[2], power[3];
+    return ((w * detail::unitHermiteSnapCost().array()).colwise() * s).rowwise() * s.transpose();
+  }
+};
+
+// Adds segment i's cost: the terms between unknowns to the lower band, those with a given value to
+// the right-hand side. Any segment; interior ones take the faster path below.
+void addSegment(const SnapProblem& p, int i, const Eigen::Matrix<double, 8, 8>& h, SnapSystem& system,
+                SnapRhs& rhs) {
+  std::array<int, 8> g;
+  std::array<Eigen::Vector3d, 8> fixed;
+  for (int l = 0; l < 8; ++l) {
+    g[l] = p.index(i + l / 4, l % 4);
+    if (g[l] < 0) fixed[l] = p.fixedValue(i + l / 4, l % 4);
+  }
+  for (int a = 0; a < 8; ++a) {
+    if (g[a] < 0) continue;
+    for (int b = 0; b < 8; ++b) {
+      if (g[b] < 0)
+        rhs.row(g[a]) -= h(a, b) * fixed[b].transpose();
+      else if (g[b] <= g[a])
+        system.at(g[a], g[b]) += h(a, b);
+    }
+  }
+}
+
+// A segment between two interior waypoints: the positions (local 0 and 4) are given, the other six
+// are the unknowns base … base + 5 in local order. The same sums as addSegment, in the same order.
+void addInteriorSegment(const SnapProblem& p, int i, const Eigen::Matrix<double, 8, 8>& h, SnapSystem& system,
+                        SnapRhs& rhs) {
+  static constexpr std::array<int, 6> kFree{1, 2, 3, 5, 6, 7};
+  const int base = p.index(i, 1);
+  const Eigen::Vector3d& p0 = p.waypoints[i];
+  const Eigen::Vector3d& p1 = p.waypoints[i + 1];
+  double* band = &system.at(base, base);  // row base + r starts at band + r·kWidth
+  double* r = rhs.data() + 3 * base;
+  for (int ra = 0; ra < 6; ++ra) {
+    const int a = kFree[ra];
+    for (int c = 0; c < 3; ++c) r[3 * ra + c] -= h(a, 0) * p0[c];
+    for (int c = 0; c < 3; ++c) r[3 * ra + c] -= h(a, 4) * p1[c];
+    for (int rb = 0; rb <= ra; ++rb) band[ra * SnapSystem::kWidth + (ra - rb)] += h(a, kFree[rb]);
+  }
+}
+
+// End derivatives of segment i, scaled by S: rows p, T·v, T²·a, T³·j at its start, then at its end.
+Eigen::Matrix<double, 8, 3> scaledEnds(const SnapProblem& p, int i, const SegmentScale& s,
+                                       const SnapRhs& rhs) {
+  Eigen::Matrix<double, 8, 3> x;
+  const bool interior = i > 0 && i + 1 < p.m;
+  for (int l = 0; l < 8; ++l) {
+    const int k = i + l / 4, d = l % 4;
+    if (d == 0) {
+      x.row(l) = p.waypoints[k].transpose();  // S_0 = 1
+    } else if (interior) {
+      x.row(l) = s.power[d] * rhs.row(p.index(i, 1) + 3 * (l / 4) + d - 1);
+    } else {
+      const int gi = p.index(k, d);
+      const Eigen::Vector3d value = gi < 0 ? p.fixedValue(k, d) : Eigen::Vector3d(rhs.row(gi).transpose());
+      x.row(l) = s.power[d] * value.transpose();
+    }
+  }
+  return x;
+}
+
+// Coefficients of segment i from its solved end derivatives: in τ = t / T they are H⁻¹ x, whose
+// first four are x over k! exactly (so p(0) is the waypoint to the last bit rather than up to the
+// round-off of the inverse); only the last four need the product. Then c_k = (·) / T^k.
+PolynomialSegment segmentFrom(const SnapProblem& p, int i, const SegmentScale& s, const SnapRhs& rhs) {
+  const Eigen::Matrix<double, 8, 3> x = scaledEnds(p, i, s, rhs);
+  const Eigen::Matrix<double, 4, 3> high = detail::unitHermiteInverse().bottomRows<4>() * x;
+  PolynomialSegment out;
+  out.duration = s.t;
+  auto& c = out.coefficients;
+  c.col(0) = x.row(0).transpose();               // /0! /T⁰
+  c.col(1) = x.row(1).transpose() / s.power[1];  // /1!
+  c.col(2) = (0.5 * x.row(2).transpose()) / s.power[2];
+  c.col(3) = (x.row(3).transpose() / 6.0) / s.power[3];
+  for (int k = 4; k < kOrder; ++k) c.col(k) = high.row(k - 4).transpose() / s.power[k];
+  return out;
+}
+
+}  // namespace
+
+MinSnapTrajectory MinSnapTrajectory::solve(const std::vector<Eigen::Vector3d>& waypoints,
+                                           const std::vector<double>& durations,
+                                           const EndpointDerivatives& start, const EndpointDerivatives& end) {
+  checkSolveInput(waypoints, durations, start, end);
+  const int m = static_cast<int>(durations.size());
+  const SnapProblem problem{waypoints, durations, start, end, m};
+  const int n = 3 * (m - 1) + 2;
+  SnapSystem system(n);
+  SnapRhs rhs = SnapRhs::Zero(n, 3);
+  std::vector<SegmentScale> scales;
+  scales.reserve(m);
   for (int i = 0; i < m; ++i) {
-    const double t = durations[i];
-    const std::array<double, 4> powers{1.0, t, t * t, t * t * t};
-    const double t3 = t * t * t;
-    const double w = 1.0 / (t3 * t3 * t);
-    std::array<int, 8> g;
-    std::array<Eigen::Vector3d, 8> fixed;
-    for (int l = 0; l < 8; ++l) {
-      scale[i][l] = powers[l % 4];
-      g[l] = index(i + l / 4, l % 4);
-      if (g[l] < 0) fixed[l] = fixedValue(i + l / 4, l % 4);
-    }
-    for (int a = 0; a < 8; ++a) {
-      if (g[a] < 0) continue;
-      for (int b = 0; b < 8; ++b) {
-        const double hab = w * h1(a, b) * scale[i][a] * scale[i][b];
-        if (g[b] < 0)
-          rhs.row(g[a]) -= hab * fixed[b].transpose();
-        else if (g[b] <= g[a])
-          system.addLower(g[a], g[b], hab);
-      }
-    }
+    scales.emplace_back(durations[i]);
+    const Eigen::Matrix<double, 8, 8> h = scales.back().cost();
+    if (i > 0 && i + 1 < m)
+      addInteriorSegment(problem, i, h, system, rhs);
+    else
+      addSegment(problem, i, h, system, rhs);
   }
   if (!system.factor())
     fail("MinSnapTrajectory::solve: the snap system is not positive definite (durations too extreme?)");
   system.solve(rhs);
 
-  const auto& inv = detail::unitHermiteInverse();
-  std::vector<PolynomialSegment> segments(m);
-  for (int i = 0; i < m; ++i) {
-    Eigen::Matrix<double, 8, 3> x;
-    for (int l = 0; l < 8; ++l) {
-      const int k = i + l / 4, d = l % 4, gi = index(k, d);
-      const Eigen::Vector3d value = gi < 0 ? fixedValue(k, d) : Eigen::Vector3d(rhs.row(gi).transpose());
-      x.row(l) = scale[i][l] * value.transpose();
-    }
-    Eigen::Matrix<double, 8, 3> unit = inv * x;  // coefficients in τ = t / T
-    // The low coefficients are the start derivatives over k!: set them exactly, so that p(0) is the
-    // waypoint to the last bit rather than up to the round-off of the inverse.
-    for (int k = 0; k < 4; ++k) unit.row(k) = x.row(k) / fallingFactorial(k, k);
-    segments[i].duration = durations[i];
-    double tk = 1.0;
-    for (int k = 0; k < kOrder; ++k) {
-      segments[i].coefficients.col(k) = unit.row(k).transpose() / tk;
-      tk *= durations[i];
-    }
-  }
+  std::vector<PolynomialSegment> segments;
+  segments.reserve(m);
+  for (int i = 0; i < m; ++i) segments.push_back(segmentFrom(problem, i, scales[i], rhs));
   return MinSnapTrajectory(std::move(segments));
 }
 

@@ -116,6 +116,23 @@ TEST_CASE("MinSnapTrajectory: snap cost equals a dense KKT reference within 1e-6
   }
 }
 
+TEST_CASE("MinSnapTrajectory: a long problem (50 segments) matches the dense KKT reference within 1e-6") {
+  // Long enough that nearly every row of the banded system goes through the block path of the solver.
+  std::mt19937_64 rng(77);
+  for (int trial = 0; trial < 2; ++trial) {
+    const auto p = randomProblem(rng, 50);
+    const auto traj = MinSnapTrajectory::solve(p.waypoints, p.durations, p.start, p.end);
+    INFO("trial " << trial);
+    CHECK(traj.snapCost() ==
+          Approx(referenceSnapCost(p.waypoints, p.durations, p.start, p.end)).epsilon(1e-6));
+    double t = 0;
+    for (size_t i = 0; i < p.waypoints.size(); ++i) {
+      CHECK((traj.position(t) - p.waypoints[i]).norm() < 1e-9 * (1 + p.waypoints[i].norm()));
+      if (i < p.durations.size()) t += p.durations[i];
+    }
+  }
+}
+
 TEST_CASE("MinSnapTrajectory: rest-to-rest time scaling law, snap(sT) = s^-7 snap(T)") {
   std::mt19937_64 rng(5);
   for (int trial = 0; trial < 10; ++trial) {
