@@ -177,6 +177,29 @@ class InflationCache {
     const auto it = bricks_.find(brickIndex(k[0], k[1], k[2]));
     return it != bricks_.end() && it->second[cellIndex(k[0], k[1], k[2])] != 0;
   }
+  /// True when any voxel of the box of keys [lo, hi] (inclusive, each within 0…0xffff) blocks: the
+  /// cube of isFree(), one bounds test and a few bit tests where it lies in the dense mirror.
+  bool anyBlocked(const std::array<long, 3>& lo, const std::array<long, 3>& hi) const {
+    if (!dense_.empty() && lo[0] >= lo_[0] && lo[1] >= lo_[1] && lo[2] >= lo_[2] &&
+        hi[0] < lo_[0] + size_[0] && hi[1] < lo_[1] + size_[1] && hi[2] < lo_[2] + size_[2]) {
+      for (long z = lo[2]; z <= hi[2]; ++z)
+        for (long y = lo[1]; y <= hi[1]; ++y) {
+          const long row = ((z - lo_[2]) * size_[1] + (y - lo_[1])) * size_[0] - lo_[0];
+          for (long x = lo[0]; x <= hi[0]; ++x) {
+            const auto i = static_cast<size_t>(row + x);
+            if ((dense_[i >> 6] >> (i & 63)) & 1u) return true;
+          }
+        }
+      return false;
+    }
+    for (long x = lo[0]; x <= hi[0]; ++x)
+      for (long y = lo[1]; y <= hi[1]; ++y)
+        for (long z = lo[2]; z <= hi[2]; ++z)
+          if (blocked(octomap::OcTreeKey(static_cast<octomap::key_type>(x), static_cast<octomap::key_type>(y),
+                                         static_cast<octomap::key_type>(z))))
+            return true;
+    return false;
+  }
   const std::vector<std::array<int, 3>>& offsets() const { return offsets_; }
   void clear() {
     bricks_.clear();
@@ -207,8 +230,12 @@ class InflationCache {
 
 struct VolumetricMap::Impl {
   explicit Impl(const VolumetricMapConfig& c);
-  /// The sphere check of isFree() for one voxel.
-  bool keyFree(const octomap::OcTreeKey& k, bool unknown_is_free) const;
+  /// The sphere check of isFree() for one voxel (inline: the planner calls it per lattice point).
+  bool keyFree(const octomap::OcTreeKey& k, bool unknown_is_free) const {
+    return !cache.blocked(k) && (unknown_is_free || !unknownNear(k));
+  }
+  /// True when a voxel of the sphere round `k` is unknown (or outside the key range).
+  bool unknownNear(const octomap::OcTreeKey& k) const;
 
   octomap::OcTree tree;
   FlatHashSet glass;     // the confirmed-glass layer

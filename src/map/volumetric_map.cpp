@@ -233,17 +233,15 @@ bool VolumetricMap::isGlass(const Eigen::Vector3d& p) const {
   return p.allFinite() && impl_->tree.coordToKeyChecked(toOcto(p), k) && impl_->glass.contains(packKey(k));
 }
 
-bool VolumetricMap::Impl::keyFree(const octomap::OcTreeKey& k, bool unknown_is_free) const {
-  if (cache.blocked(k)) return false;
-  if (unknown_is_free) return true;
+bool VolumetricMap::Impl::unknownNear(const octomap::OcTreeKey& k) const {
   for (const auto& o : cache.offsets()) {
     const int x = k[0] + o[0], y = k[1] + o[1], z = k[2] + o[2];
-    if (x < 0 || y < 0 || z < 0 || x > 0xffff || y > 0xffff || z > 0xffff) return false;
+    if (x < 0 || y < 0 || z < 0 || x > 0xffff || y > 0xffff || z > 0xffff) return true;
     const octomap::OcTreeKey q(static_cast<octomap::key_type>(x), static_cast<octomap::key_type>(y),
                                static_cast<octomap::key_type>(z));
-    if (tree.search(q) == nullptr) return false;
+    if (tree.search(q) == nullptr) return true;
   }
-  return true;
+  return false;
 }
 
 namespace {
@@ -253,25 +251,35 @@ namespace {
 // lands a rounding error to either side.
 constexpr double kFaceTolerance = 1e-5;  // [m]
 
-long voxelIndex(double x, double res) { return static_cast<long>(std::floor(x / res)) + 32768; }
+// floor(x / res) + 32768 without a call into libm (x86-64 has no rounding instruction before SSE4.1,
+// and the planner asks this six times per point): truncate, then step down below a negative
+// non-integer. The same value as std::floor for |x / res| < 2⁶³.
+long voxelIndex(double x, double res) {
+  const double q = x / res;
+  long f = static_cast<long>(q);
+  if (static_cast<double>(f) > q) --f;
+  return f + 32768;
+}
 
 }  // namespace
 
 bool VolumetricMap::isFree(const Eigen::Vector3d& p) const {
   if (!p.allFinite() || !config_.bounds.contains(p)) return false;
   const double res = impl_->tree.getResolution();
-  long lo[3], hi[3];
+  std::array<long, 3> lo, hi;
   for (int i = 0; i < 3; ++i) {
     lo[i] = voxelIndex(p[i] - kFaceTolerance, res);
     hi[i] = voxelIndex(p[i] + kFaceTolerance, res);
     if (lo[i] < 0 || hi[i] > 0xffff) return false;
   }
+  if (impl_->cache.anyBlocked(lo, hi)) return false;
+  if (config_.unknown_is_free) return true;
   for (long x = lo[0]; x <= hi[0]; ++x)
     for (long y = lo[1]; y <= hi[1]; ++y)
       for (long z = lo[2]; z <= hi[2]; ++z) {
         const octomap::OcTreeKey k(static_cast<octomap::key_type>(x), static_cast<octomap::key_type>(y),
                                    static_cast<octomap::key_type>(z));
-        if (!impl_->keyFree(k, config_.unknown_is_free)) return false;
+        if (impl_->unknownNear(k)) return false;
       }
   return true;
 }
@@ -317,7 +325,8 @@ bool VolumetricMap::isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vector3
   };
   // isFree() looks at a small cube round the point; the cube's corners trace these eight lines.
   for (int c = 0; c < 8; ++c) {
-    const Eigen::Vector3d o((c & 1) ? kFaceTolerance : -kFaceTolerance, (c & 2) ? kFaceTolerance : -kFaceTolerance,
+    const Eigen::Vector3d o((c & 1) ? kFaceTolerance : -kFaceTolerance,
+                            (c & 2) ? kFaceTolerance : -kFaceTolerance,
                             (c & 4) ? kFaceTolerance : -kFaceTolerance);
     if (!traverse(a + o, b + o)) return false;
   }
