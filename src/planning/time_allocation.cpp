@@ -275,16 +275,17 @@ TrajectoryResult generateTrajectory(const std::vector<Eigen::Vector3d>& waypoint
   // with moving ends the scale is bracketed and bisected (geometrically) to within 0.5 %.
   struct Trial {
     MinSnapTrajectory traj;
+    Peaks peaks;  // sampled with refined maxima, kept for the result
     double alpha = 0.0;
   };
   auto evaluate = [&](double scale) {
     std::vector<double> d = durations;
     for (double& x : d) x = std::max(config.min_segment_duration, x * scale);
-    Trial t{MinSnapTrajectory::solve(r.waypoints, d, start, end), 0.0};
+    Trial t{MinSnapTrajectory::solve(r.waypoints, d, start, end), {}, 0.0};
     ++r.scaling_iterations;
-    t.alpha =
-        std::max({t.traj.maxVelocity(config.check_interval) / limits.max_velocity,
-                  std::sqrt(t.traj.maxAcceleration(config.check_interval) / limits.max_acceleration), 1e-9});
+    t.peaks = {t.traj.maxVelocity(config.check_interval), t.traj.maxAcceleration(config.check_interval)};
+    t.alpha = std::max({t.peaks.velocity / limits.max_velocity,
+                        std::sqrt(t.peaks.acceleration / limits.max_acceleration), 1e-9});
     return t;
   };
   const Trial unit = evaluate(1.0);
@@ -323,12 +324,9 @@ TrajectoryResult generateTrajectory(const std::vector<Eigen::Vector3d>& waypoint
                                r.scaling_iterations, " trials");
     return r;
   }
-  const MinSnapTrajectory& feasible = best->traj;
-  Peaks feasible_peaks{feasible.maxVelocity(config.check_interval),
-                       feasible.maxAcceleration(config.check_interval)};
-  r.trajectory = feasible;
-  r.max_velocity = feasible_peaks.velocity;
-  r.max_acceleration = feasible_peaks.acceleration;
+  r.trajectory = std::move(best->traj);
+  r.max_velocity = best->peaks.velocity;
+  r.max_acceleration = best->peaks.acceleration;
   r.within_limits = true;
   r.status = PlanStatus::Ok;
   return r;
