@@ -156,9 +156,22 @@ PathSearchResult PathSearch::searchIn(const CollisionChecker& checker, const Eig
       c[a] = std::clamp(static_cast<long>(std::lround((p(a) - box.min(a)) / res)), 0L, dims[a] - 1);
     return c;
   };
-  auto pointOf = [&](long idx) {
-    const long x = idx % nx, y = (idx / nx) % ny, z = idx / nxy;
+  // Cell coordinates of an index: in 32 bits (the grid has at most max_cells < 2³² cells), where a
+  // 64-bit division costs several times more and the search divides at every expansion.
+  auto coordinatesOf = [&](long idx, long& x, long& y, long& z) {
+    const auto i = static_cast<std::uint32_t>(idx), ux = static_cast<std::uint32_t>(nx);
+    const std::uint32_t row = i / ux;
+    x = static_cast<long>(i - row * ux);
+    y = static_cast<long>(row % static_cast<std::uint32_t>(ny));
+    z = static_cast<long>(row / static_cast<std::uint32_t>(ny));
+  };
+  auto pointAt = [&](long x, long y, long z) {
     return Eigen::Vector3d(box.min.x() + x * res, box.min.y() + y * res, box.min.z() + z * res);
+  };
+  auto pointOf = [&](long idx) {
+    long x, y, z;
+    coordinatesOf(idx, x, y, z);
+    return pointAt(x, y, z);
   };
   struct Neighbour {
     int dx, dy, dz;
@@ -224,7 +237,8 @@ PathSearchResult PathSearch::searchIn(const CollisionChecker& checker, const Eig
       break;
     }
     if (++r.expansions > config_.max_expansions) break;
-    const long cx = cur % nx, cy = (cur / nx) % ny, cz = cur / nxy;
+    long cx, cy, cz;
+    coordinatesOf(cur, cx, cy, cz);
     const bool interior = cx > 0 && cy > 0 && cz > 0 && cx < nx - 1 && cy < ny - 1 && cz < nz - 1;
     const float g_cur = g_[cur];
     for (const Neighbour& nb_step : neighbours) {
@@ -239,7 +253,7 @@ PathSearchResult PathSearch::searchIn(const CollisionChecker& checker, const Eig
       if (!(f & kChecked)) {
         f |= kChecked;
         ++r.checks;
-        if (checker.isFree(pointOf(nb))) f |= kFree;
+        if (checker.isFree(pointAt(x, y, z))) f |= kFree;
       }
       if (!(f & kFree)) continue;
       g_[nb] = g;

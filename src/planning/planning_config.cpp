@@ -70,7 +70,9 @@ void PathSearchConfig::validate() const {
   require(std::isfinite(heuristic_weight) && heuristic_weight >= 1.0, "PathSearchConfig.heuristic_weight",
           heuristic_weight, "must be finite and >= 1");
   require(max_expansions >= 1, "PathSearchConfig.max_expansions", max_expansions, "must be >= 1");
-  require(max_cells >= 8, "PathSearchConfig.max_cells", max_cells, "must be >= 8");
+  // Cells are indexed with 32 bits (parents, the open list, coordinates).
+  require(max_cells >= 8 && max_cells <= 2147483647L, "PathSearchConfig.max_cells", max_cells,
+          "must be in [8, 2^31 - 1]");
   require(std::isfinite(region_margin) && region_margin >= 0, "PathSearchConfig.region_margin", region_margin,
           "must be finite and >= 0 m");
   require(positive(check_step), "PathSearchConfig.check_step", check_step, "must be finite and > 0 m");

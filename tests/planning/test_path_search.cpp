@@ -74,6 +74,10 @@ TEST_CASE("PathSearch: blocked or out-of-bounds ends are results") {
   bad.heuristic_weight = 0.5;
   CHECK_THROWS_WITH(PathSearch{bad},
                     Catch::Contains("PathSearchConfig.heuristic_weight must be finite and >= 1 (got 0.5)"));
+  PathSearchConfig huge;
+  huge.max_cells = 1L << 32;
+  CHECK_THROWS_WITH(PathSearch{huge},
+                    Catch::Contains("PathSearchConfig.max_cells must be in [8, 2^31 - 1] (got 4294967296)"));
 }
 
 TEST_CASE("PathSearch: optimal weight finds the shortest grid path in open space") {

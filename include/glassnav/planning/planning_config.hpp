@@ -62,7 +62,7 @@ struct PathSearchConfig {
   int coarse_factor = 4;          ///< first search on a lattice this many times coarser (1: off) [-]
   double heuristic_weight = 1.5;  ///< ε of weighted A* (1 = optimal; larger expands fewer cells) [-]
   int max_expansions = 2000000;   ///< A* node expansions at most before reporting NoPath [-]
-  long max_cells = 50000000;      ///< largest search grid allowed [-]
+  long max_cells = 50000000;      ///< largest search grid allowed, at most 2³¹ − 1 [-]
   double region_margin = 4.0;     ///< search box: bbox(start, goal) grown by this, ∩ map bounds [m]
   double check_step = 0.05;       ///< spacing of collision samples along segments/trajectories [m]
   int max_insertions = 12;        ///< waypoints added to clear colliding segments at most [-]
