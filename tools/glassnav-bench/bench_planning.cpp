@@ -108,8 +108,8 @@ bench::StageResult minSnap(const bench::Options& o, int segments, int samples, i
   }
   double sink = 0;
   bench::StageResult r;
-  r.samples_us =
-      bench::timeIt(bench::count(o, samples, quick), [&] { sink += MinSnapTrajectory::solve(w, d).duration(); });
+  r.samples_us = bench::timeIt(bench::count(o, samples, quick),
+                               [&] { sink += MinSnapTrajectory::solve(w, d).duration(); });
   std::vector<double> sorted = r.samples_us;
   std::sort(sorted.begin(), sorted.end());
   r.extra.emplace_back("segments", segments);
