@@ -5,6 +5,8 @@
 #include "corridor_pipeline.hpp"
 #include "glassnav/io/tum_sequence.hpp"
 
+#include "shell_tool.hpp"
+
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
@@ -19,6 +21,7 @@
 using namespace glassnav;
 
 namespace {
+using glassnav::test::readText;
 
 struct Dir {
   std::filesystem::path path;
@@ -48,16 +51,7 @@ void renderSequence(const std::filesystem::path& dir) {
 }
 
 int runTool(const std::string& args, const std::filesystem::path& log) {
-  const std::string cmd = std::string(GLASSNAV_REPLAY_TOOL) + " " + args + " > " + log.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string readText(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return test::runShellTool(GLASSNAV_REPLAY_TOOL, args, log);
 }
 
 }  // namespace

@@ -1,31 +1,20 @@
 // glassnav-render end to end: progress without a terminal, --quiet, and the sequence it writes.
 #ifdef GLASSNAV_RENDER_TOOL
 
+#include "shell_tool.hpp"
 #include "temp_dir.hpp"
 
 #include <catch2/catch.hpp>
 
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 
-#include <sys/wait.h>
-
 namespace {
+using glassnav::test::readText;
 
 int runTool(const std::string& args, const std::filesystem::path& log) {
-  const std::string cmd = std::string(GLASSNAV_RENDER_TOOL) + " " + args + " > " + log.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string readText(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return glassnav::test::runShellTool(GLASSNAV_RENDER_TOOL, args, log);
 }
 
 int countLines(const std::string& text, const std::string& prefix) {
