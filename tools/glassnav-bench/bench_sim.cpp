@@ -48,9 +48,7 @@ bench::StageResult runStage(const bench::Options& o, SimMethod method) {
     sim_time += run.sim_time_s;
     wall += run.wall_time_s;
     frames += static_cast<double>(run.frames);
-    const RunTiming& x = run.timing;
-    t.render += x.render, t.depth_insertion += x.depth_insertion, t.detection += x.detection;
-    t.surface_map += x.surface_map, t.planning += x.planning, t.navigator += x.navigator, t.other += x.other;
+    t += run.timing;
   });
   const double n = static_cast<double>(r.samples_us.size());
   r.extra.emplace_back("sim_seconds_per_wall_second", wall > 0 ? sim_time / wall : 0.0);

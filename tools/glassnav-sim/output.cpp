@@ -148,12 +148,7 @@ nlohmann::json benchmarkToJson(const BenchmarkResult& b) {
 
 RunTiming totalTiming(const std::vector<RunResult>& runs) {
   RunTiming sum;
-  for (const RunResult& r : runs) {
-    const RunTiming& t = r.timing;
-    sum.render += t.render, sum.depth_insertion += t.depth_insertion, sum.detection += t.detection;
-    sum.surface_map += t.surface_map, sum.planning += t.planning, sum.navigator += t.navigator;
-    sum.other += t.other;
-  }
+  for (const RunResult& r : runs) sum += r.timing;
   return sum;
 }
 

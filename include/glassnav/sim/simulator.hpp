@@ -148,6 +148,13 @@ struct RunTiming {
   double planning = 0.0;         ///< A*, minimum-snap, time allocation and their collision checks [s]
   double navigator = 0.0;        ///< the navigator's own logic (safety checks, decisions, glass layer) [s]
   double other = 0.0;            ///< the rest: vehicle, ground truth, flex modules, contact detector [s]
+
+  /// Adds `t` stage by stage (sums over runs).
+  RunTiming& operator+=(const RunTiming& t) {
+    render += t.render, depth_insertion += t.depth_insertion, detection += t.detection;
+    surface_map += t.surface_map, planning += t.planning, navigator += t.navigator, other += t.other;
+    return *this;
+  }
 };
 
 /// Everything one run records (the JSON of glassnav-sim, docs/SIMULATION.md).
