@@ -169,6 +169,9 @@ struct NavigatorStats {
   int unexpected_contacts = 0;
   int ignored_events = 0;  ///< Release events and Contact events after the touch's first one [-]
   int faults = 0;          ///< Fault events [-]
+  /// Stops whose braking path could not be verified in observed free space (issue 14's last resort):
+  /// the committed-safe rule found no safe plan and no safe backup [-].
+  int last_resort_stops = 0;
   std::vector<SmartDecision> smart_decisions;  ///< every Smart touch-or-detour decision
   NavigatorTiming timing;                      ///< where the navigator's time went [s]
 };
