@@ -369,6 +369,36 @@ long VolumetricMap::extendGlassToFrame(const GlassSurface& surface, double reach
   return points.empty() ? 0 : insertGlassPoints(points);
 }
 
+Polygon2 VolumetricMap::framedPolygon(const GlassSurface& surface, double reach) const {
+  require(std::isfinite(reach) && reach >= 0, "VolumetricMap::framedPolygon reach", reach,
+          "must be finite and >= 0 m");
+  if (reach <= 0 || isDegenerate(surface.polygon)) return surface.polygon;
+  const double step = 0.5 * config_.resolution;
+  const Polygon2 poly = counterClockwise(surface.polygon);
+  std::vector<Eigen::Vector2d> hull(poly.begin(), poly.end());
+  const size_t original = hull.size();
+  for (size_t i = 0; i < poly.size(); ++i) {
+    const Eigen::Vector2d a = poly[i], b = poly[(i + 1) % poly.size()];
+    const double length = (b - a).norm();
+    if (length < 1e-9) continue;
+    const Eigen::Vector2d out((b - a).y() / length, -(b - a).x() / length);  // CCW: right of the edge
+    const int m = std::max(1, static_cast<int>(std::ceil(length / step)));
+    for (int j = 0; j <= m; ++j) {
+      const Eigen::Vector2d q = a + (b - a) * (static_cast<double>(j) / m);
+      for (double d = step; d <= reach + 1e-9; d += step) {
+        const Eigen::Vector3d p = surface.frame.to3d(q + d * out);
+        if (isGlass(p)) continue;
+        if (state(p) == VoxelState::Occupied) {
+          hull.push_back(q + d * out);  // the pane reaches into its frame
+          break;
+        }
+      }
+    }
+  }
+  if (hull.size() == original) return surface.polygon;
+  return convexHull(std::move(hull));
+}
+
 void VolumetricMap::save(const std::string& path) const {
   octomap::OcTree copy(impl_->tree);
   impl_->glass.forEach(

@@ -3,5 +3,5 @@
 glassnav_add_library(navigation
   SOURCES navigator_config.cpp navigator.cpp navigator_decide.cpp navigator_plan.cpp navigator_touch.cpp
           surface_obstacles.cpp
-          stop.cpp
+          stop.cpp committed_safety.cpp
   PARTS core planning map perception contact)

@@ -39,7 +39,8 @@ Navigator::Impl::Impl(PinholeIntrinsics intrinsics_, NavigatorConfig config_)
       touch_planner(config.planning),
       obstacles(vmap, config.planning.vehicle_radius + config.surface_clearance_margin),
       replanner(obstacles, config.planning),
-      moving_replanner(obstacles, movingPlanning(config.planning)) {}
+      moving_replanner(obstacles, movingPlanning(config.planning)),
+      safety(vmap, config.planning, config.safety, config.rest_speed) {}
 
 bool Navigator::Impl::actionable(const GlassSurface& s) const {
   return blocksTrajectory(s.state) && s.observations >= config.min_observations && !isDegenerate(s.polygon);
@@ -76,12 +77,41 @@ std::vector<GlassSurface> Navigator::Impl::safetyList(const std::set<int>& exclu
     light.centroid = s.centroid;
     light.normal = s.normal;
     light.frame = s.frame;
-    light.polygon = s.polygon;
+    light.polygon = framedPolygon(s);
     light.observations = s.observations;
     light.confidence = s.confidence;
     out.push_back(std::move(light));
   }
   return out;
+}
+
+const Polygon2& Navigator::Impl::framedPolygon(const GlassSurface& s) const {
+  Framed& f = framed[s.id];
+  if (f.map_version != map_version || f.observations != s.observations) {
+    f.polygon = vmap.framedPolygon(s, config.confirmed_glass_extension);
+    f.map_version = map_version;
+    f.observations = s.observations;
+  }
+  return f.polygon;
+}
+
+std::vector<GlassSurface> Navigator::Impl::ruleSurfaces(const Eigen::Vector3d& position) const {
+  std::vector<GlassSurface> out;
+  for (const GlassSurface& s : smap.surfaces()) {
+    if (!(actionable(s) || (s.state == SurfaceState::Confirmed && !isDegenerate(s.polygon)))) continue;
+    GlassSurface light;
+    light.id = s.id;
+    light.state = s.state;
+    light.frame = s.frame;
+    light.polygon = framedPolygon(s);
+    if (distanceToSurfacePolygon(light.frame, light.polygon, position) < config.planning.vehicle_radius) continue;
+    out.push_back(std::move(light));
+  }
+  return out;
+}
+
+int Navigator::Impl::exemptId(NavigatorMode m) const {
+  return touch && (m == NavigatorMode::Approaching || m == NavigatorMode::Touching) ? touch->surface_id : -1;
 }
 
 VehicleState Navigator::Impl::plannable(const VehicleState& state) const {
@@ -226,14 +256,17 @@ NavigatorCommand Navigator::step(double t, const VehicleState& state) {
   if (!std::isfinite(t)) fail("Navigator::step: time must be finite (got ", t, ")");
   if (!finiteState(state)) fail("Navigator::step: vehicle state must be finite");
   const long version = m.trajectory_version;
+  // Where the body is now, no obstacle is: its sphere counts as observed for the committed-safe rule.
+  if (m.safety.sweptVoxelCount() == 0) m.safety.markFree(state.position, m.config.safety.initial_free_radius);
+  m.safety.markSwept(state.position);
   m.processEvents(t, state);
   // Hovering for want of a path that a dropped verdict may open: try again now.
   if (m.reconsiderUnreachable() && m.mode == NavigatorMode::Hovering) m.next_retry_time = t;
   if (m.goal_cleared) {
     m.goal_cleared = false;
     m.touch.reset();
-    const StopPlan stop = planStop(m.plannable(state), m.config.planning, nullptr, m.config.rest_speed);
-    m.setTrajectory(stop.trajectory, t, NavigatorMode::Idle, "goal cleared: " + stop.message);
+    m.brake(t, m.plannable(state), m.obstacleIds(), "goal cleared");
+    m.mode = NavigatorMode::Idle;
   }
   const bool replan_request = m.request_replan;
   const std::string request_reason = m.request_reason;

@@ -89,6 +89,7 @@ void NavigatorConfig::validate() const {
   require(std::isfinite(ready_tolerance) && ready_tolerance > 0, "NavigatorConfig.ready_tolerance",
           ready_tolerance, "must be finite and > 0 m");
   planning.validate();
+  safety.validate();
   volumetric.validate();
   surfaces.validate();
   detector.validate();

@@ -140,8 +140,8 @@ void Navigator::Impl::decide(double t, const VehicleState& measured, const std::
   touch_confirmed = false;
   return_pending = false;
   if (!goal) {
-    const StopPlan stop = planStop(plannable(measured), config.planning, nullptr, config.rest_speed);
-    setTrajectory(stop.trajectory, t, NavigatorMode::Idle, "no goal: " + stop.message);
+    brake(t, plannable(measured), obstacleIds(), "no goal");
+    mode = NavigatorMode::Idle;
     return;
   }
   const VehicleState state = plannable(measured);
@@ -187,7 +187,9 @@ void Navigator::Impl::decide(double t, const VehicleState& measured, const std::
                                 graze->surface_id, ": kept clear of it");
         continue;
       }
-      setTrajectory(standard.trajectory, t, NavigatorMode::Following, why + notes);
+      std::string problem;
+      if (!commit(t, state, standard.trajectory, NavigatorMode::Following, why + notes, std::nullopt, problem))
+        brake(t, state, blocked, why + notes + "; no plan with a verified backup (" + problem + "): stopping");
       return;
     }
     const GlassSurface& surface = smap.surface(crossing->surface_id);
@@ -217,10 +219,22 @@ void Navigator::Impl::enterHover(double t, const VehicleState& measured, const s
     reason = why;  // keep braking / holding as before: a failed retry changes nothing
     return;
   }
+  MinSnapTrajectory verified;
+  std::string how;
+  if (verifiedStop(t, plannable(measured), verified, how)) {
+    setTrajectory(std::move(verified), t, NavigatorMode::Hovering, why + "; " + how);
+    return;
+  }
   configureObstacles(obstacleIds());
   const StopPlan stop = planStop(plannable(measured), config.planning, &obstacles, config.rest_speed,
                                  config.planning.search.check_step);
-  setTrajectory(stop.trajectory, t, NavigatorMode::Hovering, why + "; " + stop.message);
+  if (config.safety.enabled) {
+    ++stats.last_resort_stops;
+    how = "last resort, not verified in observed free space: " + stop.message;
+  } else {
+    how = stop.message;
+  }
+  setTrajectory(stop.trajectory, t, NavigatorMode::Hovering, why + "; " + how);
 }
 
 bool Navigator::Impl::touchSegmentClear(const TouchAction& action, const std::set<int>& blocked) {
@@ -317,9 +331,14 @@ Navigator::Impl::Choice Navigator::Impl::considerTouch(double t, const VehicleSt
       detoured.insert(detour_set.begin(), detour_set.end());
       ++stats.detours_instead_of_touch;
       const SmartDecision& d = stats.smart_decisions.back();
-      setTrajectory(detour->trajectory, t, NavigatorMode::Following,
-                    detail::concat("detour around surface ", surface.id, " (", d.detour, " s <= ",
-                                   config.detour_advantage, " x touch ", d.expected_touch, " s)"));
+      const std::string what = detail::concat("detour around surface ", surface.id, " (", d.detour, " s <= ",
+                                              config.detour_advantage, " x touch ", d.expected_touch, " s)");
+      std::string unsafe;
+      if (!commit(t, state, detour->trajectory, NavigatorMode::Following, what, std::nullopt, unsafe)) {
+        brake(t, state, detour_set, what + "; no verified backup (" + unsafe + "): stopping");
+        why = reason;
+        return Choice::Brake;
+      }
       on_detour = true;
       why = reason;
       return Choice::Detour;
@@ -327,8 +346,17 @@ Navigator::Impl::Choice Navigator::Impl::considerTouch(double t, const VehicleSt
   }
   touch = action;
   touch_crossing = used_aim;
-  setTrajectory(approach.trajectory, t, NavigatorMode::Approaching,
-                detail::concat("approach surface ", surface.id, " to touch it"));
+  std::string unsafe;
+  if (!commit(t, state, approach.trajectory, NavigatorMode::Approaching,
+              detail::concat("approach surface ", surface.id, " to touch it"), action.yaw, unsafe)) {
+    touch.reset();
+    touch_crossing.reset();
+    brake(t, state, approach_set,
+          detail::concat("the approach to surface ", surface.id, " has no verified backup (", unsafe,
+                         "): stopping"));
+    why = reason;
+    return Choice::Brake;
+  }
   why = reason;
   return Choice::Touch;
 }

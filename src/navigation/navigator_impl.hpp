@@ -33,6 +33,22 @@ struct Navigator::Impl {
   // "Notes"); 4 trials bound it to α³, and a failure from a moving start brakes first.
   Replanner moving_replanner;
   NavigatorStats stats;
+  CommittedSafety safety;  // the committed-safe rule over vmap, fed with the swept positions
+
+  // The verified backup of the trajectory being flown: braking from `commit_time` (trajectory time).
+  struct Backup {
+    long version = -1;  // trajectory_version it belongs to
+    double commit_time = 0.0;
+    MinSnapTrajectory brake;
+  };
+  Backup backup;
+  // Framed polygons (VolumetricMap::framedPolygon) by surface id, with the map and surface versions.
+  struct Framed {
+    long map_version = -1;
+    int observations = -1;
+    Polygon2 polygon;
+  };
+  mutable std::map<int, Framed> framed;
 
   // Goal and mode.
   std::optional<Eigen::Vector3d> goal;
@@ -92,8 +108,27 @@ struct Navigator::Impl {
   /// Every actionable surface plus `ids`.
   std::set<int> withAllActionable(std::set<int> ids) const;
   void configureObstacles(const std::set<int>& ids);
-  /// Actionable surfaces not in `exclude`, without their clouds (the safety check needs polygons only).
+  /// Actionable surfaces not in `exclude`, without their clouds (the safety check needs polygons only),
+  /// their polygons reaching their frames (framedPolygon).
   std::vector<GlassSurface> safetyList(const std::set<int>& exclude) const;
+  /// What the committed-safe rule keeps clear of: every actionable and every confirmed surface, framed,
+  /// except those the vehicle at `position` is already within the vehicle radius of (it may only leave).
+  std::vector<GlassSurface> ruleSurfaces(const Eigen::Vector3d& position) const;
+  const Polygon2& framedPolygon(const GlassSurface& s) const;
+  /// The surface exempt from the rule for the trajectory of `mode`: the touch target while approaching
+  /// or touching it, else -1.
+  int exemptId(NavigatorMode mode) const;
+  /// The committed-safe rule at a decision: sets `candidate` (turned first to face its direction of
+  /// travel when it starts at rest), or a slower version of it, when its backup is verified; returns
+  /// false and sets nothing otherwise (`problem` says why).
+  bool commit(double t, const VehicleState& state, MinSnapTrajectory candidate, NavigatorMode new_mode,
+              const std::string& why, std::optional<double> final_yaw, std::string& problem);
+  /// `candidate` re-solved through its own waypoints with durations × `scale` from `state`.
+  std::optional<MinSnapTrajectory> slowDown(const MinSnapTrajectory& candidate, const VehicleState& state,
+                                            double scale, std::optional<double> final_yaw);
+  /// A stop verified by the rule: braking from `state`, else the stored backup of the trajectory being
+  /// flown (re-checked with what is known now). False when neither is verified.
+  bool verifiedStop(double t, const VehicleState& state, MinSnapTrajectory& out, std::string& how);
   /// The state with velocity and acceleration clipped to v_m and a_m (tracking error may exceed them).
   VehicleState plannable(const VehicleState& state) const;
   void setTrajectory(MinSnapTrajectory trajectory, double t0, NavigatorMode new_mode, const std::string& why);

@@ -111,10 +111,17 @@ std::optional<SurfaceApproach> Navigator::Impl::firstGraze(const MinSnapTrajecto
 
 void Navigator::Impl::brake(double t, const VehicleState& state, const std::set<int>& ids,
                             const std::string& why) {
+  MinSnapTrajectory verified;
+  std::string how;
+  if (verifiedStop(t, state, verified, how)) {
+    setTrajectory(std::move(verified), t, NavigatorMode::Following, why + " (" + how + ")");
+    backup = {trajectory_version, trajectory->duration(), holdTrajectory(trajectory->position(1e9), trajectory->yaw(1e9))};
+    return;
+  }
   configureObstacles(ids);
   StopPlan stop =
       planStop(state, config.planning, &obstacles, config.rest_speed, config.planning.search.check_step);
-  std::string how = stop.message;
+  how = stop.message;
   if (!stop.verified_free) {
     // Straight on is not free: a planned (collision-checked) stop at the braking point, or back here.
     for (const Eigen::Vector3d& target : {stop.stop_position, state.position}) {
@@ -126,8 +133,108 @@ void Navigator::Impl::brake(double t, const VehicleState& state, const std::set<
       break;
     }
   }
+  if (config.safety.enabled) {
+    ++stats.last_resort_stops;
+    how = "last resort, not verified in observed free space: " + how;
+  }
   // Following a trajectory that ends short of the goal: its end triggers the next decision, from rest.
   setTrajectory(stop.trajectory, t, NavigatorMode::Following, why + " (" + how + ")");
+}
+
+bool Navigator::Impl::verifiedStop(double t, const VehicleState& state, MinSnapTrajectory& out,
+                                   std::string& how) {
+  if (!config.safety.enabled) return false;
+  const std::vector<GlassSurface> surfaces = ruleSurfaces(state.position);
+  const StopPlan now = safety.safeStop(plannable(state), surfaces);
+  if (now.verified_free) {
+    out = now.trajectory;
+    how = now.message + ", verified in observed free space";
+    return true;
+  }
+  // The backup verified for the trajectory being flown: follow it to its commit time, then brake.
+  const double tau = t - start_time;
+  if (trajectory && backup.version == trajectory_version && tau <= backup.commit_time) {
+    MinSnapTrajectory spliced = spliceTrajectory(*trajectory, tau, backup.commit_time, backup.brake,
+                                                 config.planning.yaw_sample_interval);
+    const BackupVerdict v = safety.check(spliced, 0.0, spliced.duration(), surfaces, exemptId(mode));
+    if (v.safe) {
+      out = std::move(spliced);
+      how = detail::concat("the committed backup: on for ", backup.commit_time - tau, " s, then braking");
+      ++stats.backup_fallbacks;
+      return true;
+    }
+    how = "the committed backup is no longer free: " + v.problem;
+  } else {
+    how = now.message;
+  }
+  return false;
+}
+
+std::optional<MinSnapTrajectory> Navigator::Impl::slowDown(const MinSnapTrajectory& candidate,
+                                                           const VehicleState& state, double scale,
+                                                           std::optional<double> final_yaw) {
+  std::vector<Eigen::Vector3d> waypoints;
+  std::vector<double> durations;
+  for (size_t i = 0; i < candidate.segments().size(); ++i) {
+    waypoints.push_back(candidate.position(candidate.segmentStart(i)));
+    durations.push_back(scale * candidate.segments()[i].duration);
+  }
+  waypoints.push_back(candidate.position(candidate.duration()));
+  const EndpointDerivatives begin{candidate.velocity(0.0), candidate.acceleration(0.0)};
+  const EndpointDerivatives end{candidate.velocity(candidate.duration()), Eigen::Vector3d::Zero()};
+  const TrajectoryResult tr = solveWithDurations(waypoints, durations, begin, end, config.planning.limits,
+                                                 config.planning.time_allocation.check_interval);
+  if (!tr.within_limits || replanner.firstCollision(tr.trajectory)) return std::nullopt;
+  MinSnapTrajectory out = tr.trajectory;
+  out.setYaw(planYaw(out, state.yaw, state.yaw_rate, final_yaw, config.planning));
+  return out;
+}
+
+bool Navigator::Impl::commit(double t, const VehicleState& state, MinSnapTrajectory candidate,
+                             NavigatorMode new_mode, const std::string& why, std::optional<double> final_yaw,
+                             std::string& problem) {
+  if (!config.safety.enabled) {
+    setTrajectory(std::move(candidate), t, new_mode, why);
+    return true;
+  }
+  const double horizon = config.collision_check_interval + config.safety.latency;
+  const std::vector<GlassSurface> surfaces = ruleSurfaces(state.position);
+  const int exempt = new_mode == NavigatorMode::Approaching && touch ? touch->surface_id : -1;
+  std::string note;
+  // Look before moving: from rest, face the direction of travel before leaving.
+  if (state.velocity.norm() < config.rest_speed && new_mode != NavigatorMode::Touching) {
+    if (const auto heading = firstHeading(candidate)) {
+      if (std::abs(wrapAngle(*heading - state.yaw)) > config.safety.max_heading_error) {
+        candidate.setYaw(planYaw(candidate, *heading, 0.0, final_yaw, config.planning));
+        candidate = turnFirst(candidate, state.yaw, config.planning.limits, config.planning.yaw_sample_interval);
+        ++stats.turns_first;
+        note = "; turning to face the direction of travel first";
+      }
+    }
+  }
+  BackupVerdict v = safety.check(candidate, 0.0, horizon, surfaces, exempt);
+  if (v.safe) {
+    setTrajectory(std::move(candidate), t, new_mode, why + note);
+    backup = {trajectory_version, v.commit_time, std::move(v.backup)};
+    return true;
+  }
+  problem = v.problem;
+  for (const double scale : config.safety.slowdown_scales) {
+    std::optional<MinSnapTrajectory> slower = slowDown(candidate, state, scale, final_yaw);
+    if (!slower) continue;
+    std::vector<GlassSurface> crossing_list;
+    for (const GlassSurface& s : surfaces)
+      if (s.id != exempt && !obstacles.containsId(s.id)) crossing_list.push_back(s);
+    if (findFirstGlassCrossing(*slower, crossing_list, config.planning)) continue;
+    BackupVerdict w = safety.check(*slower, 0.0, horizon, surfaces, exempt);
+    if (!w.safe) continue;
+    ++stats.slowed_plans;
+    setTrajectory(std::move(*slower), t, new_mode,
+                  detail::concat(why, note, "; flown ", scale, "x slower so that its backup stays in observed space"));
+    backup = {trajectory_version, w.commit_time, std::move(w.backup)};
+    return true;
+  }
+  return false;
 }
 
 ReplanResult Navigator::Impl::planApproach(const TouchAction& action, const VehicleState& state) {
@@ -162,6 +269,19 @@ std::string Navigator::Impl::monitor(double t, bool approaching) {
   if (!trajectory || t - last_check_time < config.collision_check_interval) return {};
   // The step out starts inside the map's clearance by definition; stepOut checked its way itself.
   if (stepping_out) return {};
+  if (config.safety.enabled) {
+    // The committed-safe rule at every check: the horizon slides along the trajectory, so even with
+    // nothing new the backup may now reach space that has not been observed.
+    last_check_time = t;
+    const double tau0 = std::max(0.0, t - start_time);
+    BackupVerdict v = safety.check(*trajectory, tau0, config.collision_check_interval + config.safety.latency,
+                                   ruleSurfaces(trajectory->position(tau0)), exemptId(mode));
+    if (!v.safe) {
+      ++stats.backup_replans;
+      return "no verified backup (" + v.problem + ")";
+    }
+    backup = {trajectory_version, v.commit_time, std::move(v.backup)};
+  }
   // Once anything changed after the trajectory was planned, the look-ahead window keeps sliding with
   // every check: a collision beyond the horizon now comes within it later.
   if (map_version == planned_map_version && surface_version == planned_surface_version) return {};

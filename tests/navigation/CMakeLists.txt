@@ -1,3 +1,3 @@
 glassnav_add_test(navigation
-  SOURCES nav_fixtures.cpp test_navigator_flow.cpp test_navigator_touch.cpp test_navigator_policies.cpp test_navigation_parts.cpp test_navigator_sweep.cpp
+  SOURCES nav_fixtures.cpp test_navigator_flow.cpp test_navigator_touch.cpp test_navigator_policies.cpp test_navigation_parts.cpp test_navigator_sweep.cpp test_committed_safety.cpp
   LINK glassnav::navigation)

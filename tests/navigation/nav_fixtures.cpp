@@ -41,6 +41,10 @@ NavigatorConfig testConfig(const AxisAlignedBox& bounds, TouchPolicy policy) {
   c.policy = policy;
   c.volumetric.bounds = bounds;
   c.volumetric.max_range = 12.0;
+  // These flights test the decisions with detections alone: without depth every voxel stays unknown and
+  // the committed-safe rule (rightly) keeps the vehicle where it is. The rule's own flights, with depth,
+  // are in test_committed_safety.cpp (safeTestConfig).
+  c.safety.enabled = false;
   return c;
 }
 

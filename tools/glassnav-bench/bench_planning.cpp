@@ -5,6 +5,7 @@
 #include "bench.hpp"
 
 #include "glassnav/map/volumetric_map.hpp"
+#include "glassnav/navigation/committed_safety.hpp"
 #include "glassnav/planning/replanner.hpp"
 #include "glassnav/planning/safety_check.hpp"
 #include "glassnav/planning/touch_action.hpp"
@@ -170,6 +171,56 @@ GLASSNAV_BENCH_STAGE("planning/replan_wall_15m", [](const bench::Options& o) {
   r.extra.emplace_back("duration_s", last.trajectory.empty() ? 0.0 : last.trajectory.duration());
   r.extra.emplace_back("length_m", last.trajectory.empty() ? 0.0 : last.trajectory.length());
   r.extra.emplace_back("map_frames", static_cast<double>(frames().size()));
+  return r;
+});
+
+// The same replan, then the committed-safe rule on its result (issue 14): the backup from the commit
+// horizon (0.2 s check interval + 0.1 s latency) checked against observed free space and the panes, as
+// at every decision; plus the check where the trajectory is fastest, as at a collision check in flight.
+GLASSNAV_BENCH_STAGE("planning/replan_with_backup_15m", [](const bench::Options& o) {
+  const VolumetricMap& map = roomMap();
+  PlanningConfig config;
+  Replanner planner(map, config);
+  std::vector<GlassSurface> panes;
+  for (int i = 0; i < 4; ++i) {
+    GlassSurface s;
+    s.id = i;
+    s.centroid = Eigen::Vector3d(4.0 + 3.0 * i, 1.0, 1.5);
+    s.normal = Eigen::Vector3d::UnitY();
+    s.frame = PlaneFrame::fromPlane(Plane::fromPointNormal(s.centroid, s.normal), s.centroid);
+    s.polygon = {{-0.6, -0.5}, {0.6, -0.5}, {0.6, 0.5}, {-0.6, 0.5}};
+    panes.push_back(s);
+  }
+  CommittedSafety rule(map, config, CommittedSafetyConfig{});
+  rule.markSwept(kStart);
+  VehicleState start;
+  start.position = kStart;
+  ReplanResult last;
+  BackupVerdict at_start, fastest;
+  double tau_fast = 0.0;
+  bench::StageResult r;
+  r.samples_us = bench::timeIt(bench::count(o, 30, 3), [&] {
+    last = planner.plan(start, kGoal);
+    if (!last.ok()) return;
+    findFirstGlassCrossing(last.trajectory, panes, config);
+    at_start = rule.check(last.trajectory, 0.0, 0.3, panes);
+  });
+  if (last.ok()) {
+    double v_max = 0.0;
+    for (double t = 0.0; t < last.trajectory.duration(); t += 0.1)
+      if (last.trajectory.velocity(t).norm() > v_max) v_max = last.trajectory.velocity(t).norm(), tau_fast = t;
+    const auto check_us = bench::timeIt(bench::count(o, 30, 3), [&] {
+      fastest = rule.check(last.trajectory, tau_fast, 0.3, panes);
+    });
+    std::vector<double> sorted(check_us.begin(), check_us.end());
+    std::sort(sorted.begin(), sorted.end());
+    r.extra.emplace_back("check_in_flight_median_us", sorted[sorted.size() / 2]);
+  }
+  r.extra.emplace_back("ok", last.ok() ? 1 : 0);
+  r.extra.emplace_back("backup_safe_at_start", at_start.safe ? 1 : 0);
+  r.extra.emplace_back("backup_safe_in_flight", fastest.safe ? 1 : 0);
+  r.extra.emplace_back("in_flight_time_s", tau_fast);
+  r.extra.emplace_back("swept_voxels", static_cast<double>(rule.sweptVoxelCount()));
   return r;
 });
 

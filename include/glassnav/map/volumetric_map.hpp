@@ -105,6 +105,11 @@ class VolumetricMap : public CollisionChecker {
   /// glass (the frame) within `reach` [m]; rays that meet none add nothing, so glass never spreads into
   /// open space. Returns the voxels new to the layer (0 for reach 0 or a degenerate polygon).
   long extendGlassToFrame(const GlassSurface& surface, double reach);
+  /// Glass seen in part reaches its frame: `surface`'s polygon (in its frame) grown to the convex hull of
+  /// itself and the in-plane points where the march of extendGlassToFrame meets the frame within `reach`
+  /// [m]. Writes nothing: the safety check uses it for potential surfaces, whose glass is not confirmed.
+  /// Returns the polygon unchanged for reach 0, a degenerate polygon, or no frame met.
+  Polygon2 framedPolygon(const GlassSurface& surface, double reach) const;
   /// Adds world points to the glass layer; returns the voxels new to it.
   long insertGlassPoints(const std::vector<Eigen::Vector3d>& points, long* skipped = nullptr);
 

@@ -13,6 +13,7 @@
 #include "glassnav/contact/contact_geometry.hpp"
 #include "glassnav/map/glass_surface_map.hpp"
 #include "glassnav/map/volumetric_map.hpp"
+#include "glassnav/navigation/committed_safety.hpp"
 #include "glassnav/navigation/timing.hpp"
 #include "glassnav/perception/glass_detector.hpp"
 #include "glassnav/planning/replanner.hpp"
@@ -105,7 +106,9 @@ struct NavigatorConfig {
   double rest_speed = 0.05;
   /// Beyond the paper: glass fills its frame. A confirmed surface seen only in part (from the ready pose a
   /// wide pane does not fit the image) is extended in its plane up to the occupied voxels of its frame,
-  /// where the frame lies within this distance of the detected outline; 0 turns it off [m].
+  /// where the frame lies within this distance of the detected outline; potential and unresolved
+  /// surfaces are extended the same way for the safety check, the graze test and the committed-safe rule
+  /// (VolumetricMap::framedPolygon; their planning obstacles stay as detected); 0 turns it off [m].
   double confirmed_glass_extension = 1.0;
   /// A touch begins only when the approach ended within this distance of the ready pose, and an
   /// approach is replanned when its target surface's ready pose moved by more (new detections), and an
@@ -116,6 +119,9 @@ struct NavigatorConfig {
   /// the planning module's except time_allocation.max_scaling_iterations = 4
   /// (navigatorPlanningDefaults(): it bounds the time-scaling search, see docs/NAVIGATION.md).
   PlanningConfig planning = navigatorPlanningDefaults();
+  /// The committed-safe rule (CommittedSafety): latency, slower plans, look before moving. Its commit
+  /// horizon is collision_check_interval + safety.latency; its body sphere is planning.vehicle_radius.
+  CommittedSafetyConfig safety;
   VolumetricMapConfig volumetric;  ///< octree, collision radius, bounds
   GlassSurfaceMapConfig surfaces;  ///< τ_n, τ_c, τ_i
   GlassDetectorConfig detector;    ///< τ_s, ring, RANSAC
@@ -172,6 +178,12 @@ struct NavigatorStats {
   /// Stops whose braking path could not be verified in observed free space (issue 14's last resort):
   /// the committed-safe rule found no safe plan and no safe backup [-].
   int last_resort_stops = 0;
+  /// Replans because the trajectory being flown lost its verified backup (new depth, new surfaces, or the
+  /// commit horizon reaching unobserved space) [-].
+  int backup_replans = 0;
+  int slowed_plans = 0;       ///< plans flown slower than planned so that their backup is verified [-]
+  int turns_first = 0;        ///< plans that turn on the spot to face their direction of travel first [-]
+  int backup_fallbacks = 0;   ///< stops along a verified backup (the committed trajectory, then braking) [-]
   std::vector<SmartDecision> smart_decisions;  ///< every Smart touch-or-detour decision
   NavigatorTiming timing;                      ///< where the navigator's time went [s]
 };

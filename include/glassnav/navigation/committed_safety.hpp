@@ -1,0 +1,126 @@
+#pragma once
+/// @file
+/// The committed-safe rule (issue 14, after FASTER, Tordesillas et al., T-RO 2021): the long-range plan
+/// may be optimistic about unknown space, but every trajectory the vehicle is committed to must keep a
+/// backup — braking from the state at the commit horizon — whose whole swept volume lies in space the
+/// vehicle has observed free (unknown counts as occupied; voxels the vehicle itself has swept count as
+/// observed) and clear of every glass surface that could be there. The navigator calls it at every
+/// decision and every collision check; a baseline can call it the same way.
+
+#include "glassnav/geometry/glass_surface.hpp"
+#include "glassnav/map/volumetric_map.hpp"
+#include "glassnav/navigation/stop.hpp"
+#include "glassnav/planning/min_snap.hpp"
+#include "glassnav/planning/planning_config.hpp"
+#include "glassnav/planning/replanner.hpp"
+
+#include <cstdint>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
+
+namespace glassnav {
+
+/// Parameters of the committed-safe rule.
+struct CommittedSafetyConfig {
+  bool enabled = true;  ///< false: no backup is required (the navigator before issue 14) [-]
+  /// From the state estimate a decision is made on to the vehicle following its result (estimation,
+  /// planning, transport, controller). The commit horizon is the collision check interval plus this [s].
+  double latency = 0.1;
+  /// Spacing of the swept-volume samples along the committed piece and the backup [m].
+  double sample_step = 0.05;
+  /// Duration scales of the slower plans tried when a plan has no verified backup, in order [-] (> 1).
+  std::vector<double> slowdown_scales{1.5, 2.0, 3.0, 4.0};
+  /// A plan that starts at rest heading more than this away from the camera's yaw turns on the spot
+  /// first, so that the camera faces the direction of travel before the vehicle moves (look before
+  /// moving) [rad].
+  double max_heading_error = 0.35;
+  /// The vehicle starts in clear space: the ball of this radius round its first position counts as
+  /// observed (a camera cannot see beside the body, so from rest no first move would be verified
+  /// otherwise). It must be true of the take-off site; 0 assumes nothing [m].
+  double initial_free_radius = 0.5;
+  /// Throws glassnav::Error naming the field and value of the first invalid field.
+  void validate() const;
+};
+
+/// Why a committed trajectory's backup failed (empty `problem` when it is safe).
+struct BackupVerdict {
+  bool safe = false;
+  double commit_time = 0.0;   ///< trajectory time at which the backup begins [s]
+  MinSnapTrajectory backup;   ///< braking from the commit state; ends at rest and holds
+  Eigen::Vector3d where = Eigen::Vector3d::Zero();  ///< first sample that failed [m]
+  std::string problem;        ///< what failed there, for logs
+};
+
+/// The rule over a volumetric map (kept by reference) and a list of glass surfaces per call.
+/// Not thread-safe (a memo of voxel verdicts is reused between calls on the same map version).
+class CommittedSafety {
+ public:
+  /// `vehicle_radius` [m] > 0 is the body sphere whose swept volume must be observed free; the
+  /// braking trajectories follow `planning.limits`. Validates `config` (glassnav::Error).
+  CommittedSafety(const VolumetricMap& map, const PlanningConfig& planning, CommittedSafetyConfig config,
+                  double rest_speed = 0.05);
+
+  const CommittedSafetyConfig& config() const { return config_; }
+  double vehicleRadius() const { return radius_; }
+
+  /// The vehicle's body was centred at `position` [m]: the voxels of its sphere count as observed free.
+  void markSwept(const Eigen::Vector3d& position);
+  /// Voxels whose centre lies within `radius` + res/2 [m] of `position` count as observed free
+  /// (CommittedSafetyConfig::initial_free_radius at the first position).
+  void markFree(const Eigen::Vector3d& position, double radius);
+  /// Forgets every swept voxel (a new flight).
+  void clearSwept();
+  size_t sweptVoxelCount() const { return swept_.size(); }
+
+  /// The map changed: voxel verdicts are looked up again.
+  void mapChanged() { memo_.clear(); }
+
+  /// True when the sphere at `p` is free in the map, every voxel whose centre lies within the vehicle
+  /// radius + res/2 of `p` is observed free or swept (the same voxels markSwept(p) marks), and `p` is farther than the vehicle radius from
+  /// every surface polygon in `surfaces` except the one with id `exempt`. Sets `problem` when not.
+  bool isSafe(const Eigen::Vector3d& p, const std::vector<GlassSurface>& surfaces, int exempt = -1,
+              std::string* problem = nullptr) const;
+
+  /// Checks `trajectory` as committed at trajectory time `tau_now` [s] for `horizon` [s]: the piece up to
+  /// tau_now + horizon, then planStop's braking from the state there. With `exempt` ≥ 0 that surface is
+  /// ignored (the touch segment and its approach toward their own target).
+  BackupVerdict check(const MinSnapTrajectory& trajectory, double tau_now, double horizon,
+                      const std::vector<GlassSurface>& surfaces, int exempt = -1) const;
+
+  /// planStop from `state` with the rule as its collision check: verified_free tells whether the braking
+  /// path lies in observed free space.
+  StopPlan safeStop(const VehicleState& state, const std::vector<GlassSurface>& surfaces,
+                    int exempt = -1) const;
+
+ private:
+  bool observedFree(long x, long y, long z) const;
+  template <typename F>
+  void forSphere(const Eigen::Vector3d& p, double radius, F&& visit) const;
+
+  const VolumetricMap& map_;
+  PlanningConfig planning_;
+  CommittedSafetyConfig config_;
+  double rest_speed_;
+  double radius_;
+  double res_;
+  std::unordered_set<std::uint64_t> swept_;
+  mutable std::unordered_map<std::uint64_t, bool> memo_;
+};
+
+/// `trajectory` from trajectory time `tau0` to `tau1` [s], then `tail` (which starts at the state there):
+/// what the vehicle flies when it falls back to a verified backup. Yaw follows `trajectory`, then `tail`.
+MinSnapTrajectory spliceTrajectory(const MinSnapTrajectory& trajectory, double tau0, double tau1,
+                                   const MinSnapTrajectory& tail, double yaw_interval = 0.01);
+
+/// `trajectory` preceded by a turn on the spot at its start position from `start_yaw` [rad] to the
+/// trajectory's initial yaw within `limits`' yaw rate and acceleration (time-optimal, from rest to rest).
+MinSnapTrajectory turnFirst(const MinSnapTrajectory& trajectory, double start_yaw, const DynamicLimits& limits,
+                            double yaw_interval = 0.01);
+
+/// Direction of first travel of `trajectory` in the horizontal plane [rad], or nullopt when it never
+/// moves `min_distance` [m] horizontally from its start.
+std::optional<double> firstHeading(const MinSnapTrajectory& trajectory, double min_distance = 0.1);
+
+}  // namespace glassnav

@@ -1,0 +1,305 @@
+#include "glassnav/navigation/committed_safety.hpp"
+
+#include "glassnav/error.hpp"
+#include "glassnav/navigation/surface_obstacles.hpp"
+#include "glassnav/planning/yaw.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace glassnav {
+
+void CommittedSafetyConfig::validate() const {
+  require(std::isfinite(latency) && latency >= 0 && latency <= 5.0, "CommittedSafetyConfig.latency", latency,
+          "must be in [0, 5] s");
+  require(std::isfinite(sample_step) && sample_step > 0 && sample_step <= 0.5, "CommittedSafetyConfig.sample_step",
+          sample_step, "must be in (0, 0.5] m");
+  for (const double s : slowdown_scales)
+    require(std::isfinite(s) && s > 1.0 && s <= 20.0, "CommittedSafetyConfig.slowdown_scales", s,
+            "must each be in (1, 20]");
+  require(std::isfinite(initial_free_radius) && initial_free_radius >= 0 && initial_free_radius <= 5.0,
+          "CommittedSafetyConfig.initial_free_radius", initial_free_radius, "must be in [0, 5] m");
+  require(std::isfinite(max_heading_error) && max_heading_error >= 0 && max_heading_error <= M_PI,
+          "CommittedSafetyConfig.max_heading_error", max_heading_error, "must be in [0, pi] rad");
+}
+
+namespace {
+
+constexpr long kBias = 1L << 20;
+
+std::uint64_t pack(long x, long y, long z) {
+  return (static_cast<std::uint64_t>(x + kBias) << 42) | (static_cast<std::uint64_t>(y + kBias) << 21) |
+         static_cast<std::uint64_t>(z + kBias);
+}
+
+// The rule as a CollisionChecker, so that planStop picks the first braking candidate it verifies.
+class RuleChecker : public CollisionChecker {
+ public:
+  RuleChecker(const CommittedSafety& rule, const std::vector<GlassSurface>& surfaces, int exempt,
+              AxisAlignedBox bounds)
+      : rule_(rule), surfaces_(surfaces), exempt_(exempt), bounds_(bounds) {}
+  bool isFree(const Eigen::Vector3d& p) const override {
+    if (!problem.empty()) return rule_.isSafe(p, surfaces_, exempt_);
+    return rule_.isSafe(p, surfaces_, exempt_, &problem) || (where = p, false);
+  }
+  AxisAlignedBox bounds() const override { return bounds_; }
+  mutable std::string problem;
+  mutable Eigen::Vector3d where = Eigen::Vector3d::Zero();
+
+ private:
+  const CommittedSafety& rule_;
+  const std::vector<GlassSurface>& surfaces_;
+  int exempt_;
+  AxisAlignedBox bounds_;
+};
+
+}  // namespace
+
+CommittedSafety::CommittedSafety(const VolumetricMap& map, const PlanningConfig& planning,
+                                 CommittedSafetyConfig config, double rest_speed)
+    : map_(map), planning_(planning), config_(std::move(config)), rest_speed_(rest_speed) {
+  config_.validate();
+  planning_.validate();
+  require(std::isfinite(rest_speed) && rest_speed >= 0, "CommittedSafety rest_speed", rest_speed,
+          "must be finite and >= 0 m/s");
+  radius_ = planning_.vehicle_radius;
+  res_ = map_.config().resolution;
+}
+
+// Voxels are judged by their centres, as the map's own sphere check does: every voxel whose centre lies
+// within radius + res/2 of the point itself (not of its voxel's centre, so that a path along a voxel face
+// does not jump by a voxel from sample to sample).
+template <typename F>
+void CommittedSafety::forSphere(const Eigen::Vector3d& p, double radius, F&& visit) const {
+  const double reach = radius + 0.5 * res_;
+  const double r2 = reach * reach + 1e-12;
+  long lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = static_cast<long>(std::floor((p[a] - reach) / res_ - 0.5)) + 1;
+    hi[a] = static_cast<long>(std::floor((p[a] + reach) / res_ - 0.5));
+  }
+  for (long x = lo[0]; x <= hi[0]; ++x) {
+    const double dx = (x + 0.5) * res_ - p.x();
+    for (long y = lo[1]; y <= hi[1]; ++y) {
+      const double dy = (y + 0.5) * res_ - p.y();
+      for (long z = lo[2]; z <= hi[2]; ++z) {
+        const double dz = (z + 0.5) * res_ - p.z();
+        if (dx * dx + dy * dy + dz * dz <= r2 && !visit(x, y, z)) return;
+      }
+    }
+  }
+}
+
+void CommittedSafety::markSwept(const Eigen::Vector3d& position) {
+  markFree(position, radius_);
+}
+
+void CommittedSafety::markFree(const Eigen::Vector3d& position, double radius) {
+  if (!position.allFinite() || !std::isfinite(radius) || radius < 0)
+    fail("CommittedSafety::markFree: position and radius must be finite, radius >= 0 (got ", radius, ")");
+  forSphere(position, radius, [&](long x, long y, long z) {
+    swept_.insert(pack(x, y, z));
+    return true;
+  });
+}
+
+void CommittedSafety::clearSwept() {
+  swept_.clear();
+  memo_.clear();
+}
+
+bool CommittedSafety::observedFree(long x, long y, long z) const {
+  const std::uint64_t key = pack(x, y, z);
+  if (swept_.count(key)) return true;
+  const auto it = memo_.find(key);
+  if (it != memo_.end()) return it->second;
+  const Eigen::Vector3d centre((x + 0.5) * res_, (y + 0.5) * res_, (z + 0.5) * res_);
+  const bool free = map_.state(centre) == VoxelState::Free;
+  memo_.emplace(key, free);
+  return free;
+}
+
+bool CommittedSafety::isSafe(const Eigen::Vector3d& p, const std::vector<GlassSurface>& surfaces, int exempt,
+                             std::string* problem) const {
+  if (!p.allFinite()) {
+    if (problem) *problem = "a non-finite position";
+    return false;
+  }
+  if (!map_.isFree(p)) {
+    if (problem) *problem = detail::concat("mapped obstacle or bounds at (", p.transpose(), ")");
+    return false;
+  }
+  bool observed = true;
+  forSphere(p, radius_, [&](long x, long y, long z) {
+    if (observedFree(x, y, z)) return true;
+    observed = false;
+    if (problem)
+      *problem = detail::concat("unobserved space at (", (x + 0.5) * res_, ", ", (y + 0.5) * res_, ", ",
+                                (z + 0.5) * res_, ")");
+    return false;
+  });
+  if (!observed) return false;
+  for (const GlassSurface& s : surfaces) {
+    if (s.id == exempt) continue;
+    if (distanceToSurfacePolygon(s.frame, s.polygon, p) < radius_) {
+      if (problem) *problem = detail::concat("surface ", s.id, " within the vehicle radius at (", p.transpose(), ")");
+      return false;
+    }
+  }
+  return true;
+}
+
+BackupVerdict CommittedSafety::check(const MinSnapTrajectory& trajectory, double tau_now, double horizon,
+                                     const std::vector<GlassSurface>& surfaces, int exempt) const {
+  if (trajectory.empty()) fail("CommittedSafety::check: the trajectory is empty");
+  if (!std::isfinite(tau_now) || !std::isfinite(horizon) || horizon < 0)
+    fail("CommittedSafety::check: tau_now and horizon must be finite, horizon >= 0 (got ", tau_now, ", ",
+         horizon, ")");
+  memo_.clear();
+  BackupVerdict v;
+  const double t0 = std::clamp(tau_now, 0.0, trajectory.duration());
+  v.commit_time = std::min(trajectory.duration(), t0 + horizon);
+  const double dt = config_.sample_step / planning_.limits.max_velocity;
+  for (double tau = t0;; tau += dt) {
+    const double ts = std::min(tau, v.commit_time);
+    const Eigen::Vector3d p = trajectory.position(ts);
+    if (!isSafe(p, surfaces, exempt, &v.problem)) {
+      v.where = p;
+      v.problem = detail::concat("committed piece at t + ", ts - t0, " s: ", v.problem);
+      return v;
+    }
+    if (ts >= v.commit_time) break;
+  }
+  VehicleState s;
+  s.position = trajectory.position(v.commit_time);
+  s.velocity = trajectory.velocity(v.commit_time);
+  s.acceleration = trajectory.acceleration(v.commit_time);
+  s.yaw = trajectory.yaw(v.commit_time);
+  const RuleChecker checker(*this, surfaces, exempt, map_.bounds());
+  StopPlan stop = planStop(s, planning_, &checker, rest_speed_, config_.sample_step);
+  v.backup = std::move(stop.trajectory);
+  v.safe = stop.verified_free;
+  if (!v.safe) {
+    v.where = checker.where;
+    v.problem = "backup from t + " + detail::concat(v.commit_time - t0) + " s: " +
+                (checker.problem.empty() ? stop.message : checker.problem);
+  }
+  return v;
+}
+
+StopPlan CommittedSafety::safeStop(const VehicleState& state, const std::vector<GlassSurface>& surfaces,
+                                   int exempt) const {
+  memo_.clear();
+  const RuleChecker checker(*this, surfaces, exempt, map_.bounds());
+  return planStop(state, planning_, &checker, rest_speed_, config_.sample_step);
+}
+
+// ---------------------------------------------------------------------------------------------------
+
+namespace {
+
+// Coefficients of p(a + s) in s, from those of p(t) (Taylor shift of a degree-7 polynomial).
+Eigen::Matrix<double, 3, 8> shifted(const Eigen::Matrix<double, 3, 8>& c, double a) {
+  Eigen::Matrix<double, 3, 8> out = Eigen::Matrix<double, 3, 8>::Zero();
+  double binom[8][8] = {};
+  for (int n = 0; n < 8; ++n) {
+    binom[n][0] = 1.0;
+    for (int k = 1; k <= n; ++k) binom[n][k] = binom[n - 1][k - 1] + (k < n ? binom[n - 1][k] : 0.0);
+  }
+  for (int j = 0; j < 8; ++j)
+    for (int k = j; k < 8; ++k) out.col(j) += binom[k][j] * std::pow(a, k - j) * c.col(k);
+  return out;
+}
+
+}  // namespace
+
+MinSnapTrajectory spliceTrajectory(const MinSnapTrajectory& trajectory, double tau0, double tau1,
+                                   const MinSnapTrajectory& tail, double yaw_interval) {
+  if (trajectory.empty() || tail.empty()) fail("spliceTrajectory: empty trajectory");
+  tau0 = std::clamp(tau0, 0.0, trajectory.duration());
+  tau1 = std::clamp(tau1, tau0, trajectory.duration());
+  std::vector<PolynomialSegment> pieces;
+  constexpr double kMin = 1e-6;  // [s] shorter remnants are dropped (the tail starts there anyway)
+  for (size_t i = 0; i < trajectory.segments().size(); ++i) {
+    const double s0 = trajectory.segmentStart(i), s1 = s0 + trajectory.segments()[i].duration;
+    const double a = std::max(tau0, s0), b = std::min(tau1, s1);
+    if (b - a < kMin) continue;
+    PolynomialSegment p;
+    p.duration = b - a;
+    p.coefficients = shifted(trajectory.segments()[i].coefficients, a - s0);
+    pieces.push_back(p);
+  }
+  const double head = tau1 - tau0;
+  for (const PolynomialSegment& p : tail.segments()) pieces.push_back(p);
+  MinSnapTrajectory out(std::move(pieces));
+  // Yaw: sampled from both, unwrapped so that the profile interpolates the short way.
+  const int n = std::max(1, static_cast<int>(std::ceil(out.duration() / yaw_interval)));
+  const double dt = out.duration() / n;
+  std::vector<double> yaw;
+  yaw.reserve(n + 1);
+  for (int k = 0; k <= n; ++k) {
+    const double t = k * dt;
+    const double y = t < head ? trajectory.yaw(tau0 + t) : tail.yaw(t - head);
+    yaw.push_back(yaw.empty() ? y : yaw.back() + wrapAngle(y - wrapAngle(yaw.back())));
+  }
+  out.setYaw(YawProfile(dt, std::move(yaw)));
+  return out;
+}
+
+MinSnapTrajectory turnFirst(const MinSnapTrajectory& trajectory, double start_yaw, const DynamicLimits& limits,
+                            double yaw_interval) {
+  if (trajectory.empty()) fail("turnFirst: empty trajectory");
+  const double w = limits.max_yaw_rate, a = limits.max_yaw_acceleration;
+  const double target = trajectory.yaw(0.0);
+  const double e = wrapAngle(target - start_yaw);
+  const double abs_e = std::abs(e);
+  // Time-optimal rest-to-rest turn: triangle or trapezoid rate profile.
+  const bool triangle = abs_e <= w * w / a;
+  const double t_turn = triangle ? 2.0 * std::sqrt(abs_e / a) : abs_e / w + w / a;
+  if (t_turn < 1e-6) return trajectory;
+  const auto angle = [&](double t) {  // turned so far at t ∈ [0, t_turn]
+    const double peak = triangle ? std::sqrt(abs_e * a) : w;
+    const double ta = peak / a;
+    double d;
+    if (t <= ta) {
+      d = 0.5 * a * t * t;
+    } else if (t <= t_turn - ta) {
+      d = 0.5 * a * ta * ta + peak * (t - ta);
+    } else {
+      const double r = t_turn - t;
+      d = abs_e - 0.5 * a * r * r;
+    }
+    return std::copysign(std::min(d, abs_e), e);
+  };
+  PolynomialSegment hold;
+  hold.duration = t_turn;
+  hold.coefficients.col(0) = trajectory.position(0.0);
+  std::vector<PolynomialSegment> pieces{hold};
+  for (const PolynomialSegment& p : trajectory.segments()) pieces.push_back(p);
+  MinSnapTrajectory out(std::move(pieces));
+  const int n = std::max(1, static_cast<int>(std::ceil(out.duration() / yaw_interval)));
+  const double dt = out.duration() / n;
+  std::vector<double> yaw;
+  yaw.reserve(n + 1);
+  for (int k = 0; k <= n; ++k) {
+    const double t = k * dt;
+    const double y = t < t_turn ? start_yaw + angle(t) : trajectory.yaw(t - t_turn);
+    yaw.push_back(yaw.empty() ? y : yaw.back() + wrapAngle(y - wrapAngle(yaw.back())));
+  }
+  out.setYaw(YawProfile(dt, std::move(yaw)));
+  return out;
+}
+
+std::optional<double> firstHeading(const MinSnapTrajectory& trajectory, double min_distance) {
+  if (trajectory.empty()) return std::nullopt;
+  const Eigen::Vector3d p0 = trajectory.position(0.0);
+  const double dt = 0.02;
+  for (double t = dt;; t += dt) {
+    const double ts = std::min(t, trajectory.duration());
+    const Eigen::Vector3d d = trajectory.position(ts) - p0;
+    if (std::hypot(d.x(), d.y()) >= min_distance) return std::atan2(d.y(), d.x());
+    if (ts >= trajectory.duration()) return std::nullopt;
+  }
+}
+
+}  // namespace glassnav

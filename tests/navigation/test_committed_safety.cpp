@@ -1,0 +1,309 @@
+// The committed-safe rule (CommittedSafety): a committed trajectory's backup must stop in observed free
+// space, clear of glass surfaces; the swept volume counts as observed; splicing and turning first.
+#include "glassnav/error.hpp"
+#include "glassnav/navigation/committed_safety.hpp"
+#include "glassnav/planning/touch_action.hpp"
+#include "glassnav/planning/yaw.hpp"
+#include "nav_fixtures.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <optional>
+
+using namespace glassnav;
+using namespace glassnav::test;
+
+namespace {
+
+const Eigen::Vector3d kOrigin(-1.0, 0.0, 1.5);
+
+VolumetricMapConfig mapConfig(double max_range) {
+  VolumetricMapConfig c;
+  c.bounds = {Eigen::Vector3d(-4, -6, 0), Eigen::Vector3d(12, 6, 3)};
+  c.max_range = max_range;
+  c.unknown_is_free = true;  // optimistic, as the navigator plans: only the rule looks at unknown space
+  return c;
+}
+
+// Rays from kOrigin over ±60° azimuth and ±50° elevation around +x, ending on a wall at x = `wall_x`
+// (mapped when within range) or, with no wall, far away: free space is observed up to max_range.
+VolumetricMap observedMap(std::optional<double> wall_x, double max_range) {
+  VolumetricMap map(mapConfig(max_range));
+  std::vector<Eigen::Vector3d> points;
+  for (double az = -60.0; az <= 60.0; az += 0.5)
+    for (double el = -50.0; el <= 50.0; el += 0.5) {
+      const double a = az * M_PI / 180, e = el * M_PI / 180;
+      const Eigen::Vector3d d(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e));
+      points.push_back(kOrigin + d * (wall_x ? (*wall_x - kOrigin.x()) / d.x() : 30.0));
+    }
+  map.insertPointCloud(points, kOrigin);
+  return map;
+}
+
+MinSnapTrajectory straightAlongX(double x0, double speed, double duration) {
+  MinSnapTrajectory t =
+      MinSnapTrajectory::constantVelocity({x0, 0.0, kOrigin.z()}, Eigen::Vector3d(speed, 0, 0), duration);
+  t.setYaw(YawProfile::constant(0.0, duration));
+  return t;
+}
+
+}  // namespace
+
+TEST_CASE("CommittedSafetyConfig is validated by name and value") {
+  CommittedSafetyConfig c;
+  CHECK_NOTHROW(c.validate());
+  c.latency = -0.1;
+  CHECK_THROWS_WITH(c.validate(), Catch::Contains("CommittedSafetyConfig.latency") && Catch::Contains("-0.1"));
+  c = {};
+  c.slowdown_scales = {1.5, 0.5};
+  CHECK_THROWS_WITH(c.validate(), Catch::Contains("CommittedSafetyConfig.slowdown_scales"));
+  c = {};
+  c.sample_step = 0.0;
+  CHECK_THROWS_AS(c.validate(), Error);
+}
+
+TEST_CASE("A backup that stops in observed free space is safe; one reaching unknown space is not") {
+  // Depth clipped at 3 m: free space up to x ≈ 2, unknown beyond, nothing mapped as occupied.
+  const VolumetricMap map = observedMap(std::nullopt, 3.0);
+  REQUIRE(map.occupiedVoxelCount() == 0);
+  CommittedSafety rule(map, PlanningConfig{}, CommittedSafetyConfig{});
+  rule.markSwept({0.0, 0.0, kOrigin.z()});
+
+  SECTION("slow, far from the frontier") {
+    const BackupVerdict v = rule.check(straightAlongX(0.0, 0.3, 5.0), 0.0, 0.3, {});
+    CHECK(v.safe);
+    CHECK(v.problem.empty());
+    CHECK(v.commit_time == Approx(0.3));
+    // The backup starts at the commit state and ends at rest.
+    CHECK((v.backup.position(0.0) - Eigen::Vector3d(0.09, 0, kOrigin.z())).norm() < 1e-9);
+    CHECK(v.backup.velocity(v.backup.duration()).norm() < 1e-6);
+  }
+  SECTION("fast toward the frontier: the braking path leaves observed space") {
+    const MinSnapTrajectory fast = straightAlongX(1.2, 0.95, 5.0);
+    CHECK(map.isFree(fast.position(2.0)));  // the map alone is optimistic there
+    const BackupVerdict v = rule.check(fast, 0.0, 0.3, {});
+    CHECK_FALSE(v.safe);
+    CHECK_THAT(v.problem, Catch::Contains("unobserved space"));
+    CHECK(v.where.x() > 1.1);
+  }
+  SECTION("the committed piece itself may reach unknown space") {
+    const BackupVerdict v = rule.check(straightAlongX(1.5, 0.9, 5.0), 0.0, 1.0, {});
+    CHECK_FALSE(v.safe);
+    CHECK_THAT(v.problem, Catch::Contains("committed piece"));
+  }
+}
+
+TEST_CASE("A mapped obstacle inside the braking path fails the rule") {
+  const VolumetricMap map = observedMap(3.0, 5.0);  // the wall at x = 3 is mapped
+  REQUIRE(map.occupiedVoxelCount() > 0);
+  CommittedSafety rule(map, PlanningConfig{}, CommittedSafetyConfig{});
+  rule.markSwept({1.8, 0.0, kOrigin.z()});
+  rule.markSwept({1.0, 0.0, kOrigin.z()});
+  const BackupVerdict v = rule.check(straightAlongX(1.8, 0.95, 5.0), 0.0, 0.3, {});
+  CHECK_FALSE(v.safe);
+  CHECK_THAT(v.problem, Catch::Contains("mapped obstacle"));
+  CHECK(rule.check(straightAlongX(1.0, 0.3, 5.0), 0.0, 0.3, {}).safe);
+}
+
+TEST_CASE("Voxels the vehicle has swept count as observed") {
+  const VolumetricMap map = observedMap(std::nullopt, 5.0);
+  CommittedSafety rule(map, PlanningConfig{}, CommittedSafetyConfig{});
+  const Eigen::Vector3d behind(-1.8, 0.0, kOrigin.z());  // behind the sensor: never seen
+  std::string problem;
+  CHECK_FALSE(rule.isSafe(behind, {}, -1, &problem));
+  CHECK_THAT(problem, Catch::Contains("unobserved"));
+  rule.markSwept(behind);
+  CHECK(rule.isSafe(behind, {}));
+  CHECK(rule.sweptVoxelCount() > 100);
+  // A little further back is still unknown: the sweep covers the body sphere only.
+  CHECK_FALSE(rule.isSafe(behind - Eigen::Vector3d(0.3, 0, 0), {}));
+  rule.clearSwept();
+  CHECK_FALSE(rule.isSafe(behind, {}));
+}
+
+TEST_CASE("Glass surfaces block the backup, except the exempt touch target") {
+  const VolumetricMap map = observedMap(std::nullopt, 5.0);
+  CommittedSafety rule(map, PlanningConfig{}, CommittedSafetyConfig{});
+  rule.markSwept({0.0, 0.0, kOrigin.z()});
+  GlassSurface pane = paneAtX(1.0, -1.0, 1.0, 1.0, 2.0);
+  pane.id = 3;
+  const MinSnapTrajectory t = straightAlongX(0.0, 0.9, 5.0);  // brakes through x = 1
+  const BackupVerdict blocked = rule.check(t, 0.0, 0.3, {pane});
+  CHECK_FALSE(blocked.safe);
+  CHECK_THAT(blocked.problem, Catch::Contains("surface 3"));
+  CHECK(rule.check(t, 0.0, 0.3, {pane}, 3).safe);
+  CHECK(rule.check(t, 0.0, 0.3, {}).safe);
+}
+
+TEST_CASE("safeStop verifies a hold where the vehicle is and braking into observed space") {
+  const VolumetricMap map = observedMap(std::nullopt, 3.0);
+  CommittedSafety rule(map, PlanningConfig{}, CommittedSafetyConfig{});
+  VehicleState s;
+  s.position = {0.0, 0.0, kOrigin.z()};
+  rule.markSwept(s.position);
+  CHECK(rule.safeStop(s, {}).verified_free);
+  s.velocity = {0.5, 0, 0};
+  CHECK(rule.safeStop(s, {}).verified_free);
+  s.position.x() = 1.6;
+  s.velocity = {1.0, 0, 0};
+  rule.markSwept(s.position);
+  CHECK_FALSE(rule.safeStop(s, {}).verified_free);
+}
+
+TEST_CASE("spliceTrajectory follows the trajectory, then the tail") {
+  const std::vector<Eigen::Vector3d> wp{{0, 0, 1}, {1, 0.5, 1.2}, {2, 0, 1.5}, {3, 1, 1}};
+  MinSnapTrajectory a = MinSnapTrajectory::solve(wp, {1.0, 1.2, 0.9}, {Eigen::Vector3d(0.2, 0, 0), {}}, {});
+  a.setYaw(YawProfile::constant(0.4, a.duration()));
+  const double tau0 = 0.7, tau1 = 2.5;
+  VehicleState s;
+  s.position = a.position(tau1);
+  s.velocity = a.velocity(tau1);
+  s.acceleration = a.acceleration(tau1);
+  s.yaw = 0.4;
+  const StopPlan stop = planStop(s, PlanningConfig{}, nullptr);
+  const MinSnapTrajectory b = spliceTrajectory(a, tau0, tau1, stop.trajectory);
+  CHECK(b.duration() == Approx(tau1 - tau0 + stop.trajectory.duration()));
+  for (double t = 0.0; t <= tau1 - tau0; t += 0.05) {
+    CHECK((b.position(t) - a.position(tau0 + t)).norm() < 1e-9);
+    CHECK((b.velocity(t) - a.velocity(tau0 + t)).norm() < 1e-8);
+  }
+  for (double t = 0.0; t <= stop.trajectory.duration(); t += 0.05)
+    CHECK((b.position(tau1 - tau0 + t) - stop.trajectory.position(t)).norm() < 1e-9);
+  CHECK(b.yaw(0.3) == Approx(0.4));
+}
+
+TEST_CASE("turnFirst turns on the spot within the yaw limits, then flies the trajectory") {
+  MinSnapTrajectory t = straightAlongX(1.0, 0.5, 2.0);
+  t.setYaw(YawProfile::constant(M_PI / 2, 2.0));
+  DynamicLimits limits;  // 1.05 rad/s, 1.05 rad/s²
+  const MinSnapTrajectory turned = turnFirst(t, 0.0, limits);
+  // Trapezoid: π/2 > ξ̇²/ξ̈, so e/ξ̇ + ξ̇/ξ̈.
+  const double t_turn = (M_PI / 2) / 1.05 + 1.0;
+  CHECK(turned.duration() == Approx(2.0 + t_turn).margin(1e-9));
+  CHECK((turned.position(0.5 * t_turn) - t.position(0.0)).norm() < 1e-12);
+  CHECK(turned.velocity(0.5 * t_turn).norm() < 1e-12);
+  CHECK(turned.yaw(t_turn) == Approx(M_PI / 2).margin(1e-3));
+  CHECK(turned.yawProfile()->maxRate() <= 1.05 + 1e-6);
+  CHECK(turned.yawProfile()->maxAcceleration() <= 1.05 + 1e-6);
+  CHECK((turned.position(t_turn + 1.0) - t.position(1.0)).norm() < 1e-9);
+  CHECK(firstHeading(t).value() == Approx(0.0));
+  CHECK_FALSE(firstHeading(MinSnapTrajectory::constantVelocity({0, 0, 0}, {0, 0, 0.5}, 2.0)));
+}
+
+// ---------------------------------------------------------------------------------------------------
+// The navigator under the rule, with depth from an analytic hall (floor, ceiling, side walls, end wall).
+
+namespace {
+
+const AxisAlignedBox kHallBounds{Eigen::Vector3d(-3, -1.9, 0.05), Eigen::Vector3d(11, 1.9, 2.55)};
+const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> kHallBoxes{
+    {{-4, -3, -0.3}, {12, 3, 0.0}},  {{-4, -3, 2.6}, {12, 3, 2.9}},    {{-4, -3, 0}, {12, -2.0, 2.6}},
+    {{-4, 2.0, 0}, {12, 3, 2.6}},    {{11.5, -3, 0}, {12, 3, 2.6}},    {{-4, -3, 0}, {-3.5, 3, 2.6}}};
+
+NavigatorConfig safeTestConfig(double max_range) {
+  NavigatorConfig c = testConfig(kHallBounds);
+  c.safety.enabled = true;
+  c.volumetric.max_range = max_range;
+  return c;
+}
+
+// Depth of the hall from the body pose, every 0.2 s, as a 5 Hz camera would give it.
+void feedHallDepth(Flight& f) {
+  if (std::fmod(f.t + 1e-9, 0.2) > f.dt - 1e-6) return;
+  const PinholeIntrinsics k = f.nav.detector().intrinsics();
+  const Eigen::Isometry3d T =
+      TouchActionPlanner::bodyPose(f.state.position, f.state.yaw) * TouchActionConfig::defaultBodyCamera();
+  std::vector<float> depth(static_cast<size_t>(k.width * k.height), 0.0f);
+  for (const auto& [lo, hi] : kHallBoxes) {
+    const std::vector<float> d = boxDepth(k, T, lo, hi, 30.0);
+    for (size_t i = 0; i < d.size(); ++i)
+      if (d[i] > 0 && (depth[i] == 0 || d[i] < depth[i])) depth[i] = d[i];
+  }
+  f.nav.addDepth(DepthImageView::fromFloat(depth.data(), k.width, k.height), T);
+}
+
+std::string lastReasons(const Flight& f, size_t n = 6) {
+  std::string out = "at " + detail::concat(f.state.position.transpose()) + ":";
+  for (size_t i = f.reasons.size() > n ? f.reasons.size() - n : 0; i < f.reasons.size(); ++i)
+    out += "\n  " + f.reasons[i];
+  return out;
+}
+
+double maxSpeed(const Flight& f) {
+  double v = 0.0;
+  for (size_t i = 1; i < f.positions.size(); ++i) v = std::max(v, (f.positions[i] - f.positions[i - 1]).norm() / f.dt);
+  return v;
+}
+
+}  // namespace
+
+TEST_CASE("Under the rule the navigator reaches a goal through observed space, without a last resort") {
+  Navigator nav(testIntrinsics(), safeTestConfig(5.0));
+  Flight f(nav, {0.0, 0.0, 1.2});
+  f.before_step = feedHallDepth;
+  nav.setGoal({8.0, 0.0, 1.2});
+  const bool ended = f.runToEnd(90.0);
+  INFO(lastReasons(f));
+  REQUIRE(ended);
+  CHECK(f.command.mode == NavigatorMode::Reached);
+  CHECK(nav.stats().last_resort_stops == 0);
+}
+
+TEST_CASE("Facing away from its goal, the vehicle turns on the spot before it moves") {
+  Navigator nav(testIntrinsics(), safeTestConfig(5.0));
+  Flight f(nav, {4.0, 0.0, 1.2}, M_PI);
+  f.before_step = feedHallDepth;
+  nav.setGoal({9.0, 0.0, 1.2});
+  bool checked = false;
+  f.after_step = [&](Flight& g) {
+    if (checked || (g.state.position - Eigen::Vector3d(4.0, 0.0, 1.2)).norm() < 0.05) return;
+    checked = true;
+    // By the time it has moved 5 cm the camera faces within the heading tolerance of +x.
+    CHECK(std::abs(wrapAngle(g.state.yaw)) < nav.config().safety.max_heading_error + 0.05);
+  };
+  REQUIRE(f.runToEnd(90.0));
+  CHECK(checked);
+  CHECK(f.command.mode == NavigatorMode::Reached);
+  CHECK(nav.stats().turns_first >= 1);
+}
+
+TEST_CASE("With a short sensor range the flight still ends at the goal, never beyond what it could stop in") {
+  // 1.5 m of range: braking from v_m (1.5 v²/2a_m = 0.75 m) plus the commit horizon (0.3 m) plus the body
+  // sphere fits, so the vehicle keeps v_m; at every step it could stop within the range ahead.
+  Navigator nav(testIntrinsics(), safeTestConfig(1.5));
+  Flight f(nav, {0.0, 0.0, 1.2});
+  f.before_step = feedHallDepth;
+  nav.setGoal({8.0, 0.0, 1.2});
+  const PlanningConfig& pc = nav.config().planning;
+  double worst = 0.0;
+  f.after_step = [&](Flight& g) {
+    const double v = g.state.velocity.norm();
+    const double reach = v * (nav.config().collision_check_interval + nav.config().safety.latency) +
+                         1.5 * v * v / (2 * pc.limits.max_acceleration) + pc.vehicle_radius;
+    worst = std::max(worst, reach);
+  };
+  const bool ended = f.runToEnd(120.0);
+  INFO(lastReasons(f));
+  REQUIRE(ended);
+  CHECK(f.command.mode == NavigatorMode::Reached);
+  CHECK(worst <= 1.5 + 0.1);
+  CHECK(nav.stats().last_resort_stops == 0);
+}
+
+TEST_CASE("Without depth the vehicle never leaves the space it has swept") {
+  Navigator nav(testIntrinsics(), safeTestConfig(5.0));
+  Flight f(nav, {0.0, 0.0, 1.2});
+  nav.setGoal({8.0, 0.0, 1.2});
+  double farthest = 0.0;
+  f.after_step = [&](Flight& g) {
+    farthest = std::max(farthest, (g.state.position - Eigen::Vector3d(0.0, 0.0, 1.2)).norm());
+  };
+  f.runUntil([](const Flight&) { return false; }, 10.0);
+  // Only the take-off ball is known; with the body's radius the centre may move a little inside it.
+  CHECK(farthest < nav.config().safety.initial_free_radius - nav.config().planning.vehicle_radius + 0.1);
+  CHECK(nav.stats().last_resort_stops == 0);
+  bool said = false;
+  for (const std::string& r : f.reasons) said = said || r.find("verified backup") != std::string::npos;
+  CHECK(said);
+}
