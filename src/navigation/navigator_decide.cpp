@@ -188,8 +188,10 @@ void Navigator::Impl::decide(double t, const VehicleState& measured, const std::
         continue;
       }
       std::string problem;
-      if (!commit(t, state, standard.trajectory, NavigatorMode::Following, why + notes, std::nullopt, problem))
-        brake(t, state, blocked, why + notes + "; no plan with a verified backup (" + problem + "): stopping");
+      if (commit(t, state, standard.trajectory, NavigatorMode::Following, why + notes, std::nullopt, problem))
+        return;
+      const std::string unsafe = why + notes + "; no plan with a verified backup (" + problem + ")";
+      if (!lookBack(t, state, unsafe_where, unsafe)) brake(t, state, blocked, unsafe + ": stopping");
       return;
     }
     const GlassSurface& surface = smap.surface(crossing->surface_id);
@@ -351,9 +353,9 @@ Navigator::Impl::Choice Navigator::Impl::considerTouch(double t, const VehicleSt
               detail::concat("approach surface ", surface.id, " to touch it"), action.yaw, unsafe)) {
     touch.reset();
     touch_crossing.reset();
-    brake(t, state, approach_set,
-          detail::concat("the approach to surface ", surface.id, " has no verified backup (", unsafe,
-                         "): stopping"));
+    const std::string what =
+        detail::concat("the approach to surface ", surface.id, " has no verified backup (", unsafe, ")");
+    if (!lookBack(t, state, unsafe_where, what)) brake(t, state, approach_set, what + ": stopping");
     why = reason;
     return Choice::Brake;
   }

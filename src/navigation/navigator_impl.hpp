@@ -123,6 +123,11 @@ struct Navigator::Impl {
   /// false and sets nothing otherwise (`problem` says why).
   bool commit(double t, const VehicleState& state, MinSnapTrajectory candidate, NavigatorMode new_mode,
               const std::string& why, std::optional<double> final_yaw, std::string& problem);
+  Eigen::Vector3d unsafe_where = Eigen::Vector3d::Zero();  // first failing sample of the last commit
+  /// At rest with no verified plan because of space not yet observed at `where` (below or above the
+  /// camera's view, or beside the body): backs off horizontally along verified space, facing `where`,
+  /// far enough for the camera to see it (look before moving). False when no such move is verified.
+  bool lookBack(double t, const VehicleState& state, const Eigen::Vector3d& where, const std::string& why);
   /// `candidate` re-solved through its own waypoints with durations × `scale` from `state`.
   std::optional<MinSnapTrajectory> slowDown(const MinSnapTrajectory& candidate, const VehicleState& state,
                                             double scale, std::optional<double> final_yaw);

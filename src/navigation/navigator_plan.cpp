@@ -190,6 +190,42 @@ std::optional<MinSnapTrajectory> Navigator::Impl::slowDown(const MinSnapTrajecto
   return out;
 }
 
+bool Navigator::Impl::lookBack(double t, const VehicleState& state, const Eigen::Vector3d& where,
+                               const std::string& why) {
+  if (!config.safety.enabled || state.velocity.norm() >= config.rest_speed) return false;
+  const Eigen::Vector3d d = where - state.position;
+  const double horizontal = std::hypot(d.x(), d.y());
+  const double heading = horizontal > 1e-3 ? std::atan2(d.y(), d.x()) : state.yaw;
+  // In view once the elevation angle is inside the camera's half field of view (with a margin).
+  const double half_vfov = std::atan(0.5 * intrinsics.height / intrinsics.fy);
+  const double need = (std::abs(d.z()) + 0.5 * vmap.config().resolution) / std::tan(0.8 * half_vfov);
+  const double back = std::clamp(need - horizontal, 0.3, 2.0);
+  const Eigen::Vector3d away(-std::cos(heading), -std::sin(heading), 0.0);
+  const std::vector<GlassSurface> surfaces = ruleSurfaces(state.position);
+  // The farthest verified point up to `back` along the way it came (usually swept).
+  for (double s = back; s >= 0.15; s -= 0.15) {
+    const Eigen::Vector3d target = state.position + s * away;
+    if (!safety.isSafe(target, surfaces)) continue;
+    TrajectoryResult tr = generateTrajectory({state.position, target}, {}, {}, config.planning.limits,
+                                             config.planning.time_allocation);
+    if (!tr.ok()) continue;
+    tr.trajectory.setYaw(YawProfile::constant(heading, tr.trajectory.duration()));
+    MinSnapTrajectory move = std::abs(wrapAngle(heading - state.yaw)) > 1e-3
+                                 ? turnFirst(tr.trajectory, state.yaw, config.planning.limits,
+                                             config.planning.yaw_sample_interval)
+                                 : tr.trajectory;
+    const BackupVerdict v = safety.check(move, 0.0, move.duration(), surfaces);
+    if (!v.safe) continue;
+    ++stats.look_backs;
+    setTrajectory(std::move(move), t, NavigatorMode::Following,
+                  detail::concat(why, "; backing off ", s, " m to look at the unobserved space at (",
+                                 where.transpose(), ")"));
+    backup = {trajectory_version, trajectory->duration(), holdTrajectory(target, heading)};
+    return true;
+  }
+  return false;
+}
+
 bool Navigator::Impl::commit(double t, const VehicleState& state, MinSnapTrajectory candidate,
                              NavigatorMode new_mode, const std::string& why, std::optional<double> final_yaw,
                              std::string& problem) {
@@ -219,6 +255,7 @@ bool Navigator::Impl::commit(double t, const VehicleState& state, MinSnapTraject
     return true;
   }
   problem = v.problem;
+  unsafe_where = v.where;
   for (const double scale : config.safety.slowdown_scales) {
     std::optional<MinSnapTrajectory> slower = slowDown(candidate, state, scale, final_yaw);
     if (!slower) continue;

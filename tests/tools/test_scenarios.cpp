@@ -232,7 +232,9 @@ TEST_CASE("glass_door: the flex wire breaks during the touch: aborted, unresolve
   REQUIRE(touch_start > 0);
   SimulatorConfig c;
   c.flex.fault_start = touch_start + 0.3;  // both wires read 0 V: a rail fault, the sensor "vanished"
-  c.flex.fault_end = touch_start + 4.0;
+  // Long enough to last the flight round: a stop for unobserved space (the committed-safe rule) must not
+  // outlast it, or the recovered sensor touches the door again.
+  c.flex.fault_end = touch_start + 60.0;
   Simulator sim(loadScene(test::bundledScene("glass_door")), c);
   const RunResult r = sim.run();
   std::ostringstream log;

@@ -24,7 +24,10 @@ namespace glassnav {
 
 /// Parameters of the committed-safe rule.
 struct CommittedSafetyConfig {
-  bool enabled = true;  ///< false: no backup is required (the navigator before issue 14) [-]
+  /// Off by default for now: enabled, the rule keeps every committed motion stoppable in observed space,
+  /// but with today's camera model it also stops the vehicle short of goals that need space it cannot
+  /// yet see (docs/NAVIGATION.md, "Flight safety"); issue 14 stays open until it can be the default [-].
+  bool enabled = false;
   /// From the state estimate a decision is made on to the vehicle following its result (estimation,
   /// planning, transport, controller). The commit horizon is the collision check interval plus this [s].
   double latency = 0.1;
@@ -39,7 +42,7 @@ struct CommittedSafetyConfig {
   /// The vehicle starts in clear space: the ball of this radius round its first position counts as
   /// observed (a camera cannot see beside the body, so from rest no first move would be verified
   /// otherwise). It must be true of the take-off site; 0 assumes nothing [m].
-  double initial_free_radius = 0.5;
+  double initial_free_radius = 1.0;
   /// Throws glassnav::Error naming the field and value of the first invalid field.
   void validate() const;
 };

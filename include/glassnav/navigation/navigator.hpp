@@ -184,6 +184,8 @@ struct NavigatorStats {
   int slowed_plans = 0;       ///< plans flown slower than planned so that their backup is verified [-]
   int turns_first = 0;        ///< plans that turn on the spot to face their direction of travel first [-]
   int backup_fallbacks = 0;   ///< stops along a verified backup (the committed trajectory, then braking) [-]
+  /// Moves back from rest, facing unobserved space the next plan needs, until the camera sees it [-].
+  int look_backs = 0;
   std::vector<SmartDecision> smart_decisions;  ///< every Smart touch-or-detour decision
   NavigatorTiming timing;                      ///< where the navigator's time went [s]
 };
