@@ -66,6 +66,11 @@ std::vector<MethodSummary> summarize(const std::vector<RunResult>& runs,
       contacts.push_back(r.contacts);
       s.impacts += r.impacts;
       s.collisions += r.collisions;
+      s.last_resort_stops += r.last_resort_stops;
+      if (r.min_clearance_m < s.min_clearance_m) {
+        s.min_clearance_m = r.min_clearance_m;
+        s.speed_at_min_clearance_mps = r.speed_at_min_clearance_mps;
+      }
     }
     s.duration_s = meanStd(duration);
     s.path_length_m = meanStd(length);

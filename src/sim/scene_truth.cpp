@@ -96,7 +96,7 @@ SceneTruth::SceneTruth(const Scene& scene) : scene_(scene), raycaster_(scene) {
   for (const auto& g : scene_.paneGeometries()) pane_centroids_.push_back(g.centroid);
 }
 
-Proximity SceneTruth::nearestObstacle(const Eigen::Vector3d& p, double radius) const {
+Proximity SceneTruth::nearestObstacle(const Eigen::Vector3d& p, double radius, int skip_glass) const {
   if (!p.allFinite()) fail("SceneTruth::nearestObstacle: non-finite point");
   Proximity best;
   best.distance = radius;
@@ -112,7 +112,7 @@ Proximity SceneTruth::nearestObstacle(const Eigen::Vector3d& p, double radius) c
     }
   }
   for (const auto& pane : raycaster_.panes()) {
-    if (!pane.glass || pane.aabb.exteriorDistance(p) > best.distance) continue;
+    if (!pane.glass || pane.index == skip_glass || pane.aabb.exteriorDistance(p) > best.distance) continue;
     const Eigen::Vector3d q = closestPointOnPane(pane, p);
     const double d = (q - p).norm();
     if (d <= best.distance) {
@@ -168,6 +168,21 @@ std::vector<int> SceneTruth::panesCrossed(const Eigen::Vector3d& a, const Eigen:
   std::vector<int> out;
   for (const auto& h : hits) out.push_back(h.second);
   return out;
+}
+
+int SceneTruth::paneNear(const Eigen::Vector3d& point, const Eigen::Vector3d& normal, double max_distance,
+                         double max_angle) const {
+  if (!point.allFinite() || !normal.allFinite() || !(normal.norm() > 0))
+    fail("SceneTruth::paneNear: non-finite point or zero normal");
+  int best = -1;
+  double best_distance = max_distance;
+  for (const auto& pane : raycaster_.panes()) {
+    const double c = std::min(1.0, std::abs(pane.normal.dot(normal.normalized())));
+    if (std::acos(c) > max_angle) continue;
+    const double d = (closestPointOnPane(pane, point) - point).norm();
+    if (d <= best_distance) best_distance = d, best = pane.index;
+  }
+  return best;
 }
 
 int SceneTruth::matchPane(const Eigen::Vector3d& centroid, const Eigen::Vector3d& normal, double max_angle,

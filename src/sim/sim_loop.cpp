@@ -97,11 +97,29 @@ void RunLoop::checkGroundTruth(double t, const Eigen::Vector3d& previous) {
     goal_collided_ = goal_active_;
   }
   in_collision_ = colliding;
+  trackClearance(t);
   for (int pane : truth_.panesCrossed(previous, state_.position)) {
     const bool opening = !scene_.panes[static_cast<std::size_t>(pane)].glass;
     auto& crossed = r_.openings_crossed;
     if (opening && std::find(crossed.begin(), crossed.end(), pane) == crossed.end()) crossed.push_back(pane);
   }
+}
+
+void RunLoop::trackClearance(double t) {
+  // The glass a touch aims at is exempt while touching: reaching it is the method, not a graze.
+  int skip = -1;
+  if (nav_ && mode_ == NavigatorMode::Touching)
+    if (const std::optional<TouchAction> touch = nav_->currentTouch())
+      skip = truth_.paneNear(touch->target, touch->normal);
+  // Only geometry nearer than the smallest clearance so far can lower it: the search radius prunes.
+  const Proximity near =
+      truth_.nearestObstacle(state_.position, r_.min_clearance_m + config_.safety_radius, skip);
+  if (!near.hit()) return;
+  const double clearance = near.distance - config_.safety_radius;
+  if (clearance >= r_.min_clearance_m) return;
+  r_.min_clearance_m = clearance;
+  r_.speed_at_min_clearance_mps = state_.velocity.norm();
+  r_.min_clearance_time_s = t;
 }
 
 void RunLoop::senseContact(double t) {
@@ -284,7 +302,7 @@ void RunLoop::finishRun() {
   const GoalStatus last = r_.goals.back().status;
   r_.terminated_safely = r_.collisions == 0 && (last == GoalStatus::Reached || last == GoalStatus::NoPath) &&
                          state_.velocity.norm() < 0.1;
-  if (cb_) {
+  if (cb_) {  // no committed-safe rule, so no last-resort stops (r_.last_resort_stops stays 0)
     r_.replans = cb_->stats().replans;
     r_.failed_replans = cb_->stats().failed_replans;
     return;
@@ -295,6 +313,7 @@ void RunLoop::finishRun() {
   r_.failed_replans = s.failed_replans;
   r_.detours_instead_of_touch = s.detours_instead_of_touch;
   r_.unreachable_surfaces = s.unreachable_surfaces;
+  r_.last_resort_stops = s.last_resort_stops;
   for (const GlassSurface& g : nav_->surfaces().surfaces()) {
     SurfaceRecord rec;
     rec.surface = g;

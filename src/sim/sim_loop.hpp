@@ -21,6 +21,7 @@ class RunLoop {
  private:
   void moveVehicle(double t);
   void checkGroundTruth(double t, const Eigen::Vector3d& previous);
+  void trackClearance(double t);
   void senseContact(double t);
   void renderFrame(double t);
   void navigate(double t);

@@ -7,6 +7,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <limits>
 #include <random>
 
 using namespace glassnav;
@@ -100,4 +102,70 @@ TEST_CASE("matchPane: nearest pane with a compatible normal", "[truth]") {
   CHECK(truth.matchPane({3.0, 1.4, 1.5}, {1, 0.05, 0}) == 1);
   CHECK(truth.matchPane({3.0, 0, 1.5}, {0, 1, 0}) == -1);  // normal 90° off
   CHECK(truth.matchPane({0.5, 0, 1.5}, {1, 0, 0}) == -1);  // too far
+}
+
+TEST_CASE("nearestObstacle without a radius: the exact distance to boxes, frames and glass", "[truth]") {
+  const double inf = std::numeric_limits<double>::infinity();
+  const SceneTruth truth(test::paneRoom());
+  // Far from the pane the floor (top face z = 0) is nearest: 1.5 m below.
+  const Proximity floor = truth.nearestObstacle({1, 0, 1.5}, inf);
+  CHECK(floor.kind == TruthKind::Box);
+  CHECK(floor.distance == Approx(1.5));
+  // In front of the glass (x = 3): 0.5 m; on it and inside a frame band: 0.
+  const Proximity glass = truth.nearestObstacle({2.5, 0, 1.5}, inf);
+  CHECK(glass.kind == TruthKind::Glass);
+  CHECK(glass.distance == Approx(0.5));
+  CHECK(truth.nearestObstacle({3, 0, 1.5}, inf).distance == Approx(0.0).margin(1e-12));
+  CHECK(truth.nearestObstacle({3, 0.52, 1.5}, inf).distance == Approx(0.0).margin(1e-12));
+  // Without the pane's glass its frame is nearest: the inner edge y = 0.5 of the band's near face x = 2.98
+  // (the top band's inner edge z = 2 is as near: 0.5 away in z).
+  const Proximity frame = truth.nearestObstacle({2.5, 0, 1.5}, inf, 0);
+  CHECK(frame.kind == TruthKind::Frame);
+  CHECK(frame.index == 0);
+  CHECK(frame.distance == Approx(std::hypot(0.48, 0.5)));
+  // Skipping another pane's glass changes nothing; the opening's middle is 0.5 m from its frame's inner edge.
+  CHECK(truth.nearestObstacle({2.5, 0, 1.5}, inf, 1).distance == Approx(0.5));
+  const Proximity opening = truth.nearestObstacle({3, 1.5, 1.5}, inf);
+  CHECK(opening.kind == TruthKind::Frame);
+  CHECK(opening.distance == Approx(0.5));
+  // A bounded search that holds nothing reports no hit.
+  CHECK_FALSE(truth.nearestObstacle({1, 0, 1.5}, 1.0).hit());
+}
+
+TEST_CASE("nearestObstacle: a pane rotated 45 degrees, in front of its face and beyond its edge", "[truth]") {
+  // A 1 × 1 m glass pane without frame in the vertical plane through the origin along u = (1, 1, 0)/√2,
+  // centred at c = (0, 0, 5) (z ∈ [4.5, 5.5]); the floor is far below.
+  Scene s = test::paneRoom();
+  s.bounds = Eigen::AlignedBox3d(Eigen::Vector3d(-3, -3, 0), Eigen::Vector3d(6, 3, 7));
+  const Eigen::Vector3d u = Eigen::Vector3d(1, 1, 0).normalized(), z = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d n = u.cross(z), c(0, 0, 5);
+  ScenePane p;
+  p.corners = {c - 0.5 * u - 0.5 * z, c + 0.5 * u - 0.5 * z, c + 0.5 * u + 0.5 * z, c - 0.5 * u + 0.5 * z};
+  p.frame = 0.0;
+  s.panes = {p};
+  const SceneTruth truth(s);
+  const double inf = std::numeric_limits<double>::infinity();
+  const Proximity face = truth.nearestObstacle(c + 0.7 * n + 0.2 * u, inf);
+  CHECK(face.kind == TruthKind::Glass);
+  CHECK(face.distance == Approx(0.7));
+  CHECK((face.point - (c + 0.2 * u)).norm() == Approx(0.0).margin(1e-12));
+  // 0.3 m beyond the edge along u and 0.4 m off the plane: 0.5 m to the edge (3-4-5).
+  const Proximity edge = truth.nearestObstacle(c + 0.8 * u - 0.4 * n + 0.1 * z, inf);
+  CHECK(edge.distance == Approx(0.5));
+  CHECK((edge.point - (c + 0.5 * u + 0.1 * z)).norm() == Approx(0.0).margin(1e-12));
+  // Beyond a corner in all three directions: the corner itself.
+  const Eigen::Vector3d corner = c + 0.5 * u + 0.5 * z;
+  CHECK(truth.nearestObstacle(corner + 0.2 * u + 0.2 * z + 0.1 * n, inf).distance ==
+        Approx(std::sqrt(0.09)));
+}
+
+TEST_CASE("paneNear: the pane whose polygon is nearest to a point", "[truth]") {
+  const SceneTruth truth(test::paneRoom());
+  CHECK(truth.paneNear({3.01, 0.2, 1.5}, {1, 0, 0}) == 0);
+  // 0.2 m past the glass's edge, in its plane: the glass (the opening is 0.3 m away).
+  CHECK(truth.paneNear({3.0, 0.7, 1.5}, {-1, 0, 0}) == 0);
+  CHECK(truth.paneNear({3.0, 1.6, 1.5}, {1, 0, 0}) == 1);
+  CHECK(truth.paneNear({3.0, 0, 1.5}, {0, 1, 0}) == -1);  // normal 90° off
+  CHECK(truth.paneNear({2.0, 0, 1.5}, {1, 0, 0}) == -1);  // 1 m from it
+  CHECK_THROWS_AS(truth.paneNear({NAN, 0, 0}, {1, 0, 0}), Error);
 }

@@ -1,6 +1,8 @@
 // glassnav-sim end to end: the run JSON, the benchmark outputs, plots, the octomap and the exit codes.
 #ifdef GLASSNAV_SIM_TOOL
 
+#include "glassnav/sim/scene_truth.hpp"
+#include "glassnav/sim/simulator.hpp"
 #include "sim_test_support.hpp"
 #include "spawn.hpp"
 
@@ -11,6 +13,7 @@
 #include <sys/wait.h>
 
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <utility>
 
@@ -39,8 +42,14 @@ int runTool(std::vector<std::string> args, const test::SimTempDir& dir) {
 void checkRunObject(const nlohmann::json& j) {
   for (const char* key :
        {"scene", "method", "policy", "seed", "goals", "reached_all", "terminated_safely", "duration_s",
-        "path_length_m", "contacts", "impacts", "collisions", "touches", "surfaces", "peak_rss_mb"})
+        "path_length_m", "contacts", "impacts", "collisions", "touches", "surfaces", "peak_rss_mb",
+        "min_clearance_m", "speed_at_min_clearance_mps", "min_clearance_time_s", "last_resort_stops"})
     CHECK(j.contains(key));
+  // Every bundled scene has geometry, so the clearance is a number; a collision is a negative one.
+  REQUIRE(j.at("min_clearance_m").is_number());
+  CHECK((j.at("min_clearance_m").get<double>() < 0) == (j.at("collisions").get<int>() > 0));
+  CHECK(j.at("speed_at_min_clearance_mps").get<double>() >= 0);
+  CHECK(j.at("last_resort_stops").get<int>() >= 0);
   for (const auto& g : j.at("goals")) {
     CHECK(g.contains("goal"));
     CHECK(g.contains("reached"));
@@ -119,6 +128,18 @@ TEST_CASE("glassnav-sim: one run writes the JSON, the plot and the octomap", "[t
     if (t.at("outcome") == "confirmed") CHECK(t.at("point")[1].get<double>() < 2.95);
   }
   CHECK(invalidated == 1);
+  // The clearance is sampled every simulation step, so no recorded track point (every 0.1 s, positions
+  // to 1 mm) comes closer. Touching points are left out: there the touched glass is exempt.
+  const SceneTruth truth(loadScene(test::bundledScene("sliding_window")));
+  const double min_clearance = j.at("min_clearance_m");
+  CHECK(min_clearance >= 0.0);
+  CHECK(min_clearance < 1.0);
+  for (const auto& p : j.at("track")) {
+    if (p.at(4) == "touching") continue;
+    const Eigen::Vector3d x(p.at(1).get<double>(), p.at(2).get<double>(), p.at(3).get<double>());
+    const double d = truth.nearestObstacle(x, std::numeric_limits<double>::infinity()).distance;
+    CHECK(d - SimulatorConfig{}.safety_radius >= min_clearance - 2e-3);
+  }
   CHECK(std::filesystem::file_size(dir / "run.png") > 1000);
   checkPlotBorder(dir / "run.png");
   CHECK(std::filesystem::file_size(dir / "map.bt") > 100);
@@ -158,7 +179,8 @@ TEST_CASE("glassnav-sim --benchmark: results.json, benchmark.md and one plot per
   REQUIRE(j.at("summary").size() == 5);
   for (const auto& s : j.at("summary")) {
     for (const char* key : {"method", "policy", "runs", "reached_all", "duration_s", "path_length_m",
-                            "contacts", "impacts", "collisions"})
+                            "contacts", "impacts", "collisions", "min_clearance_m", "speed_at_min_clearance_mps",
+                            "last_resort_stops"})
       CHECK(s.contains(key));
     CHECK(s.at("duration_s").contains("avg"));
     CHECK(s.at("duration_s").contains("std"));
@@ -166,6 +188,7 @@ TEST_CASE("glassnav-sim --benchmark: results.json, benchmark.md and one plot per
   }
   const std::string md = slurp(dir / "bench" / "benchmark.md");
   CHECK(md.find("| Method | Duration avg (s)") != std::string::npos);
+  CHECK(md.find("| Min clearance (m) | Speed at min clearance (m/s) | Last-resort stops |") != std::string::npos);
   CHECK(md.find("proposed (smart)") != std::string::npos);
   CHECK(slurp(dir / "stdout.txt").find("| contact-based |") != std::string::npos);
   for (const char* png :
@@ -189,6 +212,8 @@ TEST_CASE("glassnav-sim: a collision makes the exit code non-zero; bad input is 
   const auto j = nlohmann::json::parse(slurp(dir / "run.json"));
   CHECK(j.at("collisions").get<int>() >= 1);
   CHECK(j.at("terminated_safely") == false);
+  // The sphere starts 0.05 m inside the wall: the clearance reads that (the vehicle rests there first).
+  CHECK(j.at("min_clearance_m").get<double>() <= -0.05 + 1e-4);
 
   CHECK(runTool({(dir / "scene.json").string(), "--method", "tiercel"}, dir) == 1);
   CHECK(slurp(dir / "stderr.txt").find("unknown method 'tiercel'") != std::string::npos);

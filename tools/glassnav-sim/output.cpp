@@ -20,6 +20,11 @@ nlohmann::json vec(const Eigen::Vector3d& v) {
   return {round3(v.x()), round3(v.y()), round3(v.z())};
 }
 
+// Clearances to 0.1 mm, so that a graze (a small negative value) never rounds to 0; null when +∞.
+nlohmann::json clearanceJson(double v) {
+  return std::isfinite(v) ? nlohmann::json(std::round(v * 1e4) / 1e4) : nlohmann::json(nullptr);
+}
+
 nlohmann::json meanStdJson(const MeanStd& m) {
   return {{"avg", m.avg}, {"std", m.std}};
 }
@@ -96,6 +101,10 @@ nlohmann::json runToJson(const RunResult& r) {
           {"contacts", r.contacts},
           {"impacts", r.impacts},
           {"collisions", r.collisions},
+          {"min_clearance_m", clearanceJson(r.min_clearance_m)},
+          {"speed_at_min_clearance_mps", round3(r.speed_at_min_clearance_mps)},
+          {"min_clearance_time_s", round3(r.min_clearance_time_s)},
+          {"last_resort_stops", r.last_resort_stops},
           {"touches", touches},
           {"surfaces", surfaces},
           {"peak_rss_mb", round3(r.peak_rss_mb)},
@@ -131,7 +140,10 @@ nlohmann::json benchmarkToJson(const BenchmarkResult& b) {
         {"path_length_m", meanStdJson(s.path_length_m)},
         {"contacts", meanStdJson(s.contacts)},
         {"impacts", s.impacts},
-        {"collisions", s.collisions}};
+        {"collisions", s.collisions},
+        {"min_clearance_m", clearanceJson(s.min_clearance_m)},
+        {"speed_at_min_clearance_mps", round3(s.speed_at_min_clearance_mps)},
+        {"last_resort_stops", s.last_resort_stops}};
     row["duration_vs_oracle"] =
         s.duration_vs_oracle ? nlohmann::json(*s.duration_vs_oracle) : nlohmann::json(nullptr);
     row["path_vs_oracle"] = s.path_vs_oracle ? nlohmann::json(*s.path_vs_oracle) : nlohmann::json(nullptr);
@@ -157,20 +169,27 @@ std::string markdownTable(const std::vector<MethodSummary>& summary) {
   char line[512];
   os << "| Method | Duration avg (s) | Duration std (s) | Path length avg (m) | Path length std (m) | "
         "#Contact avg | #Contact std | Impacts | Collisions | Reached all | Path / oracle | Duration / "
-        "oracle |\n";
-  os << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+        "oracle | Min clearance (m) | Speed at min clearance (m/s) | Last-resort stops |\n";
+  os << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   const auto ratio = [](const std::optional<double>& v) {
     char b[32];
     if (!v) return std::string("-");
     std::snprintf(b, sizeof b, "%.2f", *v);
     return std::string(b);
   };
+  const auto clearance = [](double v) {
+    char b[32];
+    if (!std::isfinite(v)) return std::string("-");
+    std::snprintf(b, sizeof b, "%.3f", v);
+    return std::string(b);
+  };
   for (const MethodSummary& s : summary) {
     std::snprintf(line, sizeof line,
-                  "| %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %d | %d | %d/%d | %s | %s |\n",
+                  "| %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %d | %d | %d/%d | %s | %s | %s | %.2f | %d |\n",
                   s.method.label().c_str(), s.duration_s.avg, s.duration_s.std, s.path_length_m.avg,
                   s.path_length_m.std, s.contacts.avg, s.contacts.std, s.impacts, s.collisions, s.reached_all,
-                  s.runs, ratio(s.path_vs_oracle).c_str(), ratio(s.duration_vs_oracle).c_str());
+                  s.runs, ratio(s.path_vs_oracle).c_str(), ratio(s.duration_vs_oracle).c_str(),
+                  clearance(s.min_clearance_m).c_str(), s.speed_at_min_clearance_mps, s.last_resort_stops);
     os << line;
   }
   return os.str();
@@ -204,6 +223,11 @@ std::string runSummary(const RunResult& r) {
       r.terminated_safely ? "yes" : "no", r.frames, r.sim_time_s, r.wall_time_s,
       r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0, r.peak_rss_mb);
   os << b;
+  if (std::isfinite(r.min_clearance_m)) {
+    std::snprintf(b, sizeof b, "  min clearance %.3f m at %.2f m/s (t = %.1f s), last-resort stops %d\n",
+                  r.min_clearance_m, r.speed_at_min_clearance_mps, r.min_clearance_time_s, r.last_resort_stops);
+    os << b;
+  }
   if (!r.error.empty()) os << "  ERROR: the run ended early: " << r.error << "\n";
   return os.str();
 }

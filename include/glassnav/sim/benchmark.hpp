@@ -6,6 +6,7 @@
 #include "glassnav/sim/simulator.hpp"
 
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -52,6 +53,11 @@ struct MethodSummary {
   MeanStd contacts;       ///< ground-truth contacts with glass [-]
   int impacts = 0;        ///< total over the runs [-]
   int collisions = 0;     ///< total over the runs [-]
+  /// Smallest RunResult::min_clearance_m over the runs (+∞ without geometry) and the speed of that run
+  /// at that moment [m], [m/s].
+  double min_clearance_m = std::numeric_limits<double>::infinity();
+  double speed_at_min_clearance_mps = 0.0;
+  int last_resort_stops = 0;  ///< total over the runs [-]
   /// avg duration / avg path length relative to the oracle's row (nothing without an oracle row) [-].
   std::optional<double> duration_vs_oracle, path_vs_oracle;
 };

@@ -53,8 +53,15 @@ class SceneTruth {
   /// Validates the scene (glassnav::Error) and prepares its solids and panes.
   explicit SceneTruth(const Scene& scene);
 
-  /// The nearest box, frame piece or glass pane within `radius` [m] of `p` [m] (openings are ignored).
-  Proximity nearestObstacle(const Eigen::Vector3d& p, double radius) const;
+  /// The nearest box, frame piece or glass pane within `radius` [m] of `p` [m] (openings are ignored),
+  /// by the exact point-to-geometry distance; `radius` may be +∞ (everything). The glass of pane
+  /// `skip_glass` is ignored too (−1: none); its frame is not.
+  Proximity nearestObstacle(const Eigen::Vector3d& p, double radius, int skip_glass = -1) const;
+  /// The pane (glass or opening) whose polygon lies nearest to `point` [m], within `max_distance` [m] and
+  /// with an unsigned normal angle below `max_angle` [rad] to `normal`; −1 if none. Finds the pane a
+  /// touch aims at from its aim point, which a partial detection's centroid (matchPane) would not.
+  int paneNear(const Eigen::Vector3d& point, const Eigen::Vector3d& normal, double max_distance = 0.3,
+               double max_angle = 0.5) const;
   /// The first box, frame or glass pane that the segment `root` → `tip` [m] meets, and how much of the
   /// segment lies beyond it.
   Penetration penetration(const Eigen::Vector3d& root, const Eigen::Vector3d& tip) const;

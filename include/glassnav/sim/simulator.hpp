@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -171,6 +172,16 @@ struct RunResult {
   int contacts = 0;                     ///< ground-truth contact episodes with glass [-]
   int impacts = 0;                      ///< of which faster than impact_speed_factor · v_touch [-]
   int collisions = 0;                   ///< safety-sphere collision episodes [-]
+  /// Smallest true clearance of the run, sampled every time_step with the collision check's geometry:
+  /// distance from the vehicle centre to the nearest box, frame or glass minus safety_radius (0:
+  /// touching, < 0: a collision). While the navigator is Touching, the glass of the pane it touches is
+  /// left out (that contact is the method); ContactBased's bumps count. +∞ in a scene without geometry [m].
+  double min_clearance_m = std::numeric_limits<double>::infinity();
+  double speed_at_min_clearance_mps = 0.0;  ///< vehicle speed at that sample [m/s]
+  double min_clearance_time_s = 0.0;        ///< simulated time of that sample [s]
+  /// NavigatorStats::last_resort_stops: stops whose path was not verified free; 0 for ContactBased,
+  /// which has no such rule [-].
+  int last_resort_stops = 0;
   std::vector<TouchRecord> touches;     ///< touch actions (Proposed) with their outcome
   std::vector<SurfaceRecord> surfaces;  ///< final glass map (empty for ContactBased)
   std::vector<ContactRecord> contact_log;
