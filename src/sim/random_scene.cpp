@@ -1,6 +1,7 @@
 #include "glassnav/sim/random_scene.hpp"
 
 #include "glassnav/error.hpp"
+#include "scene_families.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -21,6 +22,12 @@ void RandomSceneConfig::validate() const {
           "RandomSceneConfig.min_confidence", min_confidence, "must be in (0, 0.98]");
   require(goals >= 1, "RandomSceneConfig.goals", goals, "must be >= 1");
   require(max_furniture >= 0, "RandomSceneConfig.max_furniture", max_furniture, "must be >= 0");
+  require(std::isfinite(tall_height) && tall_height >= 3.0, "RandomSceneConfig.tall_height", tall_height,
+          "must be >= 3 m");
+  require(std::isfinite(clearance) && clearance > 0 && clearance < 1.0, "RandomSceneConfig.clearance", clearance,
+          "must be in (0, 1) m");
+  require(std::isfinite(reach_resolution) && reach_resolution >= 0.02 && reach_resolution <= clearance,
+          "RandomSceneConfig.reach_resolution", reach_resolution, "must be in [0.02 m, clearance]");
 }
 
 bool segmentCrossesPane(const ScenePane& pane, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
@@ -57,6 +64,8 @@ double footprintDistance(const SceneBox& b, const Eigen::Vector3d& p) {
 
 Scene randomScene(std::uint64_t seed, const RandomSceneConfig& c) {
   c.validate();
+  if (c.family != SceneFamily::Room) return sim_detail::familyScene(seed, c);
+  // The room family below is the soak's original generator: its scenes must not change for a seed.
   std::mt19937_64 rng(seed);
   const auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
   const auto chance = [&](double p) { return uniform(0.0, 1.0) < p; };

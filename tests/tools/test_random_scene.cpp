@@ -2,13 +2,30 @@
 // the way to the first goal).
 #include "glassnav/error.hpp"
 #include "glassnav/sim/random_scene.hpp"
+#include "glassnav/sim/scene_truth.hpp"
 #include "glassnav/sim/simulator.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include <catch2/catch.hpp>
 
 using namespace glassnav;
+
+namespace {
+
+std::string slurpFile(const std::string& path) {
+  std::ifstream f(path);
+  REQUIRE(f.good());
+  std::ostringstream os;
+  os << f.rdbuf();
+  return os.str();
+}
+
+}  // namespace
 
 TEST_CASE("randomScene: the same seed gives the same scene; scenes differ between seeds", "[soak]") {
   CHECK(sceneToJson(randomScene(3)) == sceneToJson(randomScene(3)));
@@ -111,4 +128,159 @@ TEST_CASE("soak seed 175: braked to rest within the map's clearance, the vehicle
   CHECK(r.reached_all);
   CHECK(r.collisions == 0);
   CHECK(logSays(r, "stepping out"));
+}
+
+// ---- Scene families (issue 14) ----
+
+namespace {
+
+const double kHalfFov = [] {
+  const PinholeIntrinsics K = simulatorCameraDefaults().intrinsics;
+  return std::atan(std::max(K.cy, K.height - 1 - K.cy) / K.fy);
+}();
+
+RandomSceneConfig familyConfig(SceneFamily f) {
+  RandomSceneConfig c;
+  c.family = f;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("randomScene room: the original generator's scenes, byte for byte", "[soak]") {
+  // Written by the generator before the families existed (commit 407301a): `soak --scene SEED`.
+  for (const char* seed : {"1", "7", "164", "519"}) {
+    INFO("seed " << seed);
+    const std::string golden = slurpFile(std::string(GLASSNAV_SOURCE_DIR) + "/tests/tools/data/room_" + seed + ".json");
+    CHECK(sceneToJson(randomScene(std::stoull(seed))) == golden);
+    CHECK(sceneToJson(randomScene(std::stoull(seed), familyConfig(SceneFamily::Room))) == golden);
+  }
+}
+
+TEST_CASE("scene families: names, parsing and errors", "[soak]") {
+  CHECK(sceneFamilies().size() == 6);
+  for (SceneFamily f : sceneFamilies()) CHECK(sceneFamilyFromString(toString(f)) == f);
+  CHECK(std::string(toString(SceneFamily::GlassCorridor)) == "glass-corridor");
+  CHECK_THROWS_WITH(sceneFamilyFromString("attic"), Catch::Contains("unknown scene family 'attic'") &&
+                                                        Catch::Contains("high-goal"));
+  RandomSceneConfig c;
+  c.clearance = 0;
+  CHECK_THROWS_WITH(c.validate(), Catch::Contains("RandomSceneConfig.clearance"));
+  c = {};
+  c.tall_height = 2.0;
+  CHECK_THROWS_WITH(c.validate(), Catch::Contains("RandomSceneConfig.tall_height"));
+}
+
+TEST_CASE("reachableGoals: glass and walls block, openings do not, goals need their clearance", "[soak]") {
+  // A 6 × 4 × 3 m room (floor, ceiling, walls at y = 0 and 4) split at x = 3 by a wall with a 1.4 × 1.4 m
+  // hole holding a pane.
+  Scene s;
+  s.name = "split";
+  s.bounds = Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d(6, 4, 3));
+  const Eigen::Vector3d grey = Eigen::Vector3d::Constant(0.5);
+  s.boxes = {{{-0.1, -0.1, -0.1}, {6.1, 4.1, 0}, grey},  // floor
+             {{-0.1, -0.1, 3}, {6.1, 4.1, 3.1}, grey},   // ceiling
+             {{-0.1, -0.1, 0}, {6.1, 0, 3}, grey},       // south and north walls
+             {{-0.1, 4, 0}, {6.1, 4.1, 3}, grey},
+             {{2.95, 0, 0}, {3.05, 1.3, 3}, grey},
+             {{2.95, 2.7, 0}, {3.05, 4, 3}, grey},
+             {{2.95, 1.3, 0}, {3.05, 2.7, 0.8}, grey},
+             {{2.95, 1.3, 2.2}, {3.05, 2.7, 3}, grey}};
+  ScenePane p;
+  p.corners = {{3, 1.3, 0.8}, {3, 2.7, 0.8}, {3, 2.7, 2.2}, {3, 1.3, 2.2}};
+  p.frame = 0.0;
+  s.panes = {p};
+  s.start = {1, 2, 1.5};
+  s.goals = {{5, 2, 1.5}, {1.5, 3, 1.5}, {1, 3.8, 1.5}};  // beyond the pane, this side, 0.2 m from a wall
+  CHECK(reachableGoals(s, 0.45) == std::vector<bool>{false, true, false});
+  s.panes[0].glass = false;  // an opening: 1.4 m wide, so 0.45 m clear on every side of its middle
+  CHECK(reachableGoals(s, 0.45) == std::vector<bool>{true, true, false});
+  CHECK(reachableGoals(s, 0.75) == std::vector<bool>{false, true, false});  // too narrow for 0.75 m
+  s.start = {1, 0.1, 1.5};  // the start itself too close to the wall: nothing is reachable
+  CHECK(reachableGoals(s, 0.45) == std::vector<bool>{false, false, false});
+  CHECK_THROWS_WITH(reachableGoals(s, -1), Catch::Contains("clearance"));
+}
+
+TEST_CASE("randomScene families: seeded, valid, fair, and of their shape", "[soak]") {
+  for (SceneFamily f : sceneFamilies()) {
+    if (f == SceneFamily::Room) continue;
+    const RandomSceneConfig c = familyConfig(f);
+    CHECK(sceneToJson(randomScene(5, c)) == sceneToJson(randomScene(5, c)));
+    CHECK(sceneToJson(randomScene(5, c)) != sceneToJson(randomScene(6, c)));
+    int inside = 0, beyond = 0, glass_hidden = 0;
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+      INFO(toString(f) << " seed " << seed);
+      const Scene s = randomScene(seed, c);
+      REQUIRE_NOTHROW(s.validate());
+      CHECK(parseScene(sceneToJson(s)).name == s.name);  // the Scene loader takes it
+      CHECK(s.name == std::string(toString(f)) + "_" + std::to_string(seed));
+      REQUIRE(s.goals.size() == static_cast<std::size_t>(c.goals));
+      // Fair: start and goals clear of geometry, every goal reachable in the ground truth.
+      const SceneTruth truth(s);
+      CHECK_FALSE(truth.nearestObstacle(s.start, c.clearance).hit());
+      for (const auto& g : s.goals) CHECK_FALSE(truth.nearestObstacle(g, c.clearance).hit());
+      for (bool r : reachableGoals(s, c.clearance)) CHECK(r);
+      for (const ScenePane& p : s.panes) {
+        CHECK(p.frame >= c.min_frame);
+        CHECK(p.confidence >= c.min_confidence);
+      }
+      switch (f) {
+        case SceneFamily::Enclosure: {
+          REQUIRE((s.panes.size() == 4 || s.panes.size() == 5));
+          Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+          for (const auto& g : s.paneGeometries()) centre += g.centroid / static_cast<double>(s.panes.size());
+          double inradius = 1e9;
+          for (const auto& g : s.paneGeometries())
+            inradius = std::min(inradius, (g.centroid - centre).head<2>().norm());
+          bool any_inside = false, opening = false;
+          for (const auto& g : s.goals) any_inside = any_inside || (g - centre).head<2>().norm() < inradius;
+          for (const ScenePane& p : s.panes) opening = opening || !p.glass;
+          ++(any_inside ? inside : beyond);
+          if (any_inside) CHECK(opening);  // the way in
+          break;
+        }
+        case SceneFamily::GlassCorridor: {
+          REQUIRE(s.panes.size() >= 4);
+          // Every pane is a corridor wall (normal along y), seen from the start at a grazing angle.
+          for (const auto& g : s.paneGeometries()) {
+            CHECK(std::abs(g.normal.y()) == Approx(1.0));
+            const Eigen::Vector3d ray = g.centroid - s.start;
+            CHECK(std::asin(std::abs(g.normal.dot(ray)) / ray.norm()) < 40 * M_PI / 180);
+          }
+          break;
+        }
+        case SceneFamily::LCorner: {
+          // The partition behind the corner (the last box, or the pane) is hidden from the start.
+          const Eigen::Vector3d target =
+              s.panes.empty() ? Eigen::Vector3d(0.5 * (s.boxes.back().min + s.boxes.back().max))
+                              : s.paneGeometries().front().centroid;
+          glass_hidden += s.panes.empty() ? 0 : 1;
+          const OpaqueHit hit = truth.raycaster().castOpaque(s.start, target - s.start, 0.0, 1.0);
+          REQUIRE(hit.hit());
+          CHECK(hit.t < 0.95);
+          break;
+        }
+        case SceneFamily::Overhang: {
+          CHECK(s.bounds.max().z() == Approx(c.tall_height));
+          // Something hangs above the flight level: a box starting above 1.8 m below the ceiling.
+          bool above = false;
+          for (const SceneBox& b : s.boxes) above = above || (b.min.z() >= 1.8 && b.max.z() < c.tall_height - 0.05);
+          CHECK(above);
+          break;
+        }
+        case SceneFamily::HighGoal: {
+          const Eigen::Vector3d d = s.goals[0] - s.start;
+          CHECK(std::atan2(d.z(), d.head<2>().norm()) > kHalfFov);  // out of the camera's view: a climb
+          break;
+        }
+        case SceneFamily::Room:
+          break;
+      }
+    }
+    if (f == SceneFamily::Enclosure) {
+      CHECK(inside > 0);
+      CHECK(beyond > 0);
+    }
+    if (f == SceneFamily::LCorner) CHECK(glass_hidden > 0);
+  }
 }

@@ -1,0 +1,13 @@
+#pragma once
+// The families of randomScene other than room (internal to glassnav::sim; random_scene.hpp documents them).
+
+#include "glassnav/sim/random_scene.hpp"
+
+#include <cstdint>
+
+namespace glassnav::sim_detail {
+
+/// A fair scene of `config.family` (not Room) for `seed`; throws glassnav::Error after 200 unfair draws.
+Scene familyScene(std::uint64_t seed, const RandomSceneConfig& config);
+
+}  // namespace glassnav::sim_detail
