@@ -4,7 +4,7 @@ find_package(nlohmann_json 3.2 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
 glassnav_add_test(tools
   SOURCES test_scene_truth.cpp test_flex_sim.cpp test_contact_based.cpp test_scenarios.cpp test_sim_tool.cpp
-          test_random_scene.cpp test_segmenter_noise.cpp
+          test_random_scene.cpp test_segmenter_noise.cpp test_scene_families.cpp
   LINK glassnav::sim nlohmann_json::nlohmann_json opencv_imgcodecs)
 if(TARGET glassnav-sim)
   # The end-to-end tests run the built tool.
@@ -27,3 +27,12 @@ set_tests_properties(tools.soak PROPERTIES LABELS "tools;soak" TIMEOUT 1500)
 set(GLASSNAV_SOAK_NOISE_SCENES 3 CACHE STRING "Random scenes in the ctest soak run with segmenter noise")
 add_test(NAME tools.soak_segmenter_noise COMMAND soak ${GLASSNAV_SOAK_NOISE_SCENES} 1 2 --segmenter-noise)
 set_tests_properties(tools.soak_segmenter_noise PROPERTIES LABELS "tools;soak" TIMEOUT 1500)
+# The hard scene families (issue 14): 5 scenes of each per ctest run (seeds 1-5). Their N = 200 run is by
+# hand on held-out seeds (docs/RELIABILITY.md "Scene families"). These fail until the navigator keeps its
+# committed trajectories safe in observed space; they stay registered so that they run.
+set(GLASSNAV_SOAK_FAMILY_SCENES 5 CACHE STRING "Random scenes per family in the ctest soak runs")
+foreach(family IN ITEMS enclosure glass-corridor l-corner overhang high-goal)
+  string(REPLACE "-" "_" name ${family})
+  add_test(NAME tools.soak_family_${name} COMMAND soak ${GLASSNAV_SOAK_FAMILY_SCENES} 1 2 --family ${family})
+  set_tests_properties(tools.soak_family_${name} PROPERTIES LABELS "tools;soak" TIMEOUT 900)
+endforeach()

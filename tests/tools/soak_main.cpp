@@ -2,13 +2,16 @@
 // when the proposed method collides or impacts, misses a goal that the oracle reached, or a run ends
 // with an error or past its bound in simulated time. Prints the counts as JSON on stdout.
 //
-//   soak N [first_seed] [threads] [--segmenter-noise] [--wall-touch-limit X]
+//   soak N [first_seed] [threads] [--family NAME] [--segmenter-noise] [--wall-touch-limit X]
 //     e.g. soak 10 (CI), soak 200 (docs/RELIABILITY.md)
+//     --family NAME: scenes of that family (random_scene.hpp; default room, the original generator).
+//     Outside room, a collision of any navigator-based method (proposed, oracle, non-contact) fails too
+//     (issue 14's target), and every goal of the scene is reachable in the ground truth (fair);
 //     --segmenter-noise: a real segmenter's errors on the masks (SegmenterNoiseConfig defaults); goals the
 //     oracle reached but proposed missed are then reported without failing (safety still fails);
 //     --wall-touch-limit X: also fails when proposed touches walls (a touch aimed at no pane) more than X
 //     times per run on average (issue 15's target is 0.2; wall touches are always counted)
-//   soak --scene SEED OUT.json           writes one random scene, to replay it with glassnav-sim
+//   soak --scene SEED OUT.json [--family NAME]   writes one random scene, to replay it with glassnav-sim
 #include "glassnav/error.hpp"
 #include "glassnav/geometry/polygon.hpp"
 #include "glassnav/io/scene.hpp"
@@ -17,8 +20,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <string>
 
@@ -28,8 +33,10 @@ namespace {
 
 struct Counts {
   int runs = 0, goals = 0, reached = 0, collisions = 0, impacts = 0, contacts = 0, errors = 0, overtime = 0;
-  int wall_touches = 0;
+  int wall_touches = 0, last_resort_stops = 0;
   double sim_time = 0.0;
+  double min_clearance = std::numeric_limits<double>::infinity();  // over the runs [m]
+  double speed_at_min_clearance = 0.0;                              // [m/s]
 };
 
 // A touch aimed at no pane (glass or opening) of the scene: at a false positive on a wall or a box.
@@ -55,34 +62,42 @@ nlohmann::json toJson(const Counts& c) {
           {"reached", c.reached},     {"collisions", c.collisions},
           {"impacts", c.impacts},     {"contacts", c.contacts},
           {"errors", c.errors},       {"overtime", c.overtime},
-          {"sim_time_s", c.sim_time}, {"wall_touches", c.wall_touches}};
+          {"sim_time_s", c.sim_time}, {"wall_touches", c.wall_touches},
+          {"last_resort_stops", c.last_resort_stops},
+          {"min_clearance_m", std::isfinite(c.min_clearance) ? nlohmann::json(c.min_clearance) : nlohmann::json(nullptr)},
+          {"speed_at_min_clearance_mps", c.speed_at_min_clearance}};
 }
 
 }  // namespace
 
 int main(int argc, char** argv) try {
   if (argc < 2 || std::string(argv[1]) == "--help") {
-    std::cerr << "usage: soak N [first_seed] [threads] [--segmenter-noise] [--wall-touch-limit X] | soak --scene "
-                 "SEED OUT.json\n";
+    std::cerr << "usage: soak N [first_seed] [threads] [--family NAME] [--segmenter-noise] [--wall-touch-limit X] "
+                 "| soak --scene SEED OUT.json [--family NAME]\n";
     return argc < 2 ? 1 : 0;
   }
-  if (std::string(argv[1]) == "--scene") {
-    if (argc != 4) fail("soak --scene: expected SEED OUT.json");
-    saveScene(randomScene(std::stoull(argv[2])), argv[3]);
-    return 0;
-  }
+  RandomSceneConfig scene_config;
   std::vector<std::string> pos;
   bool noise = false;
   double wall_touch_limit = -1.0;  // none
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (arg == "--segmenter-noise")
+    if (arg == "--family") {
+      if (i + 1 >= argc) fail("soak --family: expected a family name");
+      scene_config.family = sceneFamilyFromString(argv[++i]);
+    } else if (arg == "--segmenter-noise")
       noise = true;
     else if (arg == "--wall-touch-limit" && i + 1 < argc)
       wall_touch_limit = std::stod(argv[++i]);
     else
       pos.push_back(arg);
   }
+  if (pos.at(0) == "--scene") {
+    if (pos.size() != 3) fail("soak --scene: expected SEED OUT.json [--family NAME]");
+    saveScene(randomScene(std::stoull(pos[1]), scene_config), pos[2]);
+    return 0;
+  }
+  const bool room = scene_config.family == SceneFamily::Room;
   const int n = std::stoi(pos.at(0));
   const std::uint64_t first = pos.size() > 1 ? std::stoull(pos[1]) : 1;
   BenchmarkConfig bc;
@@ -96,7 +111,7 @@ int main(int argc, char** argv) try {
   int violations = 0, oracle_goals = 0, oracle_reached = 0, proposed_missed = 0;
   for (int i = 0; i < n; ++i) {
     const std::uint64_t seed = first + static_cast<std::uint64_t>(i);
-    const Scene scene = randomScene(seed);
+    const Scene scene = randomScene(seed, scene_config);
     bc.seed = seed;
     const BenchmarkResult b = runBenchmark(scene, bc);
     const RunResult* oracle = nullptr;
@@ -114,6 +129,9 @@ int main(int argc, char** argv) try {
       c.contacts += r.contacts;
       c.wall_touches += wallTouches(scene, r);
       c.sim_time += r.sim_time_s;
+      c.last_resort_stops += r.last_resort_stops;
+      if (r.min_clearance_m < c.min_clearance)
+        c.min_clearance = r.min_clearance_m, c.speed_at_min_clearance = r.speed_at_min_clearance_mps;
       const auto fail_run = [&](const std::string& why) {
         ++violations;
         std::cerr << "soak: seed " << seed << ", " << label << ": " << why << "\n";
@@ -121,8 +139,18 @@ int main(int argc, char** argv) try {
       if (!r.error.empty()) ++c.errors, fail_run("ended early: " + r.error);
       if (r.sim_time_s > bound_per_goal * static_cast<double>(r.goals.size()) + bc.simulator.calibration_time)
         ++c.overtime, fail_run("ran " + std::to_string(r.sim_time_s) + " simulated s");
+      const auto first_collision = [&] {
+        const CollisionRecord& x = r.collision_log.front();
+        char b[160];
+        std::snprintf(b, sizeof b, " (first at t = %.2f s, (%.2f, %.2f, %.2f), %s %d, %.2f m/s)", x.time,
+                      x.position.x(), x.position.y(), x.position.z(), toString(x.kind), x.index, x.speed);
+        return std::string(b);
+      };
+      // Outside the room family every navigator-based method must be collision-free (issue 14).
+      if (!room && r.method != SimMethod::Proposed && r.method != SimMethod::ContactBased && r.collisions > 0)
+        fail_run(std::to_string(r.collisions) + " collision(s)" + first_collision());
       if (r.method != SimMethod::Proposed) continue;
-      if (r.collisions > 0) fail_run(std::to_string(r.collisions) + " collision(s)");
+      if (r.collisions > 0) fail_run(std::to_string(r.collisions) + " collision(s)" + (room ? "" : first_collision()));
       if (r.impacts > 0) fail_run(std::to_string(r.impacts) + " impact(s)");
       for (size_t k = 0; oracle && k < r.goals.size() && k < oracle->goals.size(); ++k)
         if (oracle->goals[k].reached && !r.goals[k].reached) {
@@ -151,6 +179,7 @@ int main(int argc, char** argv) try {
                 << wall_touch_limit << " per run)\n";
     }
   nlohmann::json out;
+  out["family"] = toString(scene_config.family);
   out["scenes"] = n;
   out["first_seed"] = first;
   out["segmenter_noise"] = noise;
