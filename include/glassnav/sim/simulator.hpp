@@ -174,8 +174,9 @@ struct RunResult {
   int collisions = 0;                   ///< safety-sphere collision episodes [-]
   /// Smallest true clearance of the run, sampled every time_step with the collision check's geometry:
   /// distance from the vehicle centre to the nearest box, frame or glass minus safety_radius (0:
-  /// touching, < 0: a collision). While the navigator is Touching, the glass of the pane it touches is
-  /// left out (that contact is the method); ContactBased's bumps count. +∞ in a scene without geometry [m].
+  /// touching, < 0: a collision, −safety_radius: the centre inside a solid or on a pane). While the
+  /// navigator is Touching, the glass of the pane it touches is left out (that contact is the method);
+  /// ContactBased's bumps count. +∞ in a scene without geometry [m].
   double min_clearance_m = std::numeric_limits<double>::infinity();
   double speed_at_min_clearance_mps = 0.0;  ///< vehicle speed at that sample [m/s]
   double min_clearance_time_s = 0.0;        ///< simulated time of that sample [s]
