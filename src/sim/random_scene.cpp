@@ -24,8 +24,8 @@ void RandomSceneConfig::validate() const {
   require(max_furniture >= 0, "RandomSceneConfig.max_furniture", max_furniture, "must be >= 0");
   require(std::isfinite(tall_height) && tall_height >= 3.0, "RandomSceneConfig.tall_height", tall_height,
           "must be >= 3 m");
-  require(std::isfinite(clearance) && clearance > 0 && clearance < 1.0, "RandomSceneConfig.clearance", clearance,
-          "must be in (0, 1) m");
+  require(std::isfinite(clearance) && clearance > 0 && clearance < 1.0, "RandomSceneConfig.clearance",
+          clearance, "must be in (0, 1) m");
   require(std::isfinite(reach_resolution) && reach_resolution >= 0.02 && reach_resolution <= clearance,
           "RandomSceneConfig.reach_resolution", reach_resolution, "must be in [0.02 m, clearance]");
 }

@@ -47,15 +47,19 @@ SceneFamily sceneFamilyFromString(const std::string& text) {
 
 std::vector<bool> reachableGoals(const Scene& scene, double clearance, double resolution) {
   require(std::isfinite(clearance) && clearance > 0, "reachableGoals: clearance", clearance, "must be > 0 m");
-  require(std::isfinite(resolution) && resolution > 0, "reachableGoals: resolution", resolution, "must be > 0 m");
+  require(std::isfinite(resolution) && resolution > 0, "reachableGoals: resolution", resolution,
+          "must be > 0 m");
   const SceneTruth truth(scene);
   const Eigen::Vector3d lo = scene.bounds.min(), extent = scene.bounds.sizes();
   Eigen::Vector3i n;
   for (int a = 0; a < 3; ++a) n[a] = std::max(1, static_cast<int>(std::ceil(extent[a] / resolution)));
   const Eigen::Vector3d step = extent.cwiseQuotient(n.cast<double>());  // ≤ resolution on every axis
   const long cells = static_cast<long>(n.x()) * n.y() * n.z();
-  if (cells > 50'000'000L) fail("reachableGoals: ", cells, " cells; use a coarser resolution than ", resolution, " m");
-  const auto index = [&](const Eigen::Vector3i& c) { return (static_cast<long>(c.z()) * n.y() + c.y()) * n.x() + c.x(); };
+  if (cells > 50'000'000L)
+    fail("reachableGoals: ", cells, " cells; use a coarser resolution than ", resolution, " m");
+  const auto index = [&](const Eigen::Vector3i& c) {
+    return (static_cast<long>(c.z()) * n.y() + c.y()) * n.x() + c.x();
+  };
   const auto centre = [&](const Eigen::Vector3i& c) {
     return Eigen::Vector3d(lo + (c.cast<double>().array() + 0.5).matrix().cwiseProduct(step));
   };
@@ -67,7 +71,9 @@ std::vector<bool> reachableGoals(const Scene& scene, double clearance, double re
     if (s < 0) s = clear(centre(c)) ? 1 : 0;
     return s == 1;
   };
-  const auto inGrid = [&](const Eigen::Vector3i& c) { return (c.array() >= 0).all() && (c.array() < n.array()).all(); };
+  const auto inGrid = [&](const Eigen::Vector3i& c) {
+    return (c.array() >= 0).all() && (c.array() < n.array()).all();
+  };
   // The free centres within `resolution` of p (p itself clear): where a point joins the grid.
   const auto near = [&](const Eigen::Vector3d& p) {
     std::vector<Eigen::Vector3i> out;
@@ -144,8 +150,8 @@ void addShell(Scene& s, double L, double W, double H) {
 
 // A vertical pane whose frame outline runs from a to b (x, y) and from z0 to z1; the glass or opening is
 // inset by its frame, which is drawn like the room family's (width and confidence).
-void addPane(Scene& s, Draw& d, const RandomSceneConfig& c, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-             double z0, double z1, bool glass) {
+void addPane(Scene& s, Draw& d, const RandomSceneConfig& c, const Eigen::Vector2d& a,
+             const Eigen::Vector2d& b, double z0, double z1, bool glass) {
   ScenePane p;
   p.glass = glass;
   p.frame = d.uniform(c.min_frame, c.max_frame);
@@ -191,7 +197,8 @@ bool enclosure(Scene& s, Draw& d, const RandomSceneConfig& c) {
     opening = opening || !glass;
     addPane(s, d, c, a + 0.5 * side * u, b - 0.5 * side * u, 0.0, top, glass);
   }
-  if (inside_goal && !opening) s.panes[first_pane + static_cast<std::size_t>(d.integer(0, k - 1))].glass = false;
+  if (inside_goal && !opening)
+    s.panes[first_pane + static_cast<std::size_t>(d.integer(0, k - 1))].glass = false;
   if (centre.x() - R - 1.0 < 0.8) return false;
   s.start = {d.uniform(0.8, centre.x() - R - 1.0), centre.y() + d.uniform(-1.0, 1.0), d.uniform(0.9, 1.5)};
   const Eigen::Vector2d offset(d.uniform(-0.3, 0.3), d.uniform(-0.3, 0.3));
@@ -201,7 +208,8 @@ bool enclosure(Scene& s, Draw& d, const RandomSceneConfig& c) {
   Eigen::Vector2d far = centre + dir * (R + d.uniform(0.9, 1.3));
   far = far.cwiseMax(Eigen::Vector2d(0.7, 0.7)).cwiseMin(Eigen::Vector2d(L - 0.7, W - 0.7));
   const Eigen::Vector3d beyond(far.x(), far.y(), d.uniform(0.9, 1.5));
-  const Eigen::Vector3d back(d.uniform(0.8, centre.x() - R - 0.8), d.uniform(0.8, W - 0.8), d.uniform(0.9, 1.5));
+  const Eigen::Vector3d back(d.uniform(0.8, centre.x() - R - 0.8), d.uniform(0.8, W - 0.8),
+                             d.uniform(0.9, 1.5));
   const std::vector<Eigen::Vector3d> pattern = plan == 0   ? std::vector<Eigen::Vector3d>{inside, beyond}
                                                : plan == 1 ? std::vector<Eigen::Vector3d>{beyond, inside}
                                                            : std::vector<Eigen::Vector3d>{beyond, back};
@@ -227,16 +235,15 @@ bool glassCorridor(Scene& s, Draw& d, const RandomSceneConfig& c) {
     }
   }
   s.start = {d.uniform(0.7, xa - 0.6), yc + d.uniform(-0.2, 0.2), d.uniform(0.9, 1.5)};
-  const Eigen::Vector3d end = d.chance(0.5)
-                                  ? Eigen::Vector3d(d.uniform(xb - 1.0, xb - 0.6), yc + d.uniform(-0.15, 0.15),
-                                                    d.uniform(0.9, 1.5))
-                                  : Eigen::Vector3d(d.uniform(xb + 0.6, L - 0.7), yc + d.uniform(-0.3, 0.3),
-                                                    d.uniform(0.9, 1.5));
+  const Eigen::Vector3d end =
+      d.chance(0.5)
+          ? Eigen::Vector3d(d.uniform(xb - 1.0, xb - 0.6), yc + d.uniform(-0.15, 0.15), d.uniform(0.9, 1.5))
+          : Eigen::Vector3d(d.uniform(xb + 0.6, L - 0.7), yc + d.uniform(-0.3, 0.3), d.uniform(0.9, 1.5));
   const int sgn = d.chance(0.5) ? 1 : -1;
   const double y_in = yc + sgn * (0.5 * wc + 0.65), y_out = sgn > 0 ? W - 0.7 : 0.7;
   if ((y_out - y_in) * sgn < 0) return false;
-  const Eigen::Vector3d beside(d.uniform(xa + 0.5, xb - 0.5), d.uniform(std::min(y_in, y_out), std::max(y_in, y_out)),
-                               d.uniform(0.9, 1.6));
+  const Eigen::Vector3d beside(d.uniform(xa + 0.5, xb - 0.5),
+                               d.uniform(std::min(y_in, y_out), std::max(y_in, y_out)), d.uniform(0.9, 1.6));
   for (int g = 0; g < c.goals; ++g) s.goals.push_back(g % 2 == 0 ? end : beside);
   return true;
 }
@@ -300,7 +307,8 @@ bool overhang(Scene& s, Draw& d, const RandomSceneConfig& c) {
     xb = d.uniform(2.4, xm - 1.2);
     hb = d.uniform(1.0, 1.4);
     double y0 = 0.0, y1 = W;
-    if (d.chance(0.5)) (d.chance(0.5) ? y0 : y1) = d.chance(0.5) ? d.uniform(1.0, 1.3) : W - d.uniform(1.0, 1.3);
+    if (d.chance(0.5))
+      (d.chance(0.5) ? y0 : y1) = d.chance(0.5) ? d.uniform(1.0, 1.3) : W - d.uniform(1.0, 1.3);
     if (y1 - y0 < 1.0) return false;
     s.boxes.push_back(box({xb - 0.05, y0, 0.0}, {xb + 0.05, y1, hb}, 0.65));
   }
@@ -309,11 +317,13 @@ bool overhang(Scene& s, Draw& d, const RandomSceneConfig& c) {
     const double x = d.uniform(1.8, xm - 0.6), t = d.uniform(0.3, 0.5);
     double z0 = d.uniform(1.9, 2.6);
     if (xb > 0 && std::abs(x - xb) < 1.0) z0 = std::max(z0, hb + 1.0);  // a way over the barrier stays
-    const double y0 = d.chance(0.5) ? 0.0 : d.uniform(0.0, 0.5 * W), y1 = d.chance(0.5) ? W : d.uniform(0.5 * W, W);
+    const double y0 = d.chance(0.5) ? 0.0 : d.uniform(0.0, 0.5 * W),
+                 y1 = d.chance(0.5) ? W : d.uniform(0.5 * W, W);
     s.boxes.push_back(box({x, y0, z0}, {x + t, y1, std::min(H, z0 + d.uniform(0.25, 0.4))}, 0.5));
   }
   s.start = {d.uniform(0.8, 1.5), d.uniform(0.8, W - 0.8), d.uniform(0.9, 1.3)};
-  const Eigen::Vector3d under(d.uniform(xm + 0.6, L - 0.7), d.uniform(0.8, W - 0.8), d.uniform(0.8, zm - 0.55));
+  const Eigen::Vector3d under(d.uniform(xm + 0.6, L - 0.7), d.uniform(0.8, W - 0.8),
+                              d.uniform(0.8, zm - 0.55));
   const Eigen::Vector3d on_top(d.uniform(xm + 0.8, L - 0.7), d.uniform(0.8, W - 0.8),
                                d.uniform(zm + 0.7, H - 0.5));
   const Eigen::Vector3d back(d.uniform(0.8, 1.8), d.uniform(0.8, W - 0.8), d.uniform(0.9, 1.4));
@@ -338,7 +348,8 @@ bool highGoal(Scene& s, Draw& d, const RandomSceneConfig& c) {
   const double half_fov = std::atan(std::max(K.cy, K.height - 1 - K.cy) / K.fy);
   const double horizontal = (high - s.start).head<2>().norm();
   if (std::atan2(high.z() - s.start.z(), horizontal) < half_fov + 0.1) return false;
-  if (d.chance(0.6)) {  // a duct along x just above the start, out of view until the vehicle turns or backs off
+  if (d.chance(
+          0.6)) {  // a duct along x just above the start, out of view until the vehicle turns or backs off
     const double z0 = s.start.z() + d.uniform(0.9, 1.1);
     s.boxes.push_back(box({0.0, s.start.y() - d.uniform(0.5, 1.0), z0},
                           {L, s.start.y() + d.uniform(0.0, 0.2), std::min(H, z0 + 0.25)}, 0.5));

@@ -36,7 +36,7 @@ struct Counts {
   int wall_touches = 0, last_resort_stops = 0;
   double sim_time = 0.0;
   double min_clearance = std::numeric_limits<double>::infinity();  // over the runs [m]
-  double speed_at_min_clearance = 0.0;                              // [m/s]
+  double speed_at_min_clearance = 0.0;                             // [m/s]
 };
 
 // A touch aimed at no pane (glass or opening) of the scene: at a false positive on a wall or a box.
@@ -58,13 +58,19 @@ int wallTouches(const Scene& scene, const RunResult& r) {
 }
 
 nlohmann::json toJson(const Counts& c) {
-  return {{"runs", c.runs},           {"goals", c.goals},
-          {"reached", c.reached},     {"collisions", c.collisions},
-          {"impacts", c.impacts},     {"contacts", c.contacts},
-          {"errors", c.errors},       {"overtime", c.overtime},
-          {"sim_time_s", c.sim_time}, {"wall_touches", c.wall_touches},
+  return {{"runs", c.runs},
+          {"goals", c.goals},
+          {"reached", c.reached},
+          {"collisions", c.collisions},
+          {"impacts", c.impacts},
+          {"contacts", c.contacts},
+          {"errors", c.errors},
+          {"overtime", c.overtime},
+          {"sim_time_s", c.sim_time},
+          {"wall_touches", c.wall_touches},
           {"last_resort_stops", c.last_resort_stops},
-          {"min_clearance_m", std::isfinite(c.min_clearance) ? nlohmann::json(c.min_clearance) : nlohmann::json(nullptr)},
+          {"min_clearance_m",
+           std::isfinite(c.min_clearance) ? nlohmann::json(c.min_clearance) : nlohmann::json(nullptr)},
           {"speed_at_min_clearance_mps", c.speed_at_min_clearance}};
 }
 
@@ -72,8 +78,9 @@ nlohmann::json toJson(const Counts& c) {
 
 int main(int argc, char** argv) try {
   if (argc < 2 || std::string(argv[1]) == "--help") {
-    std::cerr << "usage: soak N [first_seed] [threads] [--family NAME] [--segmenter-noise] [--wall-touch-limit X] "
-                 "| soak --scene SEED OUT.json [--family NAME]\n";
+    std::cerr
+        << "usage: soak N [first_seed] [threads] [--family NAME] [--segmenter-noise] [--wall-touch-limit X] "
+           "| soak --scene SEED OUT.json [--family NAME]\n";
     return argc < 2 ? 1 : 0;
   }
   RandomSceneConfig scene_config;
@@ -150,7 +157,8 @@ int main(int argc, char** argv) try {
       if (!room && r.method != SimMethod::Proposed && r.method != SimMethod::ContactBased && r.collisions > 0)
         fail_run(std::to_string(r.collisions) + " collision(s)" + first_collision());
       if (r.method != SimMethod::Proposed) continue;
-      if (r.collisions > 0) fail_run(std::to_string(r.collisions) + " collision(s)" + (room ? "" : first_collision()));
+      if (r.collisions > 0)
+        fail_run(std::to_string(r.collisions) + " collision(s)" + (room ? "" : first_collision()));
       if (r.impacts > 0) fail_run(std::to_string(r.impacts) + " impact(s)");
       for (size_t k = 0; oracle && k < r.goals.size() && k < oracle->goals.size(); ++k)
         if (oracle->goals[k].reached && !r.goals[k].reached) {

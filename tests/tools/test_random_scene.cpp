@@ -151,7 +151,8 @@ TEST_CASE("randomScene room: the original generator's scenes, byte for byte", "[
   // Written by the generator before the families existed (commit 407301a): `soak --scene SEED`.
   for (const char* seed : {"1", "7", "164", "519"}) {
     INFO("seed " << seed);
-    const std::string golden = slurpFile(std::string(GLASSNAV_SOURCE_DIR) + "/tests/tools/data/room_" + seed + ".json");
+    const std::string golden =
+        slurpFile(std::string(GLASSNAV_SOURCE_DIR) + "/tests/tools/data/room_" + seed + ".json");
     CHECK(sceneToJson(randomScene(std::stoull(seed))) == golden);
     CHECK(sceneToJson(randomScene(std::stoull(seed), familyConfig(SceneFamily::Room))) == golden);
   }
@@ -161,8 +162,8 @@ TEST_CASE("scene families: names, parsing and errors", "[soak]") {
   CHECK(sceneFamilies().size() == 6);
   for (SceneFamily f : sceneFamilies()) CHECK(sceneFamilyFromString(toString(f)) == f);
   CHECK(std::string(toString(SceneFamily::GlassCorridor)) == "glass-corridor");
-  CHECK_THROWS_WITH(sceneFamilyFromString("attic"), Catch::Contains("unknown scene family 'attic'") &&
-                                                        Catch::Contains("high-goal"));
+  CHECK_THROWS_WITH(sceneFamilyFromString("attic"),
+                    Catch::Contains("unknown scene family 'attic'") && Catch::Contains("high-goal"));
   RandomSceneConfig c;
   c.clearance = 0;
   CHECK_THROWS_WITH(c.validate(), Catch::Contains("RandomSceneConfig.clearance"));
@@ -181,10 +182,8 @@ TEST_CASE("reachableGoals: glass and walls block, openings do not, goals need th
   s.boxes = {{{-0.1, -0.1, -0.1}, {6.1, 4.1, 0}, grey},  // floor
              {{-0.1, -0.1, 3}, {6.1, 4.1, 3.1}, grey},   // ceiling
              {{-0.1, -0.1, 0}, {6.1, 0, 3}, grey},       // south and north walls
-             {{-0.1, 4, 0}, {6.1, 4.1, 3}, grey},
-             {{2.95, 0, 0}, {3.05, 1.3, 3}, grey},
-             {{2.95, 2.7, 0}, {3.05, 4, 3}, grey},
-             {{2.95, 1.3, 0}, {3.05, 2.7, 0.8}, grey},
+             {{-0.1, 4, 0}, {6.1, 4.1, 3}, grey},       {{2.95, 0, 0}, {3.05, 1.3, 3}, grey},
+             {{2.95, 2.7, 0}, {3.05, 4, 3}, grey},      {{2.95, 1.3, 0}, {3.05, 2.7, 0.8}, grey},
              {{2.95, 1.3, 2.2}, {3.05, 2.7, 3}, grey}};
   ScenePane p;
   p.corners = {{3, 1.3, 0.8}, {3, 2.7, 0.8}, {3, 2.7, 2.2}, {3, 1.3, 2.2}};
@@ -264,7 +263,8 @@ TEST_CASE("randomScene families: seeded, valid, fair, and of their shape", "[soa
           CHECK(s.bounds.max().z() == Approx(c.tall_height));
           // Something hangs above the flight level: a box starting above 1.8 m below the ceiling.
           bool above = false;
-          for (const SceneBox& b : s.boxes) above = above || (b.min.z() >= 1.8 && b.max.z() < c.tall_height - 0.05);
+          for (const SceneBox& b : s.boxes)
+            above = above || (b.min.z() >= 1.8 && b.max.z() < c.tall_height - 0.05);
           CHECK(above);
           break;
         }

@@ -50,8 +50,8 @@ void checkFamilyScene(const std::string& family) {
     CHECK(r.collisions == 0);
     REQUIRE(r.goals.size() == reachable.size());
     for (std::size_t k = 0; k < reachable.size(); ++k) {
-      INFO("goal " << k << " (" << (reachable[k] ? "reachable" : "no path") << " in the ground truth): "
-                   << toString(r.goals[k].status));
+      INFO("goal " << k << " (" << (reachable[k] ? "reachable" : "no path")
+                   << " in the ground truth): " << toString(r.goals[k].status));
       if (reachable[k])
         CHECK(r.goals[k].reached);
       else

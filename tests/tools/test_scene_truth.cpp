@@ -155,8 +155,7 @@ TEST_CASE("nearestObstacle: a pane rotated 45 degrees, in front of its face and 
   CHECK((edge.point - (c + 0.5 * u + 0.1 * z)).norm() == Approx(0.0).margin(1e-12));
   // Beyond a corner in all three directions: the corner itself.
   const Eigen::Vector3d corner = c + 0.5 * u + 0.5 * z;
-  CHECK(truth.nearestObstacle(corner + 0.2 * u + 0.2 * z + 0.1 * n, inf).distance ==
-        Approx(std::sqrt(0.09)));
+  CHECK(truth.nearestObstacle(corner + 0.2 * u + 0.2 * z + 0.1 * n, inf).distance == Approx(std::sqrt(0.09)));
 }
 
 TEST_CASE("paneNear: the pane whose polygon is nearest to a point", "[truth]") {

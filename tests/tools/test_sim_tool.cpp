@@ -178,9 +178,9 @@ TEST_CASE("glassnav-sim --benchmark: results.json, benchmark.md and one plot per
   for (const auto& r : j.at("runs")) checkRunObject(r);
   REQUIRE(j.at("summary").size() == 5);
   for (const auto& s : j.at("summary")) {
-    for (const char* key : {"method", "policy", "runs", "reached_all", "duration_s", "path_length_m",
-                            "contacts", "impacts", "collisions", "min_clearance_m", "speed_at_min_clearance_mps",
-                            "last_resort_stops"})
+    for (const char* key :
+         {"method", "policy", "runs", "reached_all", "duration_s", "path_length_m", "contacts", "impacts",
+          "collisions", "min_clearance_m", "speed_at_min_clearance_mps", "last_resort_stops"})
       CHECK(s.contains(key));
     CHECK(s.at("duration_s").contains("avg"));
     CHECK(s.at("duration_s").contains("std"));
@@ -188,7 +188,8 @@ TEST_CASE("glassnav-sim --benchmark: results.json, benchmark.md and one plot per
   }
   const std::string md = slurp(dir / "bench" / "benchmark.md");
   CHECK(md.find("| Method | Duration avg (s)") != std::string::npos);
-  CHECK(md.find("| Min clearance (m) | Speed at min clearance (m/s) | Last-resort stops |") != std::string::npos);
+  CHECK(md.find("| Min clearance (m) | Speed at min clearance (m/s) | Last-resort stops |") !=
+        std::string::npos);
   CHECK(md.find("proposed (smart)") != std::string::npos);
   CHECK(slurp(dir / "stdout.txt").find("| contact-based |") != std::string::npos);
   for (const char* png :

@@ -184,12 +184,13 @@ std::string markdownTable(const std::vector<MethodSummary>& summary) {
     return std::string(b);
   };
   for (const MethodSummary& s : summary) {
-    std::snprintf(line, sizeof line,
-                  "| %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %d | %d | %d/%d | %s | %s | %s | %.2f | %d |\n",
-                  s.method.label().c_str(), s.duration_s.avg, s.duration_s.std, s.path_length_m.avg,
-                  s.path_length_m.std, s.contacts.avg, s.contacts.std, s.impacts, s.collisions, s.reached_all,
-                  s.runs, ratio(s.path_vs_oracle).c_str(), ratio(s.duration_vs_oracle).c_str(),
-                  clearance(s.min_clearance_m).c_str(), s.speed_at_min_clearance_mps, s.last_resort_stops);
+    std::snprintf(
+        line, sizeof line,
+        "| %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %d | %d | %d/%d | %s | %s | %s | %.2f | %d |\n",
+        s.method.label().c_str(), s.duration_s.avg, s.duration_s.std, s.path_length_m.avg,
+        s.path_length_m.std, s.contacts.avg, s.contacts.std, s.impacts, s.collisions, s.reached_all, s.runs,
+        ratio(s.path_vs_oracle).c_str(), ratio(s.duration_vs_oracle).c_str(),
+        clearance(s.min_clearance_m).c_str(), s.speed_at_min_clearance_mps, s.last_resort_stops);
     os << line;
   }
   return os.str();
@@ -225,7 +226,8 @@ std::string runSummary(const RunResult& r) {
   os << b;
   if (std::isfinite(r.min_clearance_m)) {
     std::snprintf(b, sizeof b, "  min clearance %.3f m at %.2f m/s (t = %.1f s), last-resort stops %d\n",
-                  r.min_clearance_m, r.speed_at_min_clearance_mps, r.min_clearance_time_s, r.last_resort_stops);
+                  r.min_clearance_m, r.speed_at_min_clearance_mps, r.min_clearance_time_s,
+                  r.last_resort_stops);
     os << b;
   }
   if (!r.error.empty()) os << "  ERROR: the run ended early: " << r.error << "\n";
