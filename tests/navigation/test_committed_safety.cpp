@@ -153,7 +153,7 @@ TEST_CASE("safeStop verifies a hold where the vehicle is and braking into observ
 
 TEST_CASE("spliceTrajectory follows the trajectory, then the tail") {
   const std::vector<Eigen::Vector3d> wp{{0, 0, 1}, {1, 0.5, 1.2}, {2, 0, 1.5}, {3, 1, 1}};
-  MinSnapTrajectory a = MinSnapTrajectory::solve(wp, {1.0, 1.2, 0.9}, {Eigen::Vector3d(0.2, 0, 0), {}}, {});
+  MinSnapTrajectory a = MinSnapTrajectory::solve(wp, {1.0, 1.2, 0.9}, {Eigen::Vector3d(0.2, 0, 0), Eigen::Vector3d::Zero()}, {});
   a.setYaw(YawProfile::constant(0.4, a.duration()));
   const double tau0 = 0.7, tau1 = 2.5;
   VehicleState s;
