@@ -211,6 +211,21 @@ Eigen::Matrix<double, 3, 8> shifted(const Eigen::Matrix<double, 3, 8>& c, double
   return out;
 }
 
+// `out` gets a yaw profile sampled every ~`interval` from `yaw_at(t)`, unwrapped so that it interpolates
+// the short way between samples.
+template <typename F>
+void sampleYaw(MinSnapTrajectory& out, double interval, F&& yaw_at) {
+  const int n = std::max(1, static_cast<int>(std::ceil(out.duration() / interval)));
+  const double dt = out.duration() / n;
+  std::vector<double> yaw;
+  yaw.reserve(n + 1);
+  for (int k = 0; k <= n; ++k) {
+    const double y = yaw_at(k * dt);
+    yaw.push_back(yaw.empty() ? y : yaw.back() + wrapAngle(y - wrapAngle(yaw.back())));
+  }
+  out.setYaw(YawProfile(dt, std::move(yaw)));
+}
+
 }  // namespace
 
 MinSnapTrajectory spliceTrajectory(const MinSnapTrajectory& trajectory, double tau0, double tau1,
@@ -232,17 +247,7 @@ MinSnapTrajectory spliceTrajectory(const MinSnapTrajectory& trajectory, double t
   const double head = tau1 - tau0;
   for (const PolynomialSegment& p : tail.segments()) pieces.push_back(p);
   MinSnapTrajectory out(std::move(pieces));
-  // Yaw: sampled from both, unwrapped so that the profile interpolates the short way.
-  const int n = std::max(1, static_cast<int>(std::ceil(out.duration() / yaw_interval)));
-  const double dt = out.duration() / n;
-  std::vector<double> yaw;
-  yaw.reserve(n + 1);
-  for (int k = 0; k <= n; ++k) {
-    const double t = k * dt;
-    const double y = t < head ? trajectory.yaw(tau0 + t) : tail.yaw(t - head);
-    yaw.push_back(yaw.empty() ? y : yaw.back() + wrapAngle(y - wrapAngle(yaw.back())));
-  }
-  out.setYaw(YawProfile(dt, std::move(yaw)));
+  sampleYaw(out, yaw_interval, [&](double t) { return t < head ? trajectory.yaw(tau0 + t) : tail.yaw(t - head); });
   return out;
 }
 
@@ -277,16 +282,8 @@ MinSnapTrajectory turnFirst(const MinSnapTrajectory& trajectory, double start_ya
   std::vector<PolynomialSegment> pieces{hold};
   for (const PolynomialSegment& p : trajectory.segments()) pieces.push_back(p);
   MinSnapTrajectory out(std::move(pieces));
-  const int n = std::max(1, static_cast<int>(std::ceil(out.duration() / yaw_interval)));
-  const double dt = out.duration() / n;
-  std::vector<double> yaw;
-  yaw.reserve(n + 1);
-  for (int k = 0; k <= n; ++k) {
-    const double t = k * dt;
-    const double y = t < t_turn ? start_yaw + angle(t) : trajectory.yaw(t - t_turn);
-    yaw.push_back(yaw.empty() ? y : yaw.back() + wrapAngle(y - wrapAngle(yaw.back())));
-  }
-  out.setYaw(YawProfile(dt, std::move(yaw)));
+  sampleYaw(out, yaw_interval,
+            [&](double t) { return t < t_turn ? start_yaw + angle(t) : trajectory.yaw(t - t_turn); });
   return out;
 }
 

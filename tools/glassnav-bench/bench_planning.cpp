@@ -138,11 +138,8 @@ GLASSNAV_BENCH_STAGE("planning/time_allocation_10m_leg", [](const bench::Options
   return r;
 });
 
-GLASSNAV_BENCH_STAGE("planning/replan_wall_15m", [](const bench::Options& o) {
-  const VolumetricMap& map = roomMap();
-  PlanningConfig config;
-  Replanner planner(map, config);
-  // Potential panes in the room (none on the way round), so the safety check has work to do.
+// Potential panes in the room (none on the way round), so the safety checks have work to do.
+std::vector<GlassSurface> roomPanes() {
   std::vector<GlassSurface> panes;
   for (int i = 0; i < 4; ++i) {
     GlassSurface s;
@@ -153,6 +150,14 @@ GLASSNAV_BENCH_STAGE("planning/replan_wall_15m", [](const bench::Options& o) {
     s.polygon = {{-0.6, -0.5}, {0.6, -0.5}, {0.6, 0.5}, {-0.6, 0.5}};
     panes.push_back(s);
   }
+  return panes;
+}
+
+GLASSNAV_BENCH_STAGE("planning/replan_wall_15m", [](const bench::Options& o) {
+  const VolumetricMap& map = roomMap();
+  PlanningConfig config;
+  Replanner planner(map, config);
+  const std::vector<GlassSurface> panes = roomPanes();
   VehicleState start;
   start.position = kStart;
   ReplanResult last;
@@ -181,16 +186,7 @@ GLASSNAV_BENCH_STAGE("planning/replan_with_backup_15m", [](const bench::Options&
   const VolumetricMap& map = roomMap();
   PlanningConfig config;
   Replanner planner(map, config);
-  std::vector<GlassSurface> panes;
-  for (int i = 0; i < 4; ++i) {
-    GlassSurface s;
-    s.id = i;
-    s.centroid = Eigen::Vector3d(4.0 + 3.0 * i, 1.0, 1.5);
-    s.normal = Eigen::Vector3d::UnitY();
-    s.frame = PlaneFrame::fromPlane(Plane::fromPointNormal(s.centroid, s.normal), s.centroid);
-    s.polygon = {{-0.6, -0.5}, {0.6, -0.5}, {0.6, 0.5}, {-0.6, 0.5}};
-    panes.push_back(s);
-  }
+  const std::vector<GlassSurface> panes = roomPanes();
   CommittedSafety rule(map, config, CommittedSafetyConfig{});
   rule.markSwept(kStart);
   VehicleState start;
