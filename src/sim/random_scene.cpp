@@ -74,13 +74,7 @@ Scene randomScene(std::uint64_t seed, const RandomSceneConfig& c) {
   for (int attempt = 0; attempt < 200; ++attempt) {
     Scene s;
     s.name = "random_" + std::to_string(seed);
-    s.bounds = Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d(L, W, H));
-    s.boxes.push_back(box({-0.5, -0.5, -0.1}, {L + 0.5, W + 0.5, 0.0}, 0.55));
-    s.boxes.push_back(box({-0.5, -0.5, H}, {L + 0.5, W + 0.5, H + 0.1}, 0.9));
-    s.boxes.push_back(box({-0.2, -0.5, 0.0}, {0.0, W + 0.5, H}, 0.7));
-    s.boxes.push_back(box({L, -0.5, 0.0}, {L + 0.2, W + 0.5, H}, 0.7));
-    s.boxes.push_back(box({0.0, -0.2, 0.0}, {L, 0.0, H}, 0.75));
-    s.boxes.push_back(box({0.0, W, 0.0}, {L, W + 0.2, H}, 0.75));
+    sim_detail::addShell(s, L, W, H);
 
     // Panes of both kinds; a doorway when nothing else lets the vehicle through without passing glass.
     const int n = std::uniform_int_distribution<int>(c.min_panes, c.max_panes)(rng);

@@ -137,16 +137,6 @@ SceneBox box(const Eigen::Vector3d& min, const Eigen::Vector3d& max, double grey
   return b;
 }
 
-// Floor, ceiling and four walls around [0, L] × [0, W] × [0, H], as the room family builds them.
-void addShell(Scene& s, double L, double W, double H) {
-  s.bounds = Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d(L, W, H));
-  s.boxes.push_back(box({-0.5, -0.5, -0.1}, {L + 0.5, W + 0.5, 0.0}, 0.55));
-  s.boxes.push_back(box({-0.5, -0.5, H}, {L + 0.5, W + 0.5, H + 0.1}, 0.9));
-  s.boxes.push_back(box({-0.2, -0.5, 0.0}, {0.0, W + 0.5, H}, 0.7));
-  s.boxes.push_back(box({L, -0.5, 0.0}, {L + 0.2, W + 0.5, H}, 0.7));
-  s.boxes.push_back(box({0.0, -0.2, 0.0}, {L, 0.0, H}, 0.75));
-  s.boxes.push_back(box({0.0, W, 0.0}, {L, W + 0.2, H}, 0.75));
-}
 
 // A vertical pane whose frame outline runs from a to b (x, y) and from z0 to z1; the glass or opening is
 // inset by its frame, which is drawn like the room family's (width and confidence).
@@ -374,6 +364,17 @@ bool fair(const Scene& s, const RandomSceneConfig& c) {
 }
 
 }  // namespace
+
+// Floor, ceiling and four walls around [0, L] × [0, W] × [0, H], as every family (room included) builds them.
+void addShell(Scene& s, double L, double W, double H) {
+  s.bounds = Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d(L, W, H));
+  s.boxes.push_back(box({-0.5, -0.5, -0.1}, {L + 0.5, W + 0.5, 0.0}, 0.55));
+  s.boxes.push_back(box({-0.5, -0.5, H}, {L + 0.5, W + 0.5, H + 0.1}, 0.9));
+  s.boxes.push_back(box({-0.2, -0.5, 0.0}, {0.0, W + 0.5, H}, 0.7));
+  s.boxes.push_back(box({L, -0.5, 0.0}, {L + 0.2, W + 0.5, H}, 0.7));
+  s.boxes.push_back(box({0.0, -0.2, 0.0}, {L, 0.0, H}, 0.75));
+  s.boxes.push_back(box({0.0, W, 0.0}, {L, W + 0.2, H}, 0.75));
+}
 
 Scene familyScene(std::uint64_t seed, const RandomSceneConfig& c) {
   Draw d{std::mt19937_64(seed)};

@@ -7,6 +7,9 @@
 
 namespace glassnav::sim_detail {
 
+/// Floor, ceiling and four walls around [0, L] × [0, W] × [0, H] [m], and those bounds.
+void addShell(Scene& s, double L, double W, double H);
+
 /// A fair scene of `config.family` (not Room) for `seed`; throws glassnav::Error after 200 unfair draws.
 Scene familyScene(std::uint64_t seed, const RandomSceneConfig& config);
 
