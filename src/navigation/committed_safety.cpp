@@ -38,9 +38,12 @@ class RuleChecker : public CollisionChecker {
   RuleChecker(const CommittedSafety& rule, const std::vector<GlassSurface>& surfaces, int exempt,
               AxisAlignedBox bounds)
       : rule_(rule), surfaces_(surfaces), exempt_(exempt), bounds_(bounds) {}
+  // Keeps the first failure (for logs); later ones are only counted as not free.
   bool isFree(const Eigen::Vector3d& p) const override {
-    if (!problem.empty()) return rule_.isSafe(p, surfaces_, exempt_);
-    return rule_.isSafe(p, surfaces_, exempt_, &problem) || (where = p, false);
+    const bool first = problem.empty();
+    if (rule_.isSafe(p, surfaces_, exempt_, first ? &problem : nullptr)) return true;
+    if (first) where = p;
+    return false;
   }
   AxisAlignedBox bounds() const override { return bounds_; }
   mutable std::string problem;

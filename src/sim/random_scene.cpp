@@ -45,13 +45,7 @@ struct WallItem {
   int pane = -1;          // index into Scene::panes, -1 for the doorway
 };
 
-SceneBox box(const Eigen::Vector3d& min, const Eigen::Vector3d& max, double grey) {
-  SceneBox b;
-  b.min = min;
-  b.max = max;
-  b.color = Eigen::Vector3d::Constant(grey);
-  return b;
-}
+using sim_detail::box;
 
 // Horizontal distance from p to a box footprint [m].
 double footprintDistance(const SceneBox& b, const Eigen::Vector3d& p) {

@@ -129,13 +129,6 @@ struct Draw {
   int integer(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); }
 };
 
-SceneBox box(const Eigen::Vector3d& min, const Eigen::Vector3d& max, double grey) {
-  SceneBox b;
-  b.min = min;
-  b.max = max;
-  b.color = Eigen::Vector3d::Constant(grey);
-  return b;
-}
 
 
 // A vertical pane whose frame outline runs from a to b (x, y) and from z0 to z1; the glass or opening is
@@ -364,6 +357,14 @@ bool fair(const Scene& s, const RandomSceneConfig& c) {
 }
 
 }  // namespace
+
+SceneBox box(const Eigen::Vector3d& min, const Eigen::Vector3d& max, double grey) {
+  SceneBox b;
+  b.min = min;
+  b.max = max;
+  b.color = Eigen::Vector3d::Constant(grey);
+  return b;
+}
 
 // Floor, ceiling and four walls around [0, L] × [0, W] × [0, H], as every family (room included) builds them.
 void addShell(Scene& s, double L, double W, double H) {

@@ -7,6 +7,9 @@
 
 namespace glassnav::sim_detail {
 
+/// An axis-aligned box [min, max] [m] of grey level `grey` [-].
+SceneBox box(const Eigen::Vector3d& min, const Eigen::Vector3d& max, double grey);
+
 /// Floor, ceiling and four walls around [0, L] × [0, W] × [0, H] [m], and those bounds.
 void addShell(Scene& s, double L, double W, double H);
 

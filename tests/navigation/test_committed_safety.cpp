@@ -230,12 +230,6 @@ std::string lastReasons(const Flight& f, size_t n = 6) {
   return out;
 }
 
-double maxSpeed(const Flight& f) {
-  double v = 0.0;
-  for (size_t i = 1; i < f.positions.size(); ++i) v = std::max(v, (f.positions[i] - f.positions[i - 1]).norm() / f.dt);
-  return v;
-}
-
 }  // namespace
 
 TEST_CASE("Under the rule the navigator reaches a goal through observed space, without a last resort") {

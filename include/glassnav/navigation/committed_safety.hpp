@@ -57,7 +57,7 @@ struct BackupVerdict {
 };
 
 /// The rule over a volumetric map (kept by reference) and a list of glass surfaces per call.
-/// Not thread-safe (a memo of voxel verdicts is reused between calls on the same map version).
+/// Not thread-safe (each call memoises the voxel verdicts it looks up, for that call only).
 class CommittedSafety {
  public:
   /// `vehicle_radius` [m] > 0 is the body sphere whose swept volume must be observed free; the
@@ -76,9 +76,6 @@ class CommittedSafety {
   /// Forgets every swept voxel (a new flight).
   void clearSwept();
   size_t sweptVoxelCount() const { return swept_.size(); }
-
-  /// The map changed: voxel verdicts are looked up again.
-  void mapChanged() { memo_.clear(); }
 
   /// True when the sphere at `p` is free in the map, every voxel whose centre lies within the vehicle
   /// radius + res/2 of `p` is observed free or swept (the same voxels markSwept(p) marks), and `p` is farther than the vehicle radius from
