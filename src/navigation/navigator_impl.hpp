@@ -128,6 +128,12 @@ struct Navigator::Impl {
   /// camera's view, or beside the body): backs off horizontally along verified space, facing `where`,
   /// far enough for the camera to see it (look before moving). False when no such move is verified.
   bool lookBack(double t, const VehicleState& state, const Eigen::Vector3d& where, const std::string& why);
+  /// `waypoints` solved with `durations` × `scale` and the given ends; nullopt beyond the limits or in
+  /// collision with `obstacles`.
+  std::optional<TrajectoryResult> solveScaled(const std::vector<Eigen::Vector3d>& waypoints,
+                                              std::vector<double> durations, double scale,
+                                              const EndpointDerivatives& begin,
+                                              const EndpointDerivatives& end) const;
   /// `candidate` re-solved through its own waypoints with durations × `scale` from `state`.
   std::optional<MinSnapTrajectory> slowDown(const MinSnapTrajectory& candidate, const VehicleState& state,
                                             double scale, std::optional<double> final_yaw);

@@ -35,6 +35,17 @@ ReplanResult Navigator::Impl::plan(const std::function<ReplanResult()>& run) {
   return r;
 }
 
+std::optional<TrajectoryResult> Navigator::Impl::solveScaled(const std::vector<Eigen::Vector3d>& waypoints,
+                                                            std::vector<double> durations, double scale,
+                                                            const EndpointDerivatives& begin,
+                                                            const EndpointDerivatives& end) const {
+  for (double& d : durations) d *= scale;
+  TrajectoryResult tr = solveWithDurations(waypoints, durations, begin, end, config.planning.limits,
+                                           config.planning.time_allocation.check_interval);
+  if (!tr.within_limits || replanner.firstCollision(tr.trajectory)) return std::nullopt;
+  return tr;
+}
+
 ReplanResult Navigator::Impl::withMovingEnds(const ReplanResult& rest, const VehicleState& start,
                                              const GoalOptions& options) {
   const ScopedTimer timer(stats.timing.planning);
@@ -49,17 +60,14 @@ ReplanResult Navigator::Impl::withMovingEnds(const ReplanResult& rest, const Veh
   const EndpointDerivatives begin{start.velocity, start.acceleration};
   const EndpointDerivatives end{options.velocity, Eigen::Vector3d::Zero()};
   for (const double scale : {1.0, 1.1, 1.25, 1.4, 1.6, 1.8, 2.0, 2.5, 3.0}) {
-    std::vector<double> scaled = durations;
-    for (double& d : scaled) d *= scale;
-    const TrajectoryResult tr = solveWithDurations(rest.waypoints, scaled, begin, end, config.planning.limits,
-                                                   config.planning.time_allocation.check_interval);
-    if (!tr.within_limits || replanner.firstCollision(tr.trajectory)) continue;
+    const std::optional<TrajectoryResult> tr = solveScaled(rest.waypoints, durations, scale, begin, end);
+    if (!tr) continue;
     r.status = PlanStatus::Ok;
     r.message.clear();
-    r.trajectory = tr.trajectory;
-    r.trajectory.setYaw(planYaw(tr.trajectory, start.yaw, start.yaw_rate, options.yaw, config.planning));
-    r.max_velocity = tr.max_velocity;
-    r.max_acceleration = tr.max_acceleration;
+    r.trajectory = tr->trajectory;
+    r.trajectory.setYaw(planYaw(tr->trajectory, start.yaw, start.yaw_rate, options.yaw, config.planning));
+    r.max_velocity = tr->max_velocity;
+    r.max_acceleration = tr->max_acceleration;
     return r;
   }
   r.message = "no duration scale up to 3 of the rest-to-rest plan meets the limits with the moving ends";
@@ -115,7 +123,9 @@ void Navigator::Impl::brake(double t, const VehicleState& state, const std::set<
   std::string how;
   if (verifiedStop(t, state, verified, how)) {
     setTrajectory(std::move(verified), t, NavigatorMode::Following, why + " (" + how + ")");
-    backup = {trajectory_version, trajectory->duration(), holdTrajectory(trajectory->position(1e9), trajectory->yaw(1e9))};
+    // A stop ends at rest: its own end is its backup.
+    const double end = trajectory->duration();
+    backup = {trajectory_version, end, holdTrajectory(trajectory->position(end), trajectory->yaw(end))};
     return;
   }
   configureObstacles(ids);
@@ -177,15 +187,14 @@ std::optional<MinSnapTrajectory> Navigator::Impl::slowDown(const MinSnapTrajecto
   std::vector<double> durations;
   for (size_t i = 0; i < candidate.segments().size(); ++i) {
     waypoints.push_back(candidate.position(candidate.segmentStart(i)));
-    durations.push_back(scale * candidate.segments()[i].duration);
+    durations.push_back(candidate.segments()[i].duration);
   }
   waypoints.push_back(candidate.position(candidate.duration()));
   const EndpointDerivatives begin{candidate.velocity(0.0), candidate.acceleration(0.0)};
   const EndpointDerivatives end{candidate.velocity(candidate.duration()), Eigen::Vector3d::Zero()};
-  const TrajectoryResult tr = solveWithDurations(waypoints, durations, begin, end, config.planning.limits,
-                                                 config.planning.time_allocation.check_interval);
-  if (!tr.within_limits || replanner.firstCollision(tr.trajectory)) return std::nullopt;
-  MinSnapTrajectory out = tr.trajectory;
+  const std::optional<TrajectoryResult> tr = solveScaled(waypoints, durations, scale, begin, end);
+  if (!tr) return std::nullopt;
+  MinSnapTrajectory out = tr->trajectory;
   out.setYaw(planYaw(out, state.yaw, state.yaw_rate, final_yaw, config.planning));
   return out;
 }
@@ -235,7 +244,7 @@ bool Navigator::Impl::commit(double t, const VehicleState& state, MinSnapTraject
   }
   const double horizon = config.collision_check_interval + config.safety.latency;
   const std::vector<GlassSurface> surfaces = ruleSurfaces(state.position);
-  const int exempt = new_mode == NavigatorMode::Approaching && touch ? touch->surface_id : -1;
+  const int exempt = exemptId(new_mode);
   std::string note;
   // Look before moving: from rest, face the direction of travel before leaving.
   if (state.velocity.norm() < config.rest_speed && new_mode != NavigatorMode::Touching) {
@@ -256,12 +265,14 @@ bool Navigator::Impl::commit(double t, const VehicleState& state, MinSnapTraject
   }
   problem = v.problem;
   unsafe_where = v.where;
+  // A slower plan deviates a little from the checked one: it must not cross a surface the planner does
+  // not already avoid.
+  std::vector<GlassSurface> crossing_list;
+  for (const GlassSurface& s : surfaces)
+    if (s.id != exempt && !obstacles.containsId(s.id)) crossing_list.push_back(s);
   for (const double scale : config.safety.slowdown_scales) {
     std::optional<MinSnapTrajectory> slower = slowDown(candidate, state, scale, final_yaw);
     if (!slower) continue;
-    std::vector<GlassSurface> crossing_list;
-    for (const GlassSurface& s : surfaces)
-      if (s.id != exempt && !obstacles.containsId(s.id)) crossing_list.push_back(s);
     if (findFirstGlassCrossing(*slower, crossing_list, config.planning)) continue;
     BackupVerdict w = safety.check(*slower, 0.0, horizon, surfaces, exempt);
     if (!w.safe) continue;
