@@ -2,7 +2,9 @@
 // when the proposed method collides or impacts, misses a goal that the oracle reached, or a run ends
 // with an error or past its bound in simulated time. Prints the counts as JSON on stdout.
 //
-//   soak N [first_seed] [threads] [--family NAME] [--segmenter-noise] [--wall-touch-limit X]
+//   soak N [first_seed] [threads] [--family NAME] [--segmenter-noise] [--wall-touch-limit X] [--committed-safe]
+//     --committed-safe: the navigator with the committed-safe rule on (NavigatorConfig::safety.enabled;
+//     off by default until it stalls no reachable goal, docs/NAVIGATION.md)
 //     e.g. soak 10 (CI), soak 200 (docs/RELIABILITY.md)
 //     --family NAME: scenes of that family (random_scene.hpp; default room, the original generator).
 //     Outside room, a collision of any navigator-based method (proposed, oracle, non-contact) fails too
@@ -80,12 +82,14 @@ int main(int argc, char** argv) try {
   if (argc < 2 || std::string(argv[1]) == "--help") {
     std::cerr
         << "usage: soak N [first_seed] [threads] [--family NAME] [--segmenter-noise] [--wall-touch-limit X] "
+           "[--committed-safe] "
            "| soak --scene SEED OUT.json [--family NAME]\n";
     return argc < 2 ? 1 : 0;
   }
   RandomSceneConfig scene_config;
   std::vector<std::string> pos;
   bool noise = false;
+  bool committed_safe = false;
   double wall_touch_limit = -1.0;  // none
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -94,6 +98,8 @@ int main(int argc, char** argv) try {
       scene_config.family = sceneFamilyFromString(argv[++i]);
     } else if (arg == "--segmenter-noise")
       noise = true;
+    else if (arg == "--committed-safe")
+      committed_safe = true;
     else if (arg == "--wall-touch-limit" && i + 1 < argc)
       wall_touch_limit = std::stod(argv[++i]);
     else
@@ -111,6 +117,7 @@ int main(int argc, char** argv) try {
   bc.runs = 1;
   bc.threads = pos.size() > 2 ? std::stoi(pos[2]) : 2;
   bc.simulator.segmenter_noise.enabled = noise;
+  bc.simulator.navigator.safety.enabled = committed_safe;
   bc.validate();
   const double bound_per_goal = bc.simulator.goal_timeout + 10.0;  // a goal never runs past its timeout
 
@@ -191,6 +198,7 @@ int main(int argc, char** argv) try {
   out["scenes"] = n;
   out["first_seed"] = first;
   out["segmenter_noise"] = noise;
+  out["committed_safe"] = committed_safe;
   out["violations"] = violations;
   out["oracle_goals"] = oracle_goals;
   out["oracle_reached"] = oracle_reached;
