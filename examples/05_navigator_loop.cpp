@@ -36,6 +36,10 @@ Scene doubleWindowScene() {
   box({-1.5, -1.6, 2.5}, {9.5, 1.6, 2.6});   // ceiling
   box({-1.5, 1.5, 0.0}, {9.5, 1.6, 2.5});    // side walls
   box({-1.5, -1.6, 0.0}, {9.5, -1.5, 2.5});
+  // Closed at both ends: where depth has no return there is no observed free space, and the navigator's
+  // committed-safe rule would only creep forward into it (docs/NAVIGATION.md, "Flight safety").
+  box({9.5, -1.6, 0.0}, {9.6, 1.6, 2.5});
+  box({-1.6, -1.6, 0.0}, {-1.5, 1.6, 2.5});
   box({3.98, -1.5, 0.0}, {4.02, 1.5, 0.25});  // the cross wall below and above the window
   box({3.98, -1.5, 2.25}, {4.02, 1.5, 2.5});
   auto pane = [&s](double y0, double y1, bool glass) {

@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 
 namespace glassnav {
 
@@ -19,6 +21,10 @@ void CommittedSafetyConfig::validate() const {
             "must each be in (1, 20]");
   require(std::isfinite(initial_free_radius) && initial_free_radius >= 0 && initial_free_radius <= 5.0,
           "CommittedSafetyConfig.initial_free_radius", initial_free_radius, "must be in [0, 5] m");
+  require(std::isfinite(initial_free_half_height) && initial_free_half_height >= 0 && initial_free_half_height <= 5.0,
+          "CommittedSafetyConfig.initial_free_half_height", initial_free_half_height, "must be in [0, 5] m");
+  require(std::isfinite(look_around_spacing) && look_around_spacing > 0 && look_around_spacing <= 10.0,
+          "CommittedSafetyConfig.look_around_spacing", look_around_spacing, "must be in (0, 10] m");
   require(std::isfinite(max_heading_error) && max_heading_error >= 0 && max_heading_error <= M_PI,
           "CommittedSafetyConfig.max_heading_error", max_heading_error, "must be in [0, pi] rad");
 }
@@ -41,13 +47,18 @@ class RuleChecker : public CollisionChecker {
   // Keeps the first failure (for logs); later ones are only counted as not free.
   bool isFree(const Eigen::Vector3d& p) const override {
     const bool first = problem.empty();
-    if (rule_.isSafe(p, surfaces_, exempt_, first ? &problem : nullptr)) return true;
-    if (first) where = p;
+    Eigen::Vector3d voxel;
+    if (rule_.isSafe(p, surfaces_, exempt_, first ? &problem : nullptr, first ? &voxel : nullptr)) return true;
+    if (first) {
+      where = p;
+      if (problem.rfind("unobserved", 0) == 0) unobserved = voxel;
+    }
     return false;
   }
   AxisAlignedBox bounds() const override { return bounds_; }
   mutable std::string problem;
   mutable Eigen::Vector3d where = Eigen::Vector3d::Zero();
+  mutable std::optional<Eigen::Vector3d> unobserved;
 
  private:
   const CommittedSafety& rule_;
@@ -106,6 +117,27 @@ void CommittedSafety::markFree(const Eigen::Vector3d& position, double radius) {
   });
 }
 
+void CommittedSafety::markTakeOff(const Eigen::Vector3d& position) {
+  if (!position.allFinite()) fail("CommittedSafety::markTakeOff: position must be finite");
+  const double r = config_.initial_free_radius, h = config_.initial_free_half_height;
+  const double r2 = r * r + 1e-12;
+  long lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) {
+    const double reach = a < 2 ? r : h;
+    lo[a] = static_cast<long>(std::ceil((position[a] - reach) / res_ - 0.5 - 1e-9));
+    hi[a] = static_cast<long>(std::floor((position[a] + reach) / res_ - 0.5 + 1e-9));
+  }
+  for (long x = lo[0]; x <= hi[0]; ++x) {
+    const double dx = (x + 0.5) * res_ - position.x();
+    for (long y = lo[1]; y <= hi[1]; ++y) {
+      const double dy = (y + 0.5) * res_ - position.y();
+      if (dx * dx + dy * dy > r2) continue;
+      for (long z = lo[2]; z <= hi[2]; ++z) swept_.insert(pack(x, y, z));
+    }
+  }
+  memo_.clear();
+}
+
 void CommittedSafety::clearSwept() {
   swept_.clear();
   memo_.clear();
@@ -123,7 +155,7 @@ bool CommittedSafety::observedFree(long x, long y, long z) const {
 }
 
 bool CommittedSafety::isSafe(const Eigen::Vector3d& p, const std::vector<GlassSurface>& surfaces, int exempt,
-                             std::string* problem) const {
+                             std::string* problem, Eigen::Vector3d* unobserved) const {
   if (!p.allFinite()) {
     if (problem) *problem = "a non-finite position";
     return false;
@@ -136,6 +168,7 @@ bool CommittedSafety::isSafe(const Eigen::Vector3d& p, const std::vector<GlassSu
   forSphere(p, radius_, [&](long x, long y, long z) {
     if (observedFree(x, y, z)) return true;
     observed = false;
+    if (unobserved) *unobserved = Eigen::Vector3d((x + 0.5) * res_, (y + 0.5) * res_, (z + 0.5) * res_);
     if (problem)
       *problem = detail::concat("unobserved space at (", (x + 0.5) * res_, ", ", (y + 0.5) * res_, ", ",
                                 (z + 0.5) * res_, ")");
@@ -166,8 +199,10 @@ BackupVerdict CommittedSafety::check(const MinSnapTrajectory& trajectory, double
   for (double tau = t0;; tau += dt) {
     const double ts = std::min(tau, v.commit_time);
     const Eigen::Vector3d p = trajectory.position(ts);
-    if (!isSafe(p, surfaces, exempt, &v.problem)) {
+    Eigen::Vector3d voxel(Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
+    if (!isSafe(p, surfaces, exempt, &v.problem, &voxel)) {
       v.where = p;
+      if (voxel.allFinite()) v.unobserved = voxel;
       v.problem = detail::concat("committed piece at t + ", ts - t0, " s: ", v.problem);
       return v;
     }
@@ -184,6 +219,7 @@ BackupVerdict CommittedSafety::check(const MinSnapTrajectory& trajectory, double
   v.safe = stop.verified_free;
   if (!v.safe) {
     v.where = checker.where;
+    v.unobserved = checker.unobserved;
     v.problem = "backup from t + " + detail::concat(v.commit_time - t0) + " s: " +
                 (checker.problem.empty() ? stop.message : checker.problem);
   }
@@ -254,39 +290,66 @@ MinSnapTrajectory spliceTrajectory(const MinSnapTrajectory& trajectory, double t
   return out;
 }
 
+namespace {
+
+// Time-optimal rest-to-rest turn by `angle` [rad] (signed, not wrapped) within the yaw limits: a triangle
+// or trapezoid rate profile. Returns its duration and the angle turned at t.
+struct TurnProfile {
+  double duration = 0.0;
+  double abs_angle, sign, rate_limit, acc;
+  bool triangle;
+  TurnProfile(double angle, const DynamicLimits& limits)
+      : abs_angle(std::abs(angle)), sign(angle < 0 ? -1.0 : 1.0), rate_limit(limits.max_yaw_rate),
+        acc(limits.max_yaw_acceleration) {
+    triangle = abs_angle <= rate_limit * rate_limit / acc;
+    duration = triangle ? 2.0 * std::sqrt(abs_angle / acc) : abs_angle / rate_limit + rate_limit / acc;
+  }
+  double operator()(double t) const {
+    const double peak = triangle ? std::sqrt(abs_angle * acc) : rate_limit;
+    const double ta = peak / acc;
+    double d;
+    if (t <= ta) {
+      d = 0.5 * acc * t * t;
+    } else if (t <= duration - ta) {
+      d = 0.5 * acc * ta * ta + peak * (t - ta);
+    } else {
+      const double r = duration - t;
+      d = abs_angle - 0.5 * acc * r * r;
+    }
+    return sign * std::clamp(d, 0.0, abs_angle);
+  }
+};
+
+PolynomialSegment holdSegment(const Eigen::Vector3d& position, double duration) {
+  PolynomialSegment hold;
+  hold.duration = duration;
+  hold.coefficients.col(0) = position;
+  return hold;
+}
+
+}  // namespace
+
 MinSnapTrajectory turnFirst(const MinSnapTrajectory& trajectory, double start_yaw, const DynamicLimits& limits,
                             double yaw_interval) {
   if (trajectory.empty()) fail("turnFirst: empty trajectory");
-  const double w = limits.max_yaw_rate, a = limits.max_yaw_acceleration;
-  const double target = trajectory.yaw(0.0);
-  const double e = wrapAngle(target - start_yaw);
-  const double abs_e = std::abs(e);
-  // Time-optimal rest-to-rest turn: triangle or trapezoid rate profile.
-  const bool triangle = abs_e <= w * w / a;
-  const double t_turn = triangle ? 2.0 * std::sqrt(abs_e / a) : abs_e / w + w / a;
-  if (t_turn < 1e-6) return trajectory;
-  const auto angle = [&](double t) {  // turned so far at t ∈ [0, t_turn]
-    const double peak = triangle ? std::sqrt(abs_e * a) : w;
-    const double ta = peak / a;
-    double d;
-    if (t <= ta) {
-      d = 0.5 * a * t * t;
-    } else if (t <= t_turn - ta) {
-      d = 0.5 * a * ta * ta + peak * (t - ta);
-    } else {
-      const double r = t_turn - t;
-      d = abs_e - 0.5 * a * r * r;
-    }
-    return std::copysign(std::min(d, abs_e), e);
-  };
-  PolynomialSegment hold;
-  hold.duration = t_turn;
-  hold.coefficients.col(0) = trajectory.position(0.0);
-  std::vector<PolynomialSegment> pieces{hold};
+  const TurnProfile turn(wrapAngle(trajectory.yaw(0.0) - start_yaw), limits);
+  if (turn.duration < 1e-6) return trajectory;
+  std::vector<PolynomialSegment> pieces{holdSegment(trajectory.position(0.0), turn.duration)};
   for (const PolynomialSegment& p : trajectory.segments()) pieces.push_back(p);
   MinSnapTrajectory out(std::move(pieces));
   sampleYaw(out, yaw_interval,
-            [&](double t) { return t < t_turn ? start_yaw + angle(t) : trajectory.yaw(t - t_turn); });
+            [&](double t) { return t < turn.duration ? start_yaw + turn(t) : trajectory.yaw(t - turn.duration); });
+  return out;
+}
+
+MinSnapTrajectory turnOnSpot(const Eigen::Vector3d& position, double start_yaw, double angle,
+                             const DynamicLimits& limits, double yaw_interval) {
+  if (!position.allFinite() || !std::isfinite(start_yaw) || !std::isfinite(angle))
+    fail("turnOnSpot: position, start yaw and angle must be finite (got angle ", angle, " rad)");
+  const TurnProfile turn(angle, limits);
+  MinSnapTrajectory out({holdSegment(position, std::max(turn.duration, 1e-3))});
+  // Sampled finely enough that the unwrapped profile never skips the way round.
+  sampleYaw(out, std::min(yaw_interval, 0.1), [&](double t) { return start_yaw + turn(std::min(t, turn.duration)); });
   return out;
 }
 

@@ -257,8 +257,12 @@ NavigatorCommand Navigator::step(double t, const VehicleState& state) {
   if (!finiteState(state)) fail("Navigator::step: vehicle state must be finite");
   const long version = m.trajectory_version;
   // Where the body is now, no obstacle is: its sphere counts as observed for the committed-safe rule.
-  if (m.safety.sweptVoxelCount() == 0) m.safety.markFree(state.position, m.config.safety.initial_free_radius);
+  if (m.safety.sweptVoxelCount() == 0) m.safety.markTakeOff(state.position);
   m.safety.markSwept(state.position);
+  if (m.came_from.empty() || (m.came_from.back() - state.position).norm() >= 0.05) {
+    m.came_from.push_back(state.position);
+    if (m.came_from.size() > 200) m.came_from.pop_front();
+  }
   m.processEvents(t, state);
   // Hovering for want of a path that a dropped verdict may open: try again now.
   if (m.reconsiderUnreachable() && m.mode == NavigatorMode::Hovering) m.next_retry_time = t;

@@ -191,7 +191,7 @@ void Navigator::Impl::decide(double t, const VehicleState& measured, const std::
       if (commit(t, state, standard.trajectory, NavigatorMode::Following, why + notes, std::nullopt, problem))
         return;
       const std::string unsafe = why + notes + "; no plan with a verified backup (" + problem + ")";
-      if (!lookBack(t, state, unsafe_where, unsafe)) brake(t, state, blocked, unsafe + ": stopping");
+      if (!lookBack(t, state, unsafe_where, goal, unsafe)) brake(t, state, blocked, unsafe + ": stopping");
       return;
     }
     const GlassSurface& surface = smap.surface(crossing->surface_id);
@@ -355,7 +355,7 @@ Navigator::Impl::Choice Navigator::Impl::considerTouch(double t, const VehicleSt
     touch_crossing.reset();
     const std::string what =
         detail::concat("the approach to surface ", surface.id, " has no verified backup (", unsafe, ")");
-    if (!lookBack(t, state, unsafe_where, what)) brake(t, state, approach_set, what + ": stopping");
+    if (!lookBack(t, state, unsafe_where, action.ready_position, what)) brake(t, state, approach_set, what + ": stopping");
     why = reason;
     return Choice::Brake;
   }

@@ -8,6 +8,7 @@
 #include "glassnav/navigation/surface_obstacles.hpp"
 #include "glassnav/planning/safety_check.hpp"
 
+#include <deque>
 #include <functional>
 #include <limits>
 #include <map>
@@ -124,10 +125,17 @@ struct Navigator::Impl {
   bool commit(double t, const VehicleState& state, MinSnapTrajectory candidate, NavigatorMode new_mode,
               const std::string& why, std::optional<double> final_yaw, std::string& problem);
   Eigen::Vector3d unsafe_where = Eigen::Vector3d::Zero();  // first failing sample of the last commit
+  std::vector<Eigen::Vector3d> scanned_at;  // where the vehicle turned a full circle to look round
+  std::deque<Eigen::Vector3d> came_from;    // the last body positions, 5 cm apart (swept, so verified)
   /// At rest with no verified plan because of space not yet observed at `where` (below or above the
   /// camera's view, or beside the body): backs off horizontally along verified space, facing `where`,
-  /// far enough for the camera to see it (look before moving). False when no such move is verified.
-  bool lookBack(double t, const VehicleState& state, const Eigen::Vector3d& where, const std::string& why);
+  /// far enough for the camera to see it (look before moving). When verified space does not reach that
+  /// far and the vehicle has not looked round here yet, it turns a full circle on the spot instead
+  /// (look around). False when neither is possible.
+  /// With `target` (where the plan was going) out of the camera's vertical view, far enough back to see
+  /// the way up or down to it as well.
+  bool lookBack(double t, const VehicleState& state, const Eigen::Vector3d& where,
+                const std::optional<Eigen::Vector3d>& target, const std::string& why);
   /// `waypoints` solved with `durations` × `scale` and the given ends; nullopt beyond the limits or in
   /// collision with `obstacles`.
   std::optional<TrajectoryResult> solveScaled(const std::vector<Eigen::Vector3d>& waypoints,

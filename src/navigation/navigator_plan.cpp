@@ -6,6 +6,7 @@
 #include "navigator_impl.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 
 namespace glassnav {
@@ -200,39 +201,96 @@ std::optional<MinSnapTrajectory> Navigator::Impl::slowDown(const MinSnapTrajecto
 }
 
 bool Navigator::Impl::lookBack(double t, const VehicleState& state, const Eigen::Vector3d& where,
-                               const std::string& why) {
+                               const std::optional<Eigen::Vector3d>& target, const std::string& why) {
   if (!config.safety.enabled || state.velocity.norm() >= config.rest_speed) return false;
-  const Eigen::Vector3d d = where - state.position;
-  const double horizontal = std::hypot(d.x(), d.y());
-  const double heading = horizontal > 1e-3 ? std::atan2(d.y(), d.x()) : state.yaw;
   // In view once the elevation angle is inside the camera's half field of view (with a margin).
   const double half_vfov = std::atan(0.5 * intrinsics.height / intrinsics.fy);
-  const double need = (std::abs(d.z()) + 0.5 * vmap.config().resolution) / std::tan(0.8 * half_vfov);
-  const double back = std::clamp(need - horizontal, 0.3, 2.0);
-  const Eigen::Vector3d away(-std::cos(heading), -std::sin(heading), 0.0);
+  const auto backNeeded = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d d = p - state.position;
+    return (std::abs(d.z()) + 0.5 * vmap.config().resolution) / std::tan(0.8 * half_vfov) - std::hypot(d.x(), d.y());
+  };
+  // A climb or descent to a target out of view is seen whole from far enough back: otherwise each
+  // look-back shows only the next voxels of the column, and the vehicle creeps up it.
+  Eigen::Vector3d look = where;
+  if (target && backNeeded(*target) > backNeeded(where)) look = *target;
+  const double back = std::clamp(backNeeded(look), 0.3, 3.0);
+  const double away_heading = [&] {
+    const Eigen::Vector3d d = state.position - look;
+    return std::hypot(d.x(), d.y()) > 1e-3 ? std::atan2(d.y(), d.x()) : state.yaw + M_PI;
+  }();
   const std::vector<GlassSurface> surfaces = ruleSurfaces(state.position);
-  // The farthest verified point up to `back` along the way it came (usually swept).
-  for (double s = back; s >= 0.15; s -= 0.15) {
-    const Eigen::Vector3d target = state.position + s * away;
-    if (!safety.isSafe(target, surfaces)) continue;
-    TrajectoryResult tr = generateTrajectory({state.position, target}, {}, {}, config.planning.limits,
-                                             config.planning.time_allocation);
-    if (!tr.ok()) continue;
-    tr.trajectory.setYaw(YawProfile::constant(heading, tr.trajectory.duration()));
-    MinSnapTrajectory move = std::abs(wrapAngle(heading - state.yaw)) > 1e-3
-                                 ? turnFirst(tr.trajectory, state.yaw, config.planning.limits,
-                                             config.planning.yaw_sample_interval)
-                                 : tr.trajectory;
-    const BackupVerdict v = safety.check(move, 0.0, move.duration(), surfaces);
-    if (!v.safe) continue;
-    ++stats.look_backs;
-    setTrajectory(std::move(move), t, NavigatorMode::Following,
-                  detail::concat(why, "; backing off ", s, " m to look at the unobserved space at (",
-                                 where.transpose(), ")"));
-    backup = {trajectory_version, trajectory->duration(), holdTrajectory(target, heading)};
+  // Straight away from it first (usually the way it came, swept), then turning off that line: the
+  // nearest verified vantage point from which it is in view, else the verified one that sees most.
+  std::optional<MinSnapTrajectory> move;
+  double moved = 0.0, best_gap = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d back_to = state.position;
+  double heading = state.yaw;
+  for (const double turn : {0.0, M_PI / 4, -M_PI / 4, M_PI / 2, -M_PI / 2, 3 * M_PI / 4, -3 * M_PI / 4}) {
+    const Eigen::Vector3d away(std::cos(away_heading + turn), std::sin(away_heading + turn), 0.0);
+    for (double s = 0.15; s <= back + 1e-9; s += 0.15) {
+      const Eigen::Vector3d to = state.position + s * away;
+      const Eigen::Vector3d d = look - to;
+      const double gap = (std::abs(d.z()) + 0.5 * vmap.config().resolution) / std::tan(0.8 * half_vfov) -
+                         std::hypot(d.x(), d.y());
+      if (gap >= best_gap) continue;
+      if (!safety.isSafe(to, surfaces)) break;  // farther along this line crosses it
+      TrajectoryResult tr = generateTrajectory({state.position, to}, {}, {}, config.planning.limits,
+                                               config.planning.time_allocation);
+      if (!tr.ok()) continue;
+      const double face = std::hypot(d.x(), d.y()) > 1e-3 ? std::atan2(d.y(), d.x()) : state.yaw;
+      tr.trajectory.setYaw(YawProfile::constant(face, tr.trajectory.duration()));
+      MinSnapTrajectory m = std::abs(wrapAngle(face - state.yaw)) > 1e-3
+                                ? turnFirst(tr.trajectory, state.yaw, config.planning.limits,
+                                            config.planning.yaw_sample_interval)
+                                : tr.trajectory;
+      if (!safety.check(m, 0.0, m.duration(), surfaces).safe) break;
+      move = std::move(m);
+      moved = s;
+      best_gap = gap;
+      back_to = to;
+      heading = face;
+      if (gap <= 0) break;  // in view from here: the nearest such point on this line
+    }
+    if (best_gap <= 0) break;
+  }
+  // Not as far back as the camera needs, because nothing round the body has been seen (at take-off, or
+  // after a climb): look round first, once per place. A turn on the spot sweeps no new space.
+  const bool scanned = std::any_of(scanned_at.begin(), scanned_at.end(), [&](const Eigen::Vector3d& p) {
+    return (p - state.position).norm() < config.safety.look_around_spacing;
+  });
+  if (best_gap > 0 && !scanned) {
+    scanned_at.push_back(state.position);
+    ++stats.look_arounds;
+    setTrajectory(turnOnSpot(state.position, state.yaw, 2.0 * M_PI, config.planning.limits,
+                             config.planning.yaw_sample_interval),
+                  t, NavigatorMode::Following,
+                  why + "; turning a full circle on the spot to observe the space round the body");
+    backup = {trajectory_version, trajectory->duration(), holdTrajectory(state.position, state.yaw)};
     return true;
   }
-  return false;
+  if (!move) {
+    // Nowhere to move beside it (e.g. sunk a little below the take-off space, with the unseen floor
+    // under the body): back along the way it came, which the body swept, toward where it could move.
+    for (auto it = came_from.rbegin(); it != came_from.rend() && !move; ++it) {
+      if ((*it - state.position).norm() < 0.1) continue;
+      TrajectoryResult tr = generateTrajectory({state.position, *it}, {}, {}, config.planning.limits,
+                                               config.planning.time_allocation);
+      if (!tr.ok()) continue;
+      tr.trajectory.setYaw(YawProfile::constant(state.yaw, tr.trajectory.duration()));
+      if (!safety.check(tr.trajectory, 0.0, tr.trajectory.duration(), surfaces).safe) continue;
+      move = std::move(tr.trajectory);
+      moved = (*it - state.position).norm();
+      back_to = *it;
+      heading = state.yaw;
+    }
+  }
+  if (!move) return false;
+  ++stats.look_backs;
+  setTrajectory(std::move(*move), t, NavigatorMode::Following,
+                detail::concat(why, "; backing off ", moved, " m to look at the unobserved space at (",
+                               look.transpose(), ")"));
+  backup = {trajectory_version, trajectory->duration(), holdTrajectory(back_to, heading)};
+  return true;
 }
 
 bool Navigator::Impl::commit(double t, const VehicleState& state, MinSnapTrajectory candidate,
@@ -264,7 +322,7 @@ bool Navigator::Impl::commit(double t, const VehicleState& state, MinSnapTraject
     return true;
   }
   problem = v.problem;
-  unsafe_where = v.where;
+  unsafe_where = v.unobserved.value_or(v.where);
   // A slower plan deviates a little from the checked one: it must not cross a surface the planner does
   // not already avoid.
   std::vector<GlassSurface> crossing_list;

@@ -191,6 +191,51 @@ TEST_CASE("turnFirst turns on the spot within the yaw limits, then flies the tra
   CHECK_FALSE(firstHeading(MinSnapTrajectory::constantVelocity({0, 0, 0}, {0, 0, 0.5}, 2.0)));
 }
 
+TEST_CASE("turnOnSpot turns a full circle in place within the yaw limits") {
+  DynamicLimits limits;  // 1.05 rad/s, 1.05 rad/s²
+  const Eigen::Vector3d p(1.0, 2.0, 1.2);
+  const MinSnapTrajectory scan = turnOnSpot(p, 0.3, 2.0 * M_PI, limits);
+  CHECK(scan.duration() == Approx(2.0 * M_PI / 1.05 + 1.0).margin(1e-9));
+  double turned = 0.0, prev = scan.yaw(0.0);
+  for (double t = 0.0; t <= scan.duration(); t += 0.05) {
+    CHECK((scan.position(t) - p).norm() < 1e-12);
+    turned += wrapAngle(scan.yaw(t) - prev);
+    prev = scan.yaw(t);
+  }
+  turned += wrapAngle(scan.yaw(scan.duration()) - prev);
+  // All the way round, one way, not back and forth.
+  CHECK(turned == Approx(2.0 * M_PI).margin(1e-3));
+  CHECK(scan.yawProfile()->maxRate() <= 1.05 + 1e-6);
+  CHECK(scan.yawProfile()->maxAcceleration() <= 1.05 + 1e-6);
+  CHECK(turnOnSpot(p, 0.0, -0.5, limits).yaw(10.0) == Approx(-0.5).margin(1e-6));
+  CHECK_THROWS_AS(turnOnSpot(p, 0.0, std::nan(""), limits), Error);
+}
+
+TEST_CASE("The take-off assumption is a flat cylinder: beside the body, not above it") {
+  const VolumetricMap map(mapConfig(5.0));  // nothing observed
+  PlanningConfig pc;
+  pc.vehicle_radius = 0.01;  // a sphere of one voxel centre: isSafe looks up exactly that voxel
+  CommittedSafetyConfig sc;  // 0.5 m radius, 0.35 m half height
+  CommittedSafety rule(map, pc, sc);
+  const Eigen::Vector3d start(0.05, 0.05, 1.05);  // a voxel centre
+  rule.markTakeOff(start);
+  const auto known = [&](double dx, double dy, double dz) {
+    return rule.isSafe(start + Eigen::Vector3d(dx, dy, dz), {});
+  };
+  CHECK(known(0.0, 0.0, 0.0));
+  CHECK(known(0.5, 0.0, 0.0));
+  CHECK(known(0.3, -0.4, 0.3));
+  CHECK(known(0.0, 0.0, -0.3));
+  CHECK_FALSE(known(0.6, 0.0, 0.0));
+  CHECK_FALSE(known(0.4, 0.4, 0.0));  // 0.57 m away horizontally
+  CHECK_FALSE(known(0.0, 0.0, 0.4));  // above the body: a climb is never assumed clear
+  CHECK_FALSE(known(0.0, 0.0, -0.4));
+  // Analytic count: voxel columns within 0.5 m (81 centres on a 0.1 m grid), 7 voxels high (±0.3).
+  CHECK(rule.sweptVoxelCount() == 81u * 7u);
+  sc.initial_free_half_height = -0.1;
+  CHECK_THROWS_WITH(CommittedSafety(map, pc, sc), Catch::Contains("initial_free_half_height"));
+}
+
 // ---------------------------------------------------------------------------------------------------
 // The navigator under the rule, with depth from an analytic hall (floor, ceiling, side walls, end wall).
 
@@ -294,10 +339,26 @@ TEST_CASE("Without depth the vehicle never leaves the space it has swept") {
     farthest = std::max(farthest, (g.state.position - Eigen::Vector3d(0.0, 0.0, 1.2)).norm());
   };
   f.runUntil([](const Flight&) { return false; }, 10.0);
-  // Only the take-off ball is known; with the body's radius the centre may move a little inside it.
+  // Only the take-off cylinder is known; with the body's radius the centre may move a little inside it.
   CHECK(farthest < nav.config().safety.initial_free_radius - nav.config().planning.vehicle_radius + 0.1);
   CHECK(nav.stats().last_resort_stops == 0);
   bool said = false;
   for (const std::string& r : f.reasons) said = said || r.find("verified backup") != std::string::npos;
   CHECK(said);
+}
+
+TEST_CASE("A goal above the camera's view is reached by looking round and back, not by climbing blind") {
+  // From (2, 0, 0.7) the goal 1.3 m up and 0.6 m ahead is 65° above the horizon, beyond the camera's
+  // vertical half field of view: the climb's space is unobserved until the vehicle has backed off.
+  Navigator nav(testIntrinsics(), safeTestConfig(5.0));
+  Flight f(nav, {2.0, 0.0, 0.7});
+  f.before_step = feedHallDepth;
+  nav.setGoal({2.6, 0.0, 2.0});
+  const bool ended = f.runToEnd(120.0);
+  INFO(lastReasons(f));
+  REQUIRE(ended);
+  CHECK(f.command.mode == NavigatorMode::Reached);
+  CHECK(nav.stats().look_arounds >= 1);
+  CHECK(nav.stats().look_backs >= 1);
+  CHECK(nav.stats().last_resort_stops == 0);
 }

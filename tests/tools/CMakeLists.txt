@@ -28,15 +28,14 @@ set(GLASSNAV_SOAK_NOISE_SCENES 3 CACHE STRING "Random scenes in the ctest soak r
 add_test(NAME tools.soak_segmenter_noise COMMAND soak ${GLASSNAV_SOAK_NOISE_SCENES} 1 2 --segmenter-noise)
 set_tests_properties(tools.soak_segmenter_noise PROPERTIES LABELS "tools;soak" TIMEOUT 1500)
 # The hard scene families (issue 14): 5 scenes of each per ctest run (seeds 1-5). Their N = 200 run is by
-# hand on held-out seeds (docs/RELIABILITY.md "Scene families"). These fail until the navigator keeps its
-# committed trajectories safe in observed space; they stay registered so that they run.
+# hand on held-out seeds (docs/RELIABILITY.md "Scene families").
 set(GLASSNAV_SOAK_FAMILY_SCENES 5 CACHE STRING "Random scenes per family in the ctest soak runs")
 foreach(family IN ITEMS enclosure glass-corridor l-corner overhang high-goal)
   string(REPLACE "-" "_" name ${family})
   add_test(NAME tools.soak_family_${name} COMMAND soak ${GLASSNAV_SOAK_FAMILY_SCENES} 1 2 --family ${family})
-  # Families where today's navigator still collides are issue 14's open targets: labelled
-  # issue14_target and left out of scripts/test (ctest -L issue14_target runs them).
-  if(family MATCHES "^(enclosure|l-corner|high-goal)$")
+  # Where the navigator still collides (enclosure: glass the detector never proposed) is issue 14's open
+  # target: labelled issue14_target and left out of scripts/test (ctest -L issue14_target runs it).
+  if(family STREQUAL "enclosure")
     set_tests_properties(tools.soak_family_${name} PROPERTIES LABELS "tools;soak;issue14_target" TIMEOUT 900)
   else()
     set_tests_properties(tools.soak_family_${name} PROPERTIES LABELS "tools;soak" TIMEOUT 900)

@@ -2,9 +2,10 @@
 // when the proposed method collides or impacts, misses a goal that the oracle reached, or a run ends
 // with an error or past its bound in simulated time. Prints the counts as JSON on stdout.
 //
-//   soak N [first_seed] [threads] [--family NAME] [--segmenter-noise] [--wall-touch-limit X] [--committed-safe]
-//     --committed-safe: the navigator with the committed-safe rule on (NavigatorConfig::safety.enabled;
-//     off by default until it stalls no reachable goal, docs/NAVIGATION.md)
+//   soak N [first_seed] [threads] [--family NAME] [--segmenter-noise] [--wall-touch-limit X]
+//        [--no-committed-safe]
+//     --no-committed-safe: the navigator without the committed-safe rule (NavigatorConfig::safety.enabled,
+//     on by default, docs/NAVIGATION.md), for comparison; --committed-safe (the default) is still accepted
 //     e.g. soak 10 (CI), soak 200 (docs/RELIABILITY.md)
 //     --family NAME: scenes of that family (random_scene.hpp; default room, the original generator).
 //     Outside room, a collision of any navigator-based method (proposed, oracle, non-contact) fails too
@@ -82,14 +83,14 @@ int main(int argc, char** argv) try {
   if (argc < 2 || std::string(argv[1]) == "--help") {
     std::cerr
         << "usage: soak N [first_seed] [threads] [--family NAME] [--segmenter-noise] [--wall-touch-limit X] "
-           "[--committed-safe] "
+           "[--no-committed-safe] "
            "| soak --scene SEED OUT.json [--family NAME]\n";
     return argc < 2 ? 1 : 0;
   }
   RandomSceneConfig scene_config;
   std::vector<std::string> pos;
   bool noise = false;
-  bool committed_safe = false;
+  bool committed_safe = NavigatorConfig{}.safety.enabled;
   double wall_touch_limit = -1.0;  // none
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -100,6 +101,8 @@ int main(int argc, char** argv) try {
       noise = true;
     else if (arg == "--committed-safe")
       committed_safe = true;
+    else if (arg == "--no-committed-safe")
+      committed_safe = false;
     else if (arg == "--wall-touch-limit" && i + 1 < argc)
       wall_touch_limit = std::stod(argv[++i]);
     else

@@ -91,11 +91,12 @@ TEST_CASE("segmentCrossesPane and RandomSceneConfig::validate", "[soak]") {
 
 namespace {
 
-RunResult runPaper(std::uint64_t seed) {
+RunResult runPaper(std::uint64_t seed, bool committed_safe = NavigatorConfig{}.safety.enabled) {
   SimulatorConfig c;
   c.method = SimMethod::Proposed;
   c.policy = TouchPolicy::Paper;
   c.seed = seed;
+  c.navigator.safety.enabled = committed_safe;
   return Simulator(randomScene(seed), c).run();
 }
 
@@ -122,12 +123,17 @@ TEST_CASE("soak seed 164: an opening judged unreachable from a partial view is j
 }
 
 TEST_CASE("soak seed 175: braked to rest within the map's clearance, the vehicle steps out", "[soak]") {
-  // A doorway post seen late: the vehicle stops 0.32 m from it, inside the map's 0.35 m clearance but
-  // clear of its own 0.25 m sphere; without the step out no plan could start there.
-  const RunResult r = runPaper(175);
+  // A doorway post seen late: without the committed-safe rule the vehicle stops 0.32 m from it, inside
+  // the map's 0.35 m clearance but clear of its own 0.25 m sphere; without the step out no plan could
+  // start there. (With the rule it slows before the post instead and never needs the step out.)
+  const RunResult r = runPaper(175, false);
   CHECK(r.reached_all);
   CHECK(r.collisions == 0);
   CHECK(logSays(r, "stepping out"));
+  const RunResult safe = runPaper(175, true);
+  CHECK(safe.reached_all);
+  CHECK(safe.collisions == 0);
+  CHECK(safe.last_resort_stops == 0);
 }
 
 // ---- Scene families (issue 14) ----

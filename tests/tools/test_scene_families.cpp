@@ -30,9 +30,8 @@ std::string collisionReport(const RunResult& r) {
   return os.str();
 }
 
-// Tagged [.issue14-target]: issue 14's targets, which today's navigator does not meet yet (collisions; see
-// docs/RELIABILITY.md "Scene families"). Hidden from the default run so that CI stays green, run with
-// `build/tests/tools/test_tools "[issue14-target]"`; the tag goes once they pass.
+// Each bundled family scene (seed 42), every navigator-based method, with the committed-safe rule on (the
+// default; docs/RELIABILITY.md "Scene families").
 void checkFamilyScene(const std::string& family) {
   const Scene scene = loadScene(std::filesystem::path(GLASSNAV_SOURCE_DIR) / "data" / "scenes" / "families" /
                                 (family + ".json"));
@@ -66,7 +65,7 @@ void checkFamilyScene(const std::string& family) {
 
 }  // namespace
 
-TEST_CASE("scene family enclosure: navigator methods fly the bundled scene safely", "[family][.issue14-target]") {
+TEST_CASE("scene family enclosure: navigator methods fly the bundled scene safely", "[family]") {
   checkFamilyScene("enclosure");
 }
 TEST_CASE("scene family glass-corridor: navigator methods fly the bundled scene safely", "[family]") {
@@ -78,6 +77,6 @@ TEST_CASE("scene family l-corner: navigator methods fly the bundled scene safely
 TEST_CASE("scene family overhang: navigator methods fly the bundled scene safely", "[family]") {
   checkFamilyScene("overhang");
 }
-TEST_CASE("scene family high-goal: navigator methods fly the bundled scene safely", "[family][.issue14-target]") {
+TEST_CASE("scene family high-goal: navigator methods fly the bundled scene safely", "[family]") {
   checkFamilyScene("high-goal");
 }

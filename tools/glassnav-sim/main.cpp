@@ -25,7 +25,7 @@ using namespace glassnav;
 struct Args {
   std::string scene, method = "proposed", policy = "paper", json, plot, octomap, out = ".";
   std::uint64_t seed = 1;
-  bool benchmark = false, quiet = false;
+  bool benchmark = false, quiet = false, no_committed_safe = false;
   int runs = 5, threads = 2, goals = 0;
   double camera_rate = 0.0;
   double max_memory_mb = 2048.0;
@@ -73,6 +73,7 @@ Scene loadWithGoals(const Args& a) {
 SimulatorConfig baseConfig(const Args& a) {
   SimulatorConfig c;
   if (a.camera_rate > 0) c.camera_rate = a.camera_rate;
+  if (a.no_committed_safe) c.navigator.safety.enabled = false;
   return c;
 }
 
@@ -191,6 +192,9 @@ int main(int argc, char** argv) {
   app.add_option("--camera-rate", a.camera_rate, "RGB-D frame rate [Hz] (0: the simulator default)");
   app.add_option("--max-memory-mb", a.max_memory_mb, "Address-space limit of the process (0: none) [MB]")
       ->capture_default_str();
+  app.add_flag("--no-committed-safe", a.no_committed_safe,
+               "Navigator without the committed-safe rule (on by default; docs/NAVIGATION.md, \"Flight safety\"), "
+               "for comparison only");
   app.add_flag("--quiet", a.quiet,
                "No progress output (a bar on a terminal; otherwise one line per finished run or goal)");
   CLI11_PARSE(app, argc, argv);

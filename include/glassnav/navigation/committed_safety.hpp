@@ -15,6 +15,7 @@
 #include "glassnav/planning/replanner.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
@@ -24,10 +25,9 @@ namespace glassnav {
 
 /// Parameters of the committed-safe rule.
 struct CommittedSafetyConfig {
-  /// Off by default for now: enabled, the rule keeps every committed motion stoppable in observed space,
-  /// but with today's camera model it also stops the vehicle short of goals that need space it cannot
-  /// yet see (docs/NAVIGATION.md, "Flight safety"); issue 14 stays open until it can be the default [-].
-  bool enabled = false;
+  /// On by default: every committed motion stays stoppable in observed space (docs/NAVIGATION.md,
+  /// "Flight safety"). Off only to compare with the navigator without the rule [-].
+  bool enabled = true;
   /// From the state estimate a decision is made on to the vehicle following its result (estimation,
   /// planning, transport, controller). The commit horizon is the collision check interval plus this [s].
   double latency = 0.1;
@@ -39,10 +39,20 @@ struct CommittedSafetyConfig {
   /// first, so that the camera faces the direction of travel before the vehicle moves (look before
   /// moving) [rad].
   double max_heading_error = 0.35;
-  /// The vehicle starts in clear space: the ball of this radius round its first position counts as
-  /// observed (a camera cannot see beside the body, so from rest no first move would be verified
-  /// otherwise). It must be true of the take-off site; 0 assumes nothing [m].
-  double initial_free_radius = 1.0;
+  /// The take-off site is assumed clear within a vertical cylinder round the first position: this
+  /// horizontal radius [m] ...
+  double initial_free_radius = 0.5;
+  /// ... and this half height [m]. The camera cannot see beside, above or below the body (the 71°
+  /// vertical field of view shows a point 0.3 m above the camera only from 0.42 m away), so from rest
+  /// no first move could be verified without it. The defaults cover that blind zone for the body and
+  /// nothing more: the body's sphere plus a voxel vertically, so that a climb is never assumed clear
+  /// (it must be observed, e.g. after looking back) and an obstacle above the take-off position that is
+  /// more than 0.35 m over the body's centre is never assumed away. It must be true of the take-off
+  /// site; 0 assumes nothing.
+  double initial_free_half_height = 0.35;
+  /// The vehicle looks round (a full turn on the spot) at most once within this distance of a place
+  /// where it already did [m].
+  double look_around_spacing = 0.3;
   /// Throws glassnav::Error naming the field and value of the first invalid field.
   void validate() const;
 };
@@ -53,6 +63,8 @@ struct BackupVerdict {
   double commit_time = 0.0;   ///< trajectory time at which the backup begins [s]
   MinSnapTrajectory backup;   ///< braking from the commit state; ends at rest and holds
   Eigen::Vector3d where = Eigen::Vector3d::Zero();  ///< first sample that failed [m]
+  /// Centre of the first unobserved voxel it needed, when that is why it failed [m].
+  std::optional<Eigen::Vector3d> unobserved;
   std::string problem;        ///< what failed there, for logs
 };
 
@@ -70,9 +82,12 @@ class CommittedSafety {
 
   /// The vehicle's body was centred at `position` [m]: the voxels of its sphere count as observed free.
   void markSwept(const Eigen::Vector3d& position);
-  /// Voxels whose centre lies within `radius` + res/2 [m] of `position` count as observed free
-  /// (CommittedSafetyConfig::initial_free_radius at the first position).
+  /// Voxels whose centre lies within `radius` + res/2 [m] of `position` count as observed free.
   void markFree(const Eigen::Vector3d& position, double radius);
+  /// The take-off assumption at the vehicle's first position: voxels whose centre lies within the
+  /// vertical cylinder of CommittedSafetyConfig::initial_free_radius and initial_free_half_height
+  /// round `position` count as observed free.
+  void markTakeOff(const Eigen::Vector3d& position);
   /// Forgets every swept voxel (a new flight).
   void clearSwept();
   size_t sweptVoxelCount() const { return swept_.size(); }
@@ -80,8 +95,9 @@ class CommittedSafety {
   /// True when the sphere at `p` is free in the map, every voxel whose centre lies within the vehicle
   /// radius + res/2 of `p` is observed free or swept (the same voxels markSwept(p) marks), and `p` is farther than the vehicle radius from
   /// every surface polygon in `surfaces` except the one with id `exempt`. Sets `problem` when not.
+  /// `unobserved`, when given, gets the centre of the unobserved voxel that failed it [m].
   bool isSafe(const Eigen::Vector3d& p, const std::vector<GlassSurface>& surfaces, int exempt = -1,
-              std::string* problem = nullptr) const;
+              std::string* problem = nullptr, Eigen::Vector3d* unobserved = nullptr) const;
 
   /// Checks `trajectory` as committed at trajectory time `tau_now` [s] for `horizon` [s]: the piece up to
   /// tau_now + horizon, then planStop's braking from the state there. With `exempt` ≥ 0 that surface is
@@ -113,6 +129,11 @@ class CommittedSafety {
 /// what the vehicle flies when it falls back to a verified backup. Yaw follows `trajectory`, then `tail`.
 MinSnapTrajectory spliceTrajectory(const MinSnapTrajectory& trajectory, double tau0, double tau1,
                                    const MinSnapTrajectory& tail, double yaw_interval = 0.01);
+
+/// A hold at `position` turning from `start_yaw` by `angle` [rad] (signed; a full turn is 2π) within
+/// `limits`' yaw rate and acceleration (time-optimal, rest to rest): the camera scans round the body.
+MinSnapTrajectory turnOnSpot(const Eigen::Vector3d& position, double start_yaw, double angle,
+                             const DynamicLimits& limits, double yaw_interval = 0.01);
 
 /// `trajectory` preceded by a turn on the spot at its start position from `start_yaw` [rad] to the
 /// trajectory's initial yaw within `limits`' yaw rate and acceleration (time-optimal, from rest to rest).

@@ -186,6 +186,8 @@ struct NavigatorStats {
   int backup_fallbacks = 0;   ///< stops along a verified backup (the committed trajectory, then braking) [-]
   /// Moves back from rest, facing unobserved space the next plan needs, until the camera sees it [-].
   int look_backs = 0;
+  /// Full turns on the spot to observe the space round the body, when backing off was not possible [-].
+  int look_arounds = 0;
   std::vector<SmartDecision> smart_decisions;  ///< every Smart touch-or-detour decision
   NavigatorTiming timing;                      ///< where the navigator's time went [s]
 };
