@@ -2,6 +2,8 @@
 // space, clear of glass surfaces; the swept volume counts as observed; splicing and turning first.
 #include "glassnav/error.hpp"
 #include "glassnav/navigation/committed_safety.hpp"
+#include "glassnav/navigation/navigator.hpp"
+#include "glassnav/perception/glass_segmenter.hpp"
 #include "glassnav/planning/touch_action.hpp"
 #include "glassnav/planning/yaw.hpp"
 #include "nav_fixtures.hpp"
@@ -361,4 +363,46 @@ TEST_CASE("A goal above the camera's view is reached by looking round and back, 
   CHECK(nav.stats().look_arounds >= 1);
   CHECK(nav.stats().look_backs >= 1);
   CHECK(nav.stats().last_resort_stops == 0);
+}
+
+TEST_CASE("Depth through glass whose plane the detector could not recover observes nothing") {
+  // A wall 3 m ahead; a confident glass instance over the image centre whose frame ring has no depth
+  // (rejected: too few boundary points). Its rays are not inserted, so the space in front of it stays
+  // unknown for the committed-safe rule; below τ_s it is no glass proposal and its rays clear space.
+  const PinholeIntrinsics k = testIntrinsics();
+  const Eigen::Vector3d position(0.0, 0.0, 1.2);
+  const Eigen::Isometry3d T = TouchActionPlanner::bodyPose(position, 0.0) * TouchActionConfig::defaultBodyCamera();
+  RgbdFrame frame;
+  frame.depth_scale = 5000.0;
+  frame.depth = cv::Mat(k.height, k.width, CV_16UC1, cv::Scalar(3.0 * 5000.0));
+  frame.T_world_camera = T;
+  const cv::Rect inside(30, 20, 20, 20);
+  frame.depth(cv::Rect(inside.x - 6, inside.y - 6, inside.width + 12, inside.height + 12)).setTo(0);
+  frame.depth(inside).setTo(3.0 * 5000.0);
+  GlassInstance g;
+  g.mask = cv::Mat::zeros(k.height, k.width, CV_8UC1);
+  g.mask(inside).setTo(255);
+  g.box = inside;
+  g.label = 1;
+  // The camera centre ray meets the wall through the instance; 1.5 m along it lies in front of the glass.
+  const Eigen::Vector3d ahead = T * Eigen::Vector3d(0.0, 0.0, 1.5);
+  const Eigen::Vector3d beside = T * Eigen::Vector3d(-0.9, 0.0, 1.5);  // u ≈ 9.5 px: left of the ring
+
+  SECTION("a confident instance: withheld") {
+    g.confidence = 0.95;
+    Navigator nav(k, safeTestConfig(5.0));
+    nav.addFrame(frame, {g});
+    CHECK(nav.stats().rejected_detections[static_cast<size_t>(DetectionRejection::TooFewBoundaryPoints)] == 1);
+    CHECK(nav.stats().withheld_glass_instances == 1);
+    CHECK(nav.volumetricMap().state(ahead) == VoxelState::Unknown);
+    CHECK(nav.volumetricMap().state(beside) == VoxelState::Free);
+  }
+  SECTION("below τ_s: not a glass proposal, its depth is used") {
+    g.confidence = 0.5;
+    Navigator nav(k, safeTestConfig(5.0));
+    nav.addFrame(frame, {g});
+    CHECK(nav.stats().rejected_detections[static_cast<size_t>(DetectionRejection::LowConfidence)] == 1);
+    CHECK(nav.stats().withheld_glass_instances == 0);
+    CHECK(nav.volumetricMap().state(ahead) == VoxelState::Free);
+  }
 }

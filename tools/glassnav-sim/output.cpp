@@ -87,6 +87,9 @@ nlohmann::json runToJson(const RunResult& r) {
   for (const TrackPoint& p : r.track)
     track.push_back({round3(p.t), round3(p.position.x()), round3(p.position.y()), round3(p.position.z()),
                      toString(p.mode)});
+  nlohmann::json rejected = nlohmann::json::object();
+  for (std::size_t i = 0; i < kDetectionRejectionCount; ++i)
+    rejected[toString(static_cast<DetectionRejection>(i))] = r.rejected_detections[i];
   nlohmann::json log = nlohmann::json::array();
   for (const ModeChange& m : r.log) log.push_back({round3(m.t), toString(m.mode), m.reason});
   return {{"scene", r.scene},
@@ -105,6 +108,8 @@ nlohmann::json runToJson(const RunResult& r) {
           {"speed_at_min_clearance_mps", round3(r.speed_at_min_clearance_mps)},
           {"min_clearance_time_s", round3(r.min_clearance_time_s)},
           {"last_resort_stops", r.last_resort_stops},
+          {"rejected_detections", rejected},
+          {"withheld_glass_instances", r.withheld_glass_instances},
           {"touches", touches},
           {"surfaces", surfaces},
           {"peak_rss_mb", round3(r.peak_rss_mb)},

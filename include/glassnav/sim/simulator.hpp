@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <array>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -183,6 +184,9 @@ struct RunResult {
   /// NavigatorStats::last_resort_stops: stops whose path was not verified free; 0 for ContactBased,
   /// which has no such rule [-].
   int last_resort_stops = 0;
+  /// NavigatorStats::rejected_detections: glass instances the detector rejected, by reason [-].
+  std::array<int, kDetectionRejectionCount> rejected_detections{};
+  int withheld_glass_instances = 0;  ///< NavigatorStats::withheld_glass_instances [-]
   std::vector<TouchRecord> touches;     ///< touch actions (Proposed) with their outcome
   std::vector<SurfaceRecord> surfaces;  ///< final glass map (empty for ContactBased)
   std::vector<ContactRecord> contact_log;
