@@ -277,18 +277,23 @@ std::string lastReasons(const Flight& f, size_t n = 6) {
   return out;
 }
 
+// Flies the hall to `goal` within `limit` [s]: the flight must end at the goal without a last resort.
+void requireReached(Flight& f, const Eigen::Vector3d& goal, double limit) {
+  f.before_step = feedHallDepth;
+  f.nav.setGoal(goal);
+  const bool ended = f.runToEnd(limit);
+  INFO(lastReasons(f));
+  REQUIRE(ended);
+  CHECK(f.command.mode == NavigatorMode::Reached);
+  CHECK(f.nav.stats().last_resort_stops == 0);
+}
+
 }  // namespace
 
 TEST_CASE("Under the rule the navigator reaches a goal through observed space, without a last resort") {
   Navigator nav(testIntrinsics(), safeTestConfig(5.0));
   Flight f(nav, {0.0, 0.0, 1.2});
-  f.before_step = feedHallDepth;
-  nav.setGoal({8.0, 0.0, 1.2});
-  const bool ended = f.runToEnd(90.0);
-  INFO(lastReasons(f));
-  REQUIRE(ended);
-  CHECK(f.command.mode == NavigatorMode::Reached);
-  CHECK(nav.stats().last_resort_stops == 0);
+  requireReached(f, {8.0, 0.0, 1.2}, 90.0);
 }
 
 TEST_CASE("Facing away from its goal, the vehicle turns on the spot before it moves") {
@@ -354,15 +359,9 @@ TEST_CASE("A goal above the camera's view is reached by looking round and back, 
   // vertical half field of view: the climb's space is unobserved until the vehicle has backed off.
   Navigator nav(testIntrinsics(), safeTestConfig(5.0));
   Flight f(nav, {2.0, 0.0, 0.7});
-  f.before_step = feedHallDepth;
-  nav.setGoal({2.6, 0.0, 2.0});
-  const bool ended = f.runToEnd(120.0);
-  INFO(lastReasons(f));
-  REQUIRE(ended);
-  CHECK(f.command.mode == NavigatorMode::Reached);
+  requireReached(f, {2.6, 0.0, 2.0}, 120.0);
   CHECK(nav.stats().look_arounds >= 1);
   CHECK(nav.stats().look_backs >= 1);
-  CHECK(nav.stats().last_resort_stops == 0);
 }
 
 TEST_CASE("Depth through glass whose plane the detector could not recover observes nothing") {
