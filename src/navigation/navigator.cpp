@@ -1,8 +1,6 @@
 #include "glassnav/error.hpp"
 #include "navigator_impl.hpp"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
 
@@ -191,29 +189,6 @@ void Navigator::clearGoal() {
   impl_->goal_cleared = true;
 }
 
-namespace {
-
-// Rejections of confident glass whose plane could not be recovered from its frame: the pane is there,
-// somewhere along its pixels' rays.
-bool unrecoveredGlass(DetectionRejection r) {
-  switch (r) {
-    case DetectionRejection::TooFewBoundaryPoints:
-    case DetectionRejection::PlaneFitFailed:
-    case DetectionRejection::LowInlierRatio:
-    case DetectionRejection::NarrowSupport:
-    case DetectionRejection::GrazingView:
-    case DetectionRejection::DegeneratePolygon:
-      return true;
-    case DetectionRejection::LowConfidence:  // not a glass proposal (τ_s)
-    case DetectionRejection::EmptyMask:
-    case DetectionRejection::SolidSurface:  // depth on the ring's plane: a solid surface, seen
-      return false;
-  }
-  return false;
-}
-
-}  // namespace
-
 void Navigator::addFrame(const RgbdFrame& frame, const std::vector<GlassInstance>& instances) {
   if (!frame.T_world_camera) fail("Navigator::addFrame: the frame carries no T_world_camera");
   if (frame.depth.type() != CV_16UC1 || !frame.depth.isContinuous())
@@ -221,33 +196,16 @@ void Navigator::addFrame(const RgbdFrame& frame, const std::vector<GlassInstance
          ")");
   NavigatorTiming& timing = impl_->stats.timing;
   const ScopedTimer total(timing.total);
+  impl_->insertDepth(DepthImageView::fromU16(frame.depth.ptr<std::uint16_t>(), frame.depth.cols,
+                                             frame.depth.rows, frame.depth_scale),
+                     *frame.T_world_camera);
   std::vector<GlassSurface> detections;
-  cv::Mat withheld;  // the depth with the rays through unrecovered glass invalidated, when there is any
   {
     const ScopedTimer detect(timing.detection);
     FrameDetections d = impl_->detector.detect(frame, instances);
     detections = std::move(d.surfaces);
-    for (const RejectedInstance& r : d.rejected) {
-      ++impl_->stats.rejected_detections[static_cast<size_t>(r.reason)];
-      if (!impl_->config.safety.enabled || !unrecoveredGlass(r.reason)) continue;
-      for (const GlassInstance& g : instances) {
-        if (g.label != r.label || g.mask.empty()) continue;
-        if (withheld.empty()) withheld = frame.depth.clone();
-        if (g.mask.size() == withheld.size()) {
-          withheld.setTo(0, g.mask);
-        } else {
-          cv::Mat scaled;
-          cv::resize(g.mask, scaled, withheld.size(), 0, 0, cv::INTER_NEAREST);
-          withheld.setTo(0, scaled);
-        }
-        ++impl_->stats.withheld_glass_instances;
-        break;
-      }
-    }
+    for (const RejectedInstance& r : d.rejected) ++impl_->stats.rejected_detections[static_cast<size_t>(r.reason)];
   }
-  const cv::Mat& depth = withheld.empty() ? frame.depth : withheld;
-  impl_->insertDepth(DepthImageView::fromU16(depth.ptr<std::uint16_t>(), depth.cols, depth.rows, frame.depth_scale),
-                     *frame.T_world_camera);
   impl_->integrateDetections(detections);
 }
 

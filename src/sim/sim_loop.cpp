@@ -315,7 +315,6 @@ void RunLoop::finishRun() {
   r_.unreachable_surfaces = s.unreachable_surfaces;
   r_.last_resort_stops = s.last_resort_stops;
   r_.rejected_detections = s.rejected_detections;
-  r_.withheld_glass_instances = s.withheld_glass_instances;
   for (const GlassSurface& g : nav_->surfaces().surfaces()) {
     SurfaceRecord rec;
     rec.surface = g;

@@ -364,13 +364,12 @@ TEST_CASE("A goal above the camera's view is reached by looking round and back, 
   CHECK(nav.stats().look_backs >= 1);
 }
 
-TEST_CASE("Depth through glass whose plane the detector could not recover observes nothing") {
-  // A wall 3 m ahead; a confident glass instance over the image centre whose frame ring has no depth
-  // (rejected: too few boundary points). Its rays are not inserted, so the space in front of it stays
-  // unknown for the committed-safe rule; below τ_s it is no glass proposal and its rays clear space.
+TEST_CASE("The navigator counts the detector's rejections by reason") {
+  // A wall 3 m ahead; a glass instance over the image centre whose frame ring has no depth: rejected for
+  // too few boundary points when confident, for low confidence below τ_s. Its depth is still inserted.
   const PinholeIntrinsics k = testIntrinsics();
-  const Eigen::Vector3d position(0.0, 0.0, 1.2);
-  const Eigen::Isometry3d T = TouchActionPlanner::bodyPose(position, 0.0) * TouchActionConfig::defaultBodyCamera();
+  const Eigen::Isometry3d T =
+      TouchActionPlanner::bodyPose({0.0, 0.0, 1.2}, 0.0) * TouchActionConfig::defaultBodyCamera();
   RgbdFrame frame;
   frame.depth_scale = 5000.0;
   frame.depth = cv::Mat(k.height, k.width, CV_16UC1, cv::Scalar(3.0 * 5000.0));
@@ -383,25 +382,16 @@ TEST_CASE("Depth through glass whose plane the detector could not recover observ
   g.mask(inside).setTo(255);
   g.box = inside;
   g.label = 1;
-  // The camera centre ray meets the wall through the instance; 1.5 m along it lies in front of the glass.
-  const Eigen::Vector3d ahead = T * Eigen::Vector3d(0.0, 0.0, 1.5);
-  const Eigen::Vector3d beside = T * Eigen::Vector3d(-0.9, 0.0, 1.5);  // u ≈ 9.5 px: left of the ring
-
-  SECTION("a confident instance: withheld") {
-    g.confidence = 0.95;
-    Navigator nav(k, safeTestConfig(5.0));
-    nav.addFrame(frame, {g});
-    CHECK(nav.stats().rejected_detections[static_cast<size_t>(DetectionRejection::TooFewBoundaryPoints)] == 1);
-    CHECK(nav.stats().withheld_glass_instances == 1);
-    CHECK(nav.volumetricMap().state(ahead) == VoxelState::Unknown);
-    CHECK(nav.volumetricMap().state(beside) == VoxelState::Free);
-  }
-  SECTION("below τ_s: not a glass proposal, its depth is used") {
-    g.confidence = 0.5;
-    Navigator nav(k, safeTestConfig(5.0));
-    nav.addFrame(frame, {g});
-    CHECK(nav.stats().rejected_detections[static_cast<size_t>(DetectionRejection::LowConfidence)] == 1);
-    CHECK(nav.stats().withheld_glass_instances == 0);
-    CHECK(nav.volumetricMap().state(ahead) == VoxelState::Free);
-  }
+  const auto rejected = [](const Navigator& nav, DetectionRejection r) {
+    return nav.stats().rejected_detections[static_cast<size_t>(r)];
+  };
+  Navigator nav(k, safeTestConfig(5.0));
+  g.confidence = 0.95;
+  nav.addFrame(frame, {g});
+  CHECK(rejected(nav, DetectionRejection::TooFewBoundaryPoints) == 1);
+  g.confidence = 0.5;
+  nav.addFrame(frame, {g});
+  CHECK(rejected(nav, DetectionRejection::LowConfidence) == 1);
+  CHECK(nav.surfaces().surfaces().empty());
+  CHECK(nav.volumetricMap().state(T * Eigen::Vector3d(0.0, 0.0, 1.5)) == VoxelState::Free);
 }

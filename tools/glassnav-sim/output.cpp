@@ -109,7 +109,6 @@ nlohmann::json runToJson(const RunResult& r) {
           {"min_clearance_time_s", round3(r.min_clearance_time_s)},
           {"last_resort_stops", r.last_resort_stops},
           {"rejected_detections", rejected},
-          {"withheld_glass_instances", r.withheld_glass_instances},
           {"touches", touches},
           {"surfaces", surfaces},
           {"peak_rss_mb", round3(r.peak_rss_mb)},

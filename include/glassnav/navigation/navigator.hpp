@@ -191,10 +191,6 @@ struct NavigatorStats {
   int look_arounds = 0;
   /// Glass instances the detector rejected in addFrame, by DetectionRejection (index = its value) [-].
   std::array<int, kDetectionRejectionCount> rejected_detections{};
-  /// Of those, confident glass whose plane could not be recovered (too few ring points, no plane, a
-  /// non-planar ring, narrow support, a grazing view, a degenerate polygon): their pixels' depth was not
-  /// inserted, because glass may lie anywhere along those rays before the depth return [-].
-  int withheld_glass_instances = 0;
   std::vector<SmartDecision> smart_decisions;  ///< every Smart touch-or-detour decision
   NavigatorTiming timing;                      ///< where the navigator's time went [s]
 };
@@ -213,11 +209,9 @@ class Navigator {
   /// Drops the goal; the navigator hovers where it is.
   void clearGoal();
 
-  /// Integrates one RGB-D frame: its glass `instances` through the detector, addDepth, then
-  /// addDetections. With the committed-safe rule on, depth seen through a confident instance that the
-  /// detector rejected for its geometry (NavigatorStats::withheld_glass_instances) is not inserted: the
-  /// pane is there but its plane is unknown, so the space along those rays is not observed free.
-  /// The frame must carry T_world_camera (glassnav::Error otherwise).
+  /// Integrates one RGB-D frame: addDepth, then its glass `instances` through the detector and
+  /// addDetections (rejected instances are counted in NavigatorStats::rejected_detections). The frame
+  /// must carry T_world_camera (glassnav::Error otherwise).
   void addFrame(const RgbdFrame& frame, const std::vector<GlassInstance>& instances);
   /// Integrates a depth image into the volumetric map (for callers with their own detector).
   void addDepth(const DepthImageView& depth, const Eigen::Isometry3d& T_world_camera);

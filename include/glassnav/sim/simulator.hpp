@@ -186,7 +186,6 @@ struct RunResult {
   int last_resort_stops = 0;
   /// NavigatorStats::rejected_detections: glass instances the detector rejected, by reason [-].
   std::array<int, kDetectionRejectionCount> rejected_detections{};
-  int withheld_glass_instances = 0;  ///< NavigatorStats::withheld_glass_instances [-]
   std::vector<TouchRecord> touches;     ///< touch actions (Proposed) with their outcome
   std::vector<SurfaceRecord> surfaces;  ///< final glass map (empty for ContactBased)
   std::vector<ContactRecord> contact_log;
