@@ -6,8 +6,8 @@
 #include "navigator_impl.hpp"
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
+#include <limits>
 
 namespace glassnav {
 
@@ -205,15 +205,25 @@ bool Navigator::Impl::lookBack(double t, const VehicleState& state, const Eigen:
   if (!config.safety.enabled || state.velocity.norm() >= config.rest_speed) return false;
   // In view once the elevation angle is inside the camera's half field of view (with a margin).
   const double half_vfov = std::atan(0.5 * intrinsics.height / intrinsics.fy);
-  const auto backNeeded = [&](const Eigen::Vector3d& p) {
-    const Eigen::Vector3d d = p - state.position;
+  // How much farther away horizontally than `from` the camera must be to see `p` [m] (≤ 0: in view).
+  const auto backNeeded = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& from) {
+    const Eigen::Vector3d d = p - from;
     return (std::abs(d.z()) + 0.5 * vmap.config().resolution) / std::tan(0.8 * half_vfov) - std::hypot(d.x(), d.y());
+  };
+  // A straight move from here to `to` facing `face` (turning on the spot first), unchecked.
+  const auto straightMove = [&](const Eigen::Vector3d& to, double face) -> std::optional<MinSnapTrajectory> {
+    TrajectoryResult tr = generateTrajectory({state.position, to}, {}, {}, config.planning.limits,
+                                             config.planning.time_allocation);
+    if (!tr.ok()) return std::nullopt;
+    tr.trajectory.setYaw(YawProfile::constant(face, tr.trajectory.duration()));
+    if (std::abs(wrapAngle(face - state.yaw)) <= 1e-3) return std::move(tr.trajectory);
+    return turnFirst(tr.trajectory, state.yaw, config.planning.limits, config.planning.yaw_sample_interval);
   };
   // A climb or descent to a target out of view is seen whole from far enough back: otherwise each
   // look-back shows only the next voxels of the column, and the vehicle creeps up it.
   Eigen::Vector3d look = where;
-  if (target && backNeeded(*target) > backNeeded(where)) look = *target;
-  const double back = std::clamp(backNeeded(look), 0.3, 3.0);
+  if (target && backNeeded(*target, state.position) > backNeeded(where, state.position)) look = *target;
+  const double back = std::clamp(backNeeded(look, state.position), 0.3, 3.0);
   const double away_heading = [&] {
     const Eigen::Vector3d d = state.position - look;
     return std::hypot(d.x(), d.y()) > 1e-3 ? std::atan2(d.y(), d.x()) : state.yaw + M_PI;
@@ -229,21 +239,14 @@ bool Navigator::Impl::lookBack(double t, const VehicleState& state, const Eigen:
     const Eigen::Vector3d away(std::cos(away_heading + turn), std::sin(away_heading + turn), 0.0);
     for (double s = 0.15; s <= back + 1e-9; s += 0.15) {
       const Eigen::Vector3d to = state.position + s * away;
-      const Eigen::Vector3d d = look - to;
-      const double gap = (std::abs(d.z()) + 0.5 * vmap.config().resolution) / std::tan(0.8 * half_vfov) -
-                         std::hypot(d.x(), d.y());
+      const double gap = backNeeded(look, to);
       if (gap >= best_gap) continue;
       if (!safety.isSafe(to, surfaces)) break;  // farther along this line crosses it
-      TrajectoryResult tr = generateTrajectory({state.position, to}, {}, {}, config.planning.limits,
-                                               config.planning.time_allocation);
-      if (!tr.ok()) continue;
+      const Eigen::Vector3d d = look - to;
       const double face = std::hypot(d.x(), d.y()) > 1e-3 ? std::atan2(d.y(), d.x()) : state.yaw;
-      tr.trajectory.setYaw(YawProfile::constant(face, tr.trajectory.duration()));
-      MinSnapTrajectory m = std::abs(wrapAngle(face - state.yaw)) > 1e-3
-                                ? turnFirst(tr.trajectory, state.yaw, config.planning.limits,
-                                            config.planning.yaw_sample_interval)
-                                : tr.trajectory;
-      if (!safety.check(m, 0.0, m.duration(), surfaces).safe) break;
+      std::optional<MinSnapTrajectory> m = straightMove(to, face);
+      if (!m) continue;
+      if (!safety.check(*m, 0.0, m->duration(), surfaces).safe) break;
       move = std::move(m);
       moved = s;
       best_gap = gap;
@@ -273,12 +276,9 @@ bool Navigator::Impl::lookBack(double t, const VehicleState& state, const Eigen:
     // under the body): back along the way it came, which the body swept, toward where it could move.
     for (auto it = came_from.rbegin(); it != came_from.rend() && !move; ++it) {
       if ((*it - state.position).norm() < 0.1) continue;
-      TrajectoryResult tr = generateTrajectory({state.position, *it}, {}, {}, config.planning.limits,
-                                               config.planning.time_allocation);
-      if (!tr.ok()) continue;
-      tr.trajectory.setYaw(YawProfile::constant(state.yaw, tr.trajectory.duration()));
-      if (!safety.check(tr.trajectory, 0.0, tr.trajectory.duration(), surfaces).safe) continue;
-      move = std::move(tr.trajectory);
+      std::optional<MinSnapTrajectory> m = straightMove(*it, state.yaw);
+      if (!m || !safety.check(*m, 0.0, m->duration(), surfaces).safe) continue;
+      move = std::move(m);
       moved = (*it - state.position).norm();
       back_to = *it;
       heading = state.yaw;
