@@ -36,70 +36,26 @@ void BenchmarkConfig::validate() const {
   simulator.validate();
 }
 
-MeanStd meanStd(const std::vector<double>& values) {
-  MeanStd out;
-  if (values.empty()) return out;
-  for (double v : values) out.avg += v;
-  out.avg /= static_cast<double>(values.size());
-  if (values.size() > 1) {
-    double ss = 0;
-    for (double v : values) ss += (v - out.avg) * (v - out.avg);
-    out.std = std::sqrt(ss / static_cast<double>(values.size() - 1));
-  }
-  return out;
-}
-
-std::vector<MethodSummary> summarize(const std::vector<RunResult>& runs,
-                                     const std::vector<BenchmarkMethod>& methods) {
-  std::vector<MethodSummary> out;
-  const MethodSummary* oracle = nullptr;
-  for (const auto& m : methods) {
-    MethodSummary s;
-    s.method = m;
-    std::vector<double> duration, length, contacts;
-    for (const RunResult& r : runs) {
-      if (r.method != m.method || r.policy != m.policy) continue;
-      ++s.runs;
-      s.reached_all += r.reached_all ? 1 : 0;
-      duration.push_back(r.duration_s);
-      length.push_back(r.path_length_m);
-      contacts.push_back(r.contacts);
-      s.impacts += r.impacts;
-      s.collisions += r.collisions;
-      s.last_resort_stops += r.last_resort_stops;
-      if (r.min_clearance_m < s.min_clearance_m) {
-        s.min_clearance_m = r.min_clearance_m;
-        s.speed_at_min_clearance_mps = r.speed_at_min_clearance_mps;
-      }
-    }
-    s.duration_s = meanStd(duration);
-    s.path_length_m = meanStd(length);
-    s.contacts = meanStd(contacts);
-    out.push_back(s);
-  }
-  for (const auto& s : out)
-    if (s.method.method == SimMethod::Oracle && s.runs > 0) oracle = &s;
-  if (oracle) {
-    for (auto& s : out) {
-      if (s.runs == 0) continue;
-      if (oracle->duration_s.avg > 0) s.duration_vs_oracle = s.duration_s.avg / oracle->duration_s.avg;
-      if (oracle->path_length_m.avg > 0) s.path_vs_oracle = s.path_length_m.avg / oracle->path_length_m.avg;
-    }
-  }
-  return out;
-}
-
 BenchmarkResult runBenchmark(const Scene& scene, const BenchmarkConfig& config,
                              const BenchmarkProgressFn& progress) {
   config.validate();
+  std::vector<BenchmarkCase> cases;
+  for (int i = 0; i < config.runs; ++i) cases.push_back({scene, config.seed + static_cast<std::uint64_t>(i), 0});
+  return runBenchmark(cases, config, progress);
+}
+
+BenchmarkResult runBenchmark(const std::vector<BenchmarkCase>& cases, const BenchmarkConfig& config,
+                             const BenchmarkProgressFn& progress) {
+  config.validate();
+  if (cases.empty()) fail("runBenchmark: no cases");
   const auto wall_start = std::chrono::steady_clock::now();
   struct Job {
     BenchmarkMethod method;
-    int run = 0;
+    int case_index = 0;
   };
   std::vector<Job> jobs;
   for (const auto& m : config.methods)
-    for (int i = 0; i < config.runs; ++i) jobs.push_back({m, i});
+    for (std::size_t i = 0; i < cases.size(); ++i) jobs.push_back({m, static_cast<int>(i)});
   // Every simulator is built (and so validated) up front: an invalid scene fails before any thread starts.
   std::vector<Simulator> sims;
   sims.reserve(jobs.size());
@@ -107,13 +63,16 @@ BenchmarkResult runBenchmark(const Scene& scene, const BenchmarkConfig& config,
     SimulatorConfig c = config.simulator;
     c.method = j.method.method;
     if (j.method.policy) c.policy = *j.method.policy;
-    c.seed = config.seed + static_cast<std::uint64_t>(j.run);
-    sims.emplace_back(scene, c);
+    const BenchmarkCase& k = cases[static_cast<std::size_t>(j.case_index)];
+    c.seed = k.seed;
+    sims.emplace_back(k.scene, c);
   }
 
   BenchmarkResult result;
-  result.scene = scene.name;
+  result.scene = cases.front().scene.name;
+  result.cases = cases;
   result.runs.resize(jobs.size());
+  for (const Job& j : jobs) result.case_of_run.push_back(j.case_index);
   std::atomic<std::size_t> next{0};
   std::mutex mutex;
   int finished = 0;
@@ -135,7 +94,7 @@ BenchmarkResult runBenchmark(const Scene& scene, const BenchmarkConfig& config,
         return;
       }
       // The maps of a finished run are no longer needed: release them so memory stays flat.
-      sims[i] = Simulator(scene, sims[i].config());
+      sims[i] = Simulator(cases[static_cast<std::size_t>(jobs[i].case_index)].scene, sims[i].config());
     }
   };
   const int n = std::min<int>(config.threads, static_cast<int>(jobs.size()));
@@ -145,6 +104,7 @@ BenchmarkResult runBenchmark(const Scene& scene, const BenchmarkConfig& config,
   if (error) std::rethrow_exception(error);
 
   result.summary = summarize(result.runs, config.methods);
+  result.ratios = pairedRatios(result.runs, result.case_of_run, config.methods);
   for (const auto& r : result.runs) result.sim_time_s += r.sim_time_s;
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;

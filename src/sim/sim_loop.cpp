@@ -200,6 +200,7 @@ void RunLoop::startGoal(double t, bool tell_navigator) {
   goal_active_ = true;
   goal_start_ = t;
   goal_path_start_ = r_.path_length_m;
+  goal_contacts_start_ = r_.contact_log.size();
   goal_collided_ = false;
   hover_since_ = -1.0;
 }
@@ -211,6 +212,7 @@ void RunLoop::finishGoal(double t, bool reached, GoalStatus status) {
   g.status = goal_collided_ ? GoalStatus::Collision : status;
   g.duration = t - goal_start_;
   g.path_length = r_.path_length_m - goal_path_start_;
+  g.contacts = static_cast<int>(r_.contact_log.size() - goal_contacts_start_);
   r_.goals.push_back(g);
   ++goal_;
   goal_active_ = false;

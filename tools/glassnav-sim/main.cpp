@@ -6,6 +6,8 @@
 
 #include "glassnav/error.hpp"
 #include "glassnav/io/scene.hpp"
+#include "glassnav/sim/goal_sampler.hpp"
+#include "glassnav/sim/random_scene.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -17,6 +19,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
+#include <sstream>
 
 namespace {
 
@@ -24,9 +28,10 @@ using namespace glassnav;
 
 struct Args {
   std::string scene, method = "proposed", policy = "paper", json, plot, octomap, out = ".";
-  std::uint64_t seed = 1;
+  std::string goals = "0", scenes, families;
+  std::uint64_t seed = 1, scene_seed = kHeldOutSceneSeed;
   bool benchmark = false, quiet = false, no_committed_safe = false;
-  int runs = 5, threads = 2, goals = 0;
+  int runs = 5, threads = 2;
   double camera_rate = 0.0;
   double max_memory_mb = 2048.0;
 };
@@ -64,10 +69,63 @@ std::string runLabel(const RunResult& r) {
   return s;
 }
 
-Scene loadWithGoals(const Args& a) {
-  Scene scene = loadScene(a.scene);
-  if (a.goals > 0 && static_cast<std::size_t>(a.goals) < scene.goals.size()) scene.goals.resize(a.goals);
+// "random:N" → N (≥ 1); anything else → nullopt. Throws glassnav::Error for a malformed count.
+std::optional<int> randomCount(const std::string& spec, const char* option) {
+  const std::string prefix = "random:";
+  if (spec.compare(0, prefix.size(), prefix) != 0) return std::nullopt;
+  const std::string n = spec.substr(prefix.size());
+  if (n.empty() || n.find_first_not_of("0123456789") != std::string::npos || n.size() > 6 || std::stoi(n) < 1)
+    fail(option, " '", spec, "': expected random:N with N >= 1");
+  return std::stoi(n);
+}
+
+// The scene's goals as --goals says: the first N (0: all), or N sampled with `seed` (random:N).
+Scene withGoals(Scene scene, const std::string& spec, std::uint64_t seed) {
+  if (const auto n = randomCount(spec, "--goals")) {
+    GoalSamplerConfig g;
+    g.goals = *n;
+    scene.goals = sampleGoals(scene, seed, g);
+    return scene;
+  }
+  if (spec.empty() || spec.find_first_not_of("0123456789") != std::string::npos || spec.size() > 6)
+    fail("--goals '", spec, "': expected N (the first N goals; 0: all) or random:N");
+  const std::size_t n = static_cast<std::size_t>(std::stoi(spec));
+  if (n > 0 && n < scene.goals.size()) scene.goals.resize(n);
   return scene;
+}
+
+// The scenes of the benchmark: the positional file, or --scenes random:K drawn from the soak's families
+// in turn, scene k with seed scene_seed + k.
+std::vector<Scene> benchmarkScenes(const Args& a, std::vector<std::uint64_t>& seeds) {
+  const std::optional<int> k = a.scenes.empty() ? std::nullopt : randomCount(a.scenes, "--scenes");
+  if (!a.scenes.empty() && !k) fail("--scenes '", a.scenes, "': expected random:K");
+  if (!k) {
+    if (a.scene.empty()) fail("a scene file or --scenes random:K is required");
+    seeds.push_back(0);
+    return {loadScene(a.scene)};
+  }
+  if (!a.scene.empty()) fail("give a scene file or --scenes random:K, not both");
+  std::vector<SceneFamily> families;
+  std::string rest = a.families;
+  while (!rest.empty()) {
+    const std::size_t comma = rest.find(',');
+    families.push_back(sceneFamilyFromString(rest.substr(0, comma)));
+    rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
+  }
+  if (families.empty()) families = sceneFamilies();
+  std::vector<Scene> scenes;
+  for (int i = 0; i < *k; ++i) {
+    RandomSceneConfig c;
+    c.family = families[static_cast<std::size_t>(i) % families.size()];
+    seeds.push_back(a.scene_seed + static_cast<std::uint64_t>(i));
+    scenes.push_back(randomScene(seeds.back(), c));
+  }
+  return scenes;
+}
+
+Scene loadWithGoals(const Args& a) {
+  if (a.scene.empty()) fail("a scene file is required without --benchmark");
+  return withGoals(loadScene(a.scene), a.goals, a.seed);
 }
 
 SimulatorConfig baseConfig(const Args& a) {
@@ -109,29 +167,60 @@ std::string fileLabel(const BenchmarkMethod& m) {
   return s;
 }
 
+// Which seeds the table comes from, for the reader of benchmark.md (docs/SIMULATION.md, "Protocol").
+std::string seedNote(const Args& a, const std::vector<BenchmarkCase>& cases, std::size_t scenes) {
+  std::ostringstream os;
+  os << "Run seeds " << a.seed << "-" << a.seed + static_cast<std::uint64_t>(a.runs - 1);
+  if (!a.scenes.empty()) {
+    const std::uint64_t last = a.scene_seed + scenes - 1;
+    os << "; " << scenes << " random scenes, scene seeds " << a.scene_seed << "-" << last
+       << (a.scene_seed >= kHeldOutSceneSeed ? " (held out: no parameter was tuned on scene seeds >= "
+                                             : " (DEVELOPMENT seeds, not held out: held-out scene seeds start at ")
+       << kHeldOutSceneSeed << ")";
+  } else {
+    os << "; scene " << cases.front().scene.name;
+  }
+  os << "; goals: " << (randomCount(a.goals, "--goals") ? a.goals + " (sampled per scene and run seed)"
+                                                        : a.goals == "0" ? std::string("the scene's") : "first " + a.goals)
+     << ".\n";
+  return os.str();
+}
+
 int benchmark(const Args& a) {
-  const Scene scene = loadWithGoals(a);
+  std::vector<std::uint64_t> scene_seeds;
+  const std::vector<Scene> scenes = benchmarkScenes(a, scene_seeds);
   BenchmarkConfig bc;
   bc.runs = a.runs;
   bc.threads = a.threads;
   bc.seed = a.seed;
   bc.simulator = baseConfig(a);
-  const std::size_t total = bc.methods.size() * static_cast<std::size_t>(std::max(0, bc.runs));
+  bc.validate();
+  // Goals per scene and run seed, identical for every method.
+  std::vector<BenchmarkCase> cases;
+  for (std::size_t k = 0; k < scenes.size(); ++k)
+    for (int i = 0; i < a.runs; ++i) {
+      const std::uint64_t seed = a.seed + static_cast<std::uint64_t>(i);
+      cases.push_back({withGoals(scenes[k], a.goals, scene_seeds[k] * 1000003ULL + seed), seed, static_cast<int>(k)});
+    }
+  const std::size_t total = bc.methods.size() * cases.size();
   tools::Progress progress("benchmark", total, a.quiet);
   const double cpu_start = cpuSeconds();
   progress.update(0, "starting");
-  const BenchmarkResult b = runBenchmark(scene, bc, [&](int done, int, const RunResult& last) {
+  const bool many = scenes.size() > 1;
+  const BenchmarkResult b = runBenchmark(cases, bc, [&](int done, int, const RunResult& last) {
     const auto reached =
         std::count_if(last.goals.begin(), last.goals.end(), [](const GoalResult& g) { return g.reached; });
-    char line[200];
-    std::snprintf(line, sizeof line, "%s seed %llu: %.1f s simulated, %.1f s wall, reached %lld/%zu",
-                  runLabel(last).c_str(), static_cast<unsigned long long>(last.seed), last.sim_time_s,
-                  last.wall_time_s, static_cast<long long>(reached), last.goals.size());
+    char line[260];
+    std::snprintf(line, sizeof line, "%s%s%s seed %llu: %.1f s simulated, %.1f s wall, reached %lld/%zu",
+                  runLabel(last).c_str(), many ? " " : "", many ? last.scene.c_str() : "",
+                  static_cast<unsigned long long>(last.seed), last.sim_time_s, last.wall_time_s,
+                  static_cast<long long>(reached), last.goals.size());
     progress.update(static_cast<std::size_t>(done), line);
   });
   progress.finish();
-  const std::string table = sim_tool::markdownTable(b.summary);
-  std::cout << table;
+  const std::string table = sim_tool::markdownTable(b.summary), intervals = sim_tool::intervalTable(b.summary),
+                    ratios = sim_tool::ratioTable(b.ratios), seeds = seedNote(a, cases, scenes.size());
+  std::cout << table << "\n" << intervals << "\n" << ratios << "\n" << seeds;
   char line[200];
   const double cpu = cpuSeconds() - cpu_start;
   std::snprintf(line, sizeof line,
@@ -147,17 +236,32 @@ int benchmark(const Args& a) {
   std::cout << line << stages;
   std::filesystem::create_directories(a.out);
   const std::filesystem::path dir(a.out);
-  nlohmann::json results = sim_tool::benchmarkToJson(b);
-  results["cpu_time_s"] = cpu;
-  sim_tool::writeText((dir / "results.json").string(), results.dump(1) + "\n");
-  sim_tool::writeText((dir / "benchmark.md").string(), "# " + b.scene + ": " + std::to_string(bc.runs) +
-                                                           " runs per method\n\n" + table + line + "\n" +
-                                                           stages);
-  // fig:sim: the first run of each method.
+  const nlohmann::json protocol = {{"scenes", a.scenes.empty() ? nlohmann::json(a.scene) : nlohmann::json(a.scenes)},
+                                    {"scene_seed", a.scenes.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.scene_seed)},
+                                    {"held_out_scene_seed", kHeldOutSceneSeed},
+                                    {"goals", a.goals},
+                                    {"runs", a.runs},
+                                    {"seed", a.seed},
+                                    {"committed_safe", !a.no_committed_safe}};
+  for (const bool with_runs : {true, false}) {
+    nlohmann::json results = sim_tool::benchmarkToJson(b, with_runs);
+    results["cpu_time_s"] = cpu;
+    results["protocol"] = protocol;
+    sim_tool::writeText((dir / (with_runs ? "results.json" : "summary.json")).string(), results.dump(1) + "\n");
+  }
+  const std::string title = many ? std::to_string(scenes.size()) + " random scenes" : b.scene;
+  sim_tool::writeText((dir / "benchmark.md").string(),
+                      "# " + title + ": " + std::to_string(cases.size()) + " runs per method\n\n" + seeds + "\n" +
+                          table + "\nMeans with 95 % confidence intervals (t interval over the runs):\n\n" + intervals +
+                          "\nRatios paired per goal (Σ proposed / Σ baseline over the goals both reached on the same "
+                          "scene, goals and seed; 95 % bootstrap interval over those cases), beside tab:sim:\n\n" +
+                          ratios + line + "\n" + stages);
+  // fig:sim: the first run of each method (on the first case).
   for (const BenchmarkMethod& m : bc.methods)
-    for (const RunResult& r : b.runs)
-      if (r.method == m.method && r.policy == m.policy) {
-        sim_tool::plotRun(scene, r, (dir / (fileLabel(m) + ".png")).string());
+    for (std::size_t i = 0; i < b.runs.size(); ++i)
+      if (b.runs[i].method == m.method && b.runs[i].policy == m.policy) {
+        sim_tool::plotRun(cases[static_cast<std::size_t>(b.case_of_run[i])].scene, b.runs[i],
+                          (dir / (fileLabel(m) + ".png")).string());
         break;
       }
   for (const RunResult& r : b.runs)
@@ -172,7 +276,8 @@ int benchmark(const Args& a) {
 int main(int argc, char** argv) {
   Args a;
   CLI::App app{"glassnav-sim: closed-loop simulation of navigation among glass (docs/SIMULATION.md)"};
-  app.add_option("scene", a.scene, "Scene file (docs/SCENES.md)")->required()->check(CLI::ExistingFile);
+  app.add_option("scene", a.scene, "Scene file (docs/SCENES.md); omitted with --scenes random:K")
+      ->check(CLI::ExistingFile);
   app.add_flag("--benchmark", a.benchmark, "Run every method (both policies) x --runs and print tab:sim");
   app.add_option("--method", a.method, "proposed | non-contact | contact-based | oracle")
       ->capture_default_str();
@@ -187,8 +292,16 @@ int main(int argc, char** argv) {
   app.add_option("--threads", a.threads, "Benchmark: worker threads")->capture_default_str();
   app.add_option("--out", a.out, "Benchmark: output directory for results.json, benchmark.md, plots")
       ->capture_default_str();
-  app.add_option("--goals", a.goals, "Use only the first N goals of the scene (0: all)")
+  app.add_option("--goals", a.goals,
+                 "N: the first N goals of the scene (0: all); random:N: N goals sampled from the ground-truth free "
+                 "space per seed (docs/SIMULATION.md, \"Protocol\")")
       ->capture_default_str();
+  app.add_option("--scenes", a.scenes,
+                 "Benchmark: random:K scenes of the soak's generator instead of a scene file (families in turn)");
+  app.add_option("--scene-seed", a.scene_seed, "Benchmark: seed of the first random scene (scene k: + k)")
+      ->capture_default_str();
+  app.add_option("--families", a.families,
+                 "Benchmark: comma-separated scene families for --scenes (default: all; docs/RELIABILITY.md)");
   app.add_option("--camera-rate", a.camera_rate, "RGB-D frame rate [Hz] (0: the simulator default)");
   app.add_option("--max-memory-mb", a.max_memory_mb, "Address-space limit of the process (0: none) [MB]")
       ->capture_default_str();

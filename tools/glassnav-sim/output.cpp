@@ -10,8 +10,6 @@
 
 namespace glassnav::sim_tool {
 
-namespace {
-
 double round3(double v) {
   return std::round(v * 1000.0) / 1000.0;
 }
@@ -20,14 +18,11 @@ nlohmann::json vec(const Eigen::Vector3d& v) {
   return {round3(v.x()), round3(v.y()), round3(v.z())};
 }
 
-// Clearances to 0.1 mm, so that a graze (a small negative value) never rounds to 0; null when +∞.
 nlohmann::json clearanceJson(double v) {
   return std::isfinite(v) ? nlohmann::json(std::round(v * 1e4) / 1e4) : nlohmann::json(nullptr);
 }
 
-nlohmann::json meanStdJson(const MeanStd& m) {
-  return {{"avg", m.avg}, {"std", m.std}};
-}
+namespace {
 
 nlohmann::json surfaceJson(const SurfaceRecord& s) {
   nlohmann::json polygon = nlohmann::json::array();
@@ -60,7 +55,8 @@ nlohmann::json runToJson(const RunResult& r) {
                      {"reached", g.reached},
                      {"status", toString(g.status)},
                      {"duration_s", round3(g.duration)},
-                     {"path_length_m", round3(g.path_length)}});
+                     {"path_length_m", round3(g.path_length)},
+                     {"contacts", g.contacts}});
   nlohmann::json touches = nlohmann::json::array();
   for (const TouchRecord& t : r.touches)
     touches.push_back({{"surface", t.surface_id},
@@ -130,74 +126,10 @@ nlohmann::json runToJson(const RunResult& r) {
           {"track", track}};
 }
 
-nlohmann::json benchmarkToJson(const BenchmarkResult& b) {
-  nlohmann::json runs = nlohmann::json::array();
-  for (const RunResult& r : b.runs) runs.push_back(runToJson(r));
-  nlohmann::json summary = nlohmann::json::array();
-  for (const MethodSummary& s : b.summary) {
-    nlohmann::json row = {
-        {"method", toString(s.method.method)},
-        {"policy", s.method.policy ? nlohmann::json(toString(*s.method.policy)) : nlohmann::json(nullptr)},
-        {"runs", s.runs},
-        {"reached_all", s.reached_all},
-        {"duration_s", meanStdJson(s.duration_s)},
-        {"path_length_m", meanStdJson(s.path_length_m)},
-        {"contacts", meanStdJson(s.contacts)},
-        {"impacts", s.impacts},
-        {"collisions", s.collisions},
-        {"min_clearance_m", clearanceJson(s.min_clearance_m)},
-        {"speed_at_min_clearance_mps", round3(s.speed_at_min_clearance_mps)},
-        {"last_resort_stops", s.last_resort_stops}};
-    row["duration_vs_oracle"] =
-        s.duration_vs_oracle ? nlohmann::json(*s.duration_vs_oracle) : nlohmann::json(nullptr);
-    row["path_vs_oracle"] = s.path_vs_oracle ? nlohmann::json(*s.path_vs_oracle) : nlohmann::json(nullptr);
-    summary.push_back(row);
-  }
-  return {{"scene", b.scene},
-          {"runs", runs},
-          {"summary", summary},
-          {"wall_time_s", b.wall_time_s},
-          {"sim_time_s", b.sim_time_s},
-          {"sim_seconds_per_wall_second", b.wall_time_s > 0 ? b.sim_time_s / b.wall_time_s : 0.0},
-          {"timing", timingToJson(totalTiming(b.runs))}};
-}
-
 RunTiming totalTiming(const std::vector<RunResult>& runs) {
   RunTiming sum;
   for (const RunResult& r : runs) sum += r.timing;
   return sum;
-}
-
-std::string markdownTable(const std::vector<MethodSummary>& summary) {
-  std::ostringstream os;
-  char line[512];
-  os << "| Method | Duration avg (s) | Duration std (s) | Path length avg (m) | Path length std (m) | "
-        "#Contact avg | #Contact std | Impacts | Collisions | Reached all | Path / oracle | Duration / "
-        "oracle | Min clearance (m) | Speed at min clearance (m/s) | Last-resort stops |\n";
-  os << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-  const auto ratio = [](const std::optional<double>& v) {
-    char b[32];
-    if (!v) return std::string("-");
-    std::snprintf(b, sizeof b, "%.2f", *v);
-    return std::string(b);
-  };
-  const auto clearance = [](double v) {
-    char b[32];
-    if (!std::isfinite(v)) return std::string("-");
-    std::snprintf(b, sizeof b, "%.3f", v);
-    return std::string(b);
-  };
-  for (const MethodSummary& s : summary) {
-    std::snprintf(
-        line, sizeof line,
-        "| %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %d | %d | %d/%d | %s | %s | %s | %.2f | %d |\n",
-        s.method.label().c_str(), s.duration_s.avg, s.duration_s.std, s.path_length_m.avg,
-        s.path_length_m.std, s.contacts.avg, s.contacts.std, s.impacts, s.collisions, s.reached_all, s.runs,
-        ratio(s.path_vs_oracle).c_str(), ratio(s.duration_vs_oracle).c_str(),
-        clearance(s.min_clearance_m).c_str(), s.speed_at_min_clearance_mps, s.last_resort_stops);
-    os << line;
-  }
-  return os.str();
 }
 
 std::string runSummary(const RunResult& r) {

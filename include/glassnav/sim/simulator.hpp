@@ -100,6 +100,7 @@ struct GoalResult {
   GoalStatus status = GoalStatus::Timeout;         ///< see GoalStatus
   double duration = 0.0;                           ///< time from setting the goal to its outcome [s]
   double path_length = 0.0;                        ///< path flown meanwhile [m]
+  int contacts = 0;                                ///< ground-truth contacts with glass meanwhile [-]
 };
 
 /// A ground-truth contact episode with real glass.
