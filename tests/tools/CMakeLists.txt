@@ -41,3 +41,8 @@ foreach(family IN ITEMS enclosure glass-corridor l-corner overhang high-goal)
     set_tests_properties(tools.soak_family_${name} PROPERTIES LABELS "tools;soak" TIMEOUT 900)
   endif()
 endforeach()
+
+# docs/SIMULATION.md is generated from its template and the committed results (docs/results/): stale fails.
+add_test(NAME docs.simulation_md_generated
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/make_simulation_doc.py --check)
+set_tests_properties(docs.simulation_md_generated PROPERTIES LABELS "tools;docs")

@@ -1,6 +1,7 @@
 // glassnav-sim end to end: the run JSON, the benchmark outputs, plots, the octomap and the exit codes.
 #ifdef GLASSNAV_SIM_TOOL
 
+#include "glassnav/sim/benchmark.hpp"
 #include "glassnav/sim/scene_truth.hpp"
 #include "glassnav/sim/simulator.hpp"
 #include "sim_test_support.hpp"
@@ -219,6 +220,45 @@ TEST_CASE("glassnav-sim: a collision makes the exit code non-zero; bad input is 
   CHECK(runTool({(dir / "scene.json").string(), "--method", "tiercel"}, dir) == 1);
   CHECK(slurp(dir / "stderr.txt").find("unknown method 'tiercel'") != std::string::npos);
   CHECK(runTool({(dir / "missing.json").string()}, dir) != 0);
+}
+
+TEST_CASE("glassnav-sim --benchmark --scenes random:K --goals random:N: the protocol's smoke run", "[tool]") {
+  test::SimTempDir dir;
+  const int rc = runTool({"--benchmark", "--scenes", "random:2", "--goals", "random:3", "--runs", "1", "--out",
+                          (dir / "p").string(), "--quiet"},
+                         dir);
+  INFO(slurp(dir / "stderr.txt"));
+  CHECK(rc == 0);
+  const auto j = nlohmann::json::parse(slurp(dir / "p" / "summary.json"));
+  REQUIRE(j.at("cases").size() == 2);
+  CHECK(j.at("protocol").at("scene_seed") == kHeldOutSceneSeed);
+  // Scene k is family k of the generator with seed 7001 + k; each case has 3 sampled goals.
+  CHECK(j.at("cases")[0].at("scene") == "random_7001");
+  CHECK(j.at("cases")[1].at("scene") == "enclosure_7002");
+  for (const auto& c : j.at("cases")) CHECK(c.at("goals").size() == 3);
+  // Every method flew the same goals of its case.
+  REQUIRE(j.at("runs").size() == 10);
+  const auto full = nlohmann::json::parse(slurp(dir / "p" / "results.json"));
+  for (const auto& r : full.at("runs")) {
+    const auto& goals = j.at("cases")[r.at("case").get<std::size_t>()].at("goals");
+    REQUIRE(r.at("goals").size() == goals.size());
+    for (std::size_t k = 0; k < goals.size(); ++k) CHECK(r.at("goals")[k].at("goal") == goals[k]);
+  }
+  for (const auto& s : j.at("summary")) {
+    const double avg = s.at("duration_s").at("avg");
+    CHECK(s.at("duration_s_ci95")[0].get<double>() <= avg);
+    CHECK(s.at("duration_s_ci95")[1].get<double>() >= avg);
+    CHECK(s.at("goals") == 6);
+  }
+  CHECK(j.at("ratios").size() == 10);
+  const std::string md = slurp(dir / "p" / "benchmark.md");
+  CHECK(md.find("| duration / non-contact | 0.79 |") != std::string::npos);
+  CHECK(md.find("scene seeds 7001-7002 (held out") != std::string::npos);
+  CHECK(j.at("markdown").at("ratios").get<std::string>().find("contacts / contact-based") != std::string::npos);
+  // Malformed specs are input errors.
+  CHECK(runTool({"--benchmark", "--scenes", "random:0", "--goals", "random:3"}, dir) == 1);
+  CHECK(runTool({"--benchmark", "--scenes", "random:2", "--goals", "rand:3"}, dir) == 1);
+  CHECK(runTool({"--benchmark"}, dir) == 1);
 }
 
 #endif

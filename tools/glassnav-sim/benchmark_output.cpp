@@ -58,8 +58,20 @@ nlohmann::json ratioJson(const PairedRatio& r) {
 // The scalar outcome of a run (what summary.json keeps of each run).
 nlohmann::json runScalars(const RunResult& r, int case_index) {
   int reached = 0;
-  for (const GoalResult& g : r.goals) reached += g.reached ? 1 : 0;
+  nlohmann::json per_goal = {{"reached", nlohmann::json::array()},
+                             {"duration_s", nlohmann::json::array()},
+                             {"path_length_m", nlohmann::json::array()},
+                             {"contacts", nlohmann::json::array()}};
+  for (const GoalResult& g : r.goals) {
+    reached += g.reached ? 1 : 0;
+    per_goal["reached"].push_back(g.reached);
+    per_goal["duration_s"].push_back(round3(g.duration));
+    per_goal["path_length_m"].push_back(round3(g.path_length));
+    per_goal["contacts"].push_back(g.contacts);
+  }
   return {{"case", case_index},
+          {"scene", r.scene},
+          {"per_goal", per_goal},
           {"method", toString(r.method)},
           {"policy", r.policy ? nlohmann::json(toString(*r.policy)) : nlohmann::json(nullptr)},
           {"seed", r.seed},

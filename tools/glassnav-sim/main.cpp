@@ -243,13 +243,17 @@ int benchmark(const Args& a) {
                                     {"runs", a.runs},
                                     {"seed", a.seed},
                                     {"committed_safe", !a.no_committed_safe}};
+  const std::string title = many ? std::to_string(scenes.size()) + " random scenes" : b.scene;
   for (const bool with_runs : {true, false}) {
     nlohmann::json results = sim_tool::benchmarkToJson(b, with_runs);
     results["cpu_time_s"] = cpu;
     results["protocol"] = protocol;
+    // The tables as benchmark.md prints them: docs/SIMULATION.md is generated from them
+    // (scripts/make_simulation_doc.py).
+    results["markdown"] = {{"title", title}, {"seeds", seeds}, {"table", table}, {"intervals", intervals},
+                           {"ratios", ratios}, {"time", std::string(line) + stages}};
     sim_tool::writeText((dir / (with_runs ? "results.json" : "summary.json")).string(), results.dump(1) + "\n");
   }
-  const std::string title = many ? std::to_string(scenes.size()) + " random scenes" : b.scene;
   sim_tool::writeText((dir / "benchmark.md").string(),
                       "# " + title + ": " + std::to_string(cases.size()) + " runs per method\n\n" + seeds + "\n" +
                           table + "\nMeans with 95 % confidence intervals (t interval over the runs):\n\n" + intervals +
