@@ -54,3 +54,11 @@ if(TARGET glassnav::sim)
                          PASS_REGULAR_EXPRESSION "goal reached.*: confirmed.*: invalidated.*touches: 2")
   endif()
 endif()
+
+# 06: the serial ADC, the pose history and the navigator in threads at real rates (issue 17); its test
+# streams the ADC into a pseudo-terminal (tests/contact/test_serial_loop_example.cpp).
+find_package(Threads REQUIRED)
+add_executable(06_serial_adc_loop 06_serial_adc_loop.cpp)
+target_link_libraries(06_serial_adc_loop PRIVATE glassnav::navigation glassnav::contact glassnav::io
+                                                 glassnav::perception Threads::Threads)
+glassnav_target_defaults(06_serial_adc_loop)
