@@ -26,9 +26,7 @@ function(glassnav_add_test module)
 endfunction()
 
 foreach(module IN ITEMS geometry contact planning perception io map sim navigation tools)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
-    add_subdirectory(${module})
-  endif()
+  add_subdirectory(${module})
 endforeach()
 
 if(GLASSNAV_FUZZ)

@@ -1,12 +1,17 @@
-# glassnav::map — the OctoMap volumetric map with its confirmed-glass layer (volumetric_*.cpp) and the
-# glass surface map (glass_surface_map*.cpp). Every .cpp in this folder belongs to the target.
+# The maps, as two parts so that a user of the glass surface map alone pulls neither OctoMap nor NLopt:
+# - glassnav::surface_map — GlassSurfaceMap (association, fusion, polygon union): core + polygon only.
+# - glassnav::map — the OctoMap volumetric map with its confirmed-glass layer; links surface_map so that
+#   glassnav::map still offers both, as before the split.
 # Debian's octomap-config.cmake defines the imported targets `octomap` and `octomath` (include
 # directories attached), so linking `octomap` is enough and find_dependency(octomap) recreates it for
 # consumers of the installed package.
+glassnav_add_library(surface_map
+  SOURCES glass_surface_map.cpp
+  PARTS core polygon)
+
 find_package(octomap REQUIRED)
-file(GLOB map_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 glassnav_add_library(map
-  SOURCES ${map_sources}
-  PARTS core polygon planning
+  SOURCES volumetric_map.cpp volumetric_depth.cpp
+  PARTS core polygon planning surface_map
   PUBLIC octomap
   FIND "octomap")

@@ -1,14 +1,13 @@
-# glassnav::sim — the synthetic RGB-D camera, and the closed-loop simulator with its baselines, which
-# may use every part (no part may include sim/). Sources are globbed so both halves can grow.
+# glassnav::sim — the synthetic RGB-D camera (camera_paths, raycast, rgbd_camera, rgbd_trace,
+# scene_truth), and the closed-loop simulator with its baselines, scene generators and benchmark, which
+# may use every part (no part may include sim/).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
-file(GLOB sim_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-set(sim_parts core io)
-if(EXISTS ${PROJECT_SOURCE_DIR}/src/navigation/CMakeLists.txt)
-  list(APPEND sim_parts navigation)
-endif()
 glassnav_add_library(sim
-  SOURCES ${sim_sources}
-  PARTS ${sim_parts}
+  SOURCES camera_paths.cpp raycast.cpp rgbd_camera.cpp rgbd_trace.cpp scene_truth.cpp
+          simulator.cpp simulator_config.cpp sim_loop.cpp contact_based.cpp flex_sensor_sim.cpp
+          segmenter_noise.cpp random_scene.cpp scene_families.cpp goal_sampler.cpp
+          benchmark.cpp benchmark_stats.cpp
+  PARTS core io navigation
   PUBLIC opencv_core
   PRIVATE opencv_imgproc
   FIND "OpenCV REQUIRED COMPONENTS core imgproc")

@@ -1,3 +1,5 @@
-# Every test_*.cpp in this folder belongs to test_map.
-file(GLOB map_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-glassnav_add_test(map SOURCES ${map_tests} LINK glassnav::map)
+# The glass surface map alone (glassnav::surface_map: no OctoMap, no NLopt) and the volumetric map.
+glassnav_add_test(map
+  SOURCES test_glass_surface_map.cpp test_surface_map_faults.cpp test_volumetric_insertion.cpp
+          test_volumetric_map.cpp
+  LINK glassnav::map)
