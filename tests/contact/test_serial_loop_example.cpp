@@ -119,7 +119,7 @@ TEST_CASE("06_serial_adc_loop: replayed RGB-D, the serial ADC on a pty, poses at
   // high with the camera 0.1 m ahead of the centre).
   REQUIRE(std::regex_search(out, m, std::regex("contact event: contact on module 0 at t = ([0-9.]+) s, body at "
                                                "\\(([-0-9.]+), ([-0-9.]+), ([-0-9.]+)\\)")));
-  CHECK(std::stod(m[1]) > 3.9);
+  CHECK(std::stod(m[1]) > 1.5);  // after the first pose (the example's clock starts when it is ready)
   CHECK(std::stod(m[2]) > 0.4);
   CHECK(std::stod(m[2]) < 6.0);
   CHECK(std::stod(m[4]) == Approx(1.45).margin(0.05));
