@@ -1,7 +1,7 @@
 find_package(nlohmann_json 3.2 REQUIRED)  # the JSON test reads TRAJ.json back
 glassnav_add_test(planning
   SOURCES test_min_snap.cpp test_time_allocation.cpp test_yaw.cpp test_path_search.cpp test_replanner.cpp
-          test_safety_check.cpp test_touch_action.cpp test_waypoints_io.cpp
+          test_motion_planner.cpp test_safety_check.cpp test_touch_action.cpp test_waypoints_io.cpp
   LINK glassnav::planning nlohmann_json::nlohmann_json)
 
 # Smoke tests of the glassnav-plan tool on small inputs (the library behind it is tested above).

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <optional>
 #include <utility>
@@ -29,6 +30,19 @@ struct AxisAlignedBox {
   }
   AxisAlignedBox grown(double margin) const {
     return {min - Eigen::Vector3d::Constant(margin), max + Eigen::Vector3d::Constant(margin)};
+  }
+  /// Shrunk by `margin` [m] on every axis whose two bounds are finite (an unbounded axis stays
+  /// unbounded); an axis thinner than twice the margin keeps its middle. margin ≤ 0: unchanged.
+  AxisAlignedBox shrunk(double margin) const {
+    AxisAlignedBox b = *this;
+    if (margin <= 0) return b;
+    for (int a = 0; a < 3; ++a) {
+      if (!std::isfinite(b.min[a]) || !std::isfinite(b.max[a])) continue;
+      const double m = std::min(margin, 0.5 * (b.max[a] - b.min[a]));
+      b.min[a] += m;
+      b.max[a] -= m;
+    }
+    return b;
   }
   /// Slab test: the smallest t in [0, t_max] with origin + t·direction inside the box (0 when the ray
   /// starts inside), or nullopt when the ray misses it there. Zero direction components are allowed.
