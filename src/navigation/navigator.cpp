@@ -16,12 +16,6 @@ NavigatorConfig validated(NavigatorConfig config) {
   return config;
 }
 
-PlanningConfig movingPlanning(PlanningConfig planning) {
-  planning.time_allocation.max_scaling_iterations =
-      std::min(planning.time_allocation.max_scaling_iterations, 4);
-  return planning;
-}
-
 bool finiteState(const VehicleState& s) {
   return s.position.allFinite() && s.velocity.allFinite() && s.acceleration.allFinite() &&
          std::isfinite(s.yaw) && std::isfinite(s.yaw_rate);
@@ -38,8 +32,7 @@ Navigator::Impl::Impl(PinholeIntrinsics intrinsics_, NavigatorConfig config_)
       contact(config.contact),
       touch_planner(config.planning),
       obstacles(vmap, config.planning.vehicle_radius + config.surface_clearance_margin),
-      replanner(obstacles, config.planning),
-      moving_replanner(obstacles, movingPlanning(config.planning)),
+      planner(obstacles, config.motionPlanner()),
       safety(vmap, config.planning, config.safety, config.rest_speed) {}
 
 bool Navigator::Impl::actionable(const GlassSurface& s) const {
@@ -115,15 +108,7 @@ int Navigator::Impl::exemptId(NavigatorMode m) const {
 }
 
 VehicleState Navigator::Impl::plannable(const VehicleState& state) const {
-  VehicleState s = state;
-  const DynamicLimits& l = config.planning.limits;
-  // Slightly inside the limits: the planner rejects a start that already exceeds them.
-  const double v = s.velocity.norm(), a = s.acceleration.norm();
-  if (v > 0.98 * l.max_velocity) s.velocity *= 0.98 * l.max_velocity / v;
-  if (a > 0.98 * l.max_acceleration) s.acceleration *= 0.98 * l.max_acceleration / a;
-  if (std::abs(s.yaw_rate) > l.max_yaw_rate) s.yaw_rate = std::copysign(l.max_yaw_rate, s.yaw_rate);
-  s.yaw = wrapAngle(s.yaw);
-  return s;
+  return planner.plannable(state);
 }
 
 void Navigator::Impl::setTrajectory(MinSnapTrajectory t_new, double t0, NavigatorMode new_mode,

@@ -57,8 +57,14 @@ const char* toString(TouchOutcome outcome) {
 }
 
 PlanningConfig navigatorPlanningDefaults() {
-  PlanningConfig c;
-  c.time_allocation.max_scaling_iterations = 4;
+  return motionPlanningDefaults();
+}
+
+MotionPlannerConfig NavigatorConfig::motionPlanner() const {
+  MotionPlannerConfig c;
+  c.planning = planning;
+  c.bounds_margin = bounds_margin;
+  c.rest_speed = rest_speed;
   return c;
 }
 

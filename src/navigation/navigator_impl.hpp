@@ -6,10 +6,10 @@
 #include "glassnav/navigation/navigator.hpp"
 #include "glassnav/navigation/stop.hpp"
 #include "glassnav/navigation/surface_obstacles.hpp"
+#include "glassnav/planning/motion_planner.hpp"
 #include "glassnav/planning/safety_check.hpp"
 
 #include <deque>
-#include <functional>
 #include <limits>
 #include <map>
 #include <set>
@@ -28,11 +28,9 @@ struct Navigator::Impl {
   ContactGeometry contact;
   TouchActionPlanner touch_planner;
   SurfaceObstacles obstacles;  // vmap + the surfaces treated as obstacles for the plan at hand
-  Replanner replanner;         // plans on `obstacles`
-  // The same for plans with a moving start or end, with the time-scaling search cut to 4 trials: with
-  // moving ends that search may find no feasible scale and grow durations as α^k (docs/NAVIGATION.md,
-  // "Notes"); 4 trials bound it to α³, and a failure from a moving start brakes first.
-  Replanner moving_replanner;
+  // Plans on `obstacles` (bounds-margin retries, moving starts and ends), the same planner as the
+  // contact-based baseline's (config.motionPlanner()).
+  MotionPlanner planner;
   NavigatorStats stats;
   CommittedSafety safety;  // the committed-safe rule over vmap, fed with the swept positions
 
@@ -136,12 +134,6 @@ struct Navigator::Impl {
   /// the way up or down to it as well.
   bool lookBack(double t, const VehicleState& state, const Eigen::Vector3d& where,
                 const std::optional<Eigen::Vector3d>& target, const std::string& why);
-  /// `waypoints` solved with `durations` × `scale` and the given ends; nullopt beyond the limits or in
-  /// collision with `obstacles`.
-  std::optional<TrajectoryResult> solveScaled(const std::vector<Eigen::Vector3d>& waypoints,
-                                              std::vector<double> durations, double scale,
-                                              const EndpointDerivatives& begin,
-                                              const EndpointDerivatives& end) const;
   /// `candidate` re-solved through its own waypoints with durations × `scale` from `state`.
   std::optional<MinSnapTrajectory> slowDown(const MinSnapTrajectory& candidate, const VehicleState& state,
                                             double scale, std::optional<double> final_yaw);
@@ -160,13 +152,9 @@ struct Navigator::Impl {
   // (NavigatorConfig::confirmed_glass_extension).
   long extendToFrame(const GlassSurface& s);
 
-  /// Runs `plan` on the replanner with the bounds margin, retrying as NavigatorConfig::bounds_margin says.
-  ReplanResult plan(const std::function<ReplanResult()>& plan);
+  /// MotionPlanner::planTo on `obstacles`, timed as planning.
   ReplanResult planTo(const VehicleState& start, const Eigen::Vector3d& target,
                       const GoalOptions& options = {});
-  /// The rest-to-rest plan `rest` re-solved with the moving ends of `start` and `options`.
-  ReplanResult withMovingEnds(const ReplanResult& rest, const VehicleState& start,
-                              const GoalOptions& options);
 
   // --- decisions (navigator_decide.cpp) ---
   /// Plans a standard trajectory, runs the safety check and decides: follow, touch, detour or hover.

@@ -1,6 +1,6 @@
-// Trajectory planning for the navigator's decisions: bounds-margin retries, moving starts and ends,
-// the approach, braking, and the monitor that checks the trajectory being flown against new depth
-// and new surfaces.
+// Trajectory planning for the navigator's decisions (through its MotionPlanner: bounds-margin retries,
+// moving starts and ends), the approach, braking, slower plans for the committed-safe rule, and the
+// monitor that checks the trajectory being flown against new depth and new surfaces.
 #include "glassnav/error.hpp"
 #include "glassnav/planning/time_allocation.hpp"
 #include "navigator_impl.hpp"
@@ -11,104 +11,10 @@
 
 namespace glassnav {
 
-namespace {
-
-std::string describe(const ReplanResult& r) {
-  return r.message.empty() ? std::string(toString(r.status))
-                           : std::string(toString(r.status)) + " (" + r.message + ")";
-}
-
-}  // namespace
-
-ReplanResult Navigator::Impl::plan(const std::function<ReplanResult()>& run) {
-  const ScopedTimer timer(stats.timing.planning);
-  obstacles.setBoundsMargin(config.bounds_margin);
-  ReplanResult r = run();
-  if (config.bounds_margin > 0 && r.status == PlanStatus::OutOfBounds) {
-    obstacles.setBoundsMargin(0.0);
-    r = run();
-  } else if (config.bounds_margin > 0 && r.status == PlanStatus::InCollision) {
-    obstacles.setBoundsMargin(2.0 * config.bounds_margin);
-    ReplanResult wider = run();
-    if (wider.ok() || wider.status == PlanStatus::InCollision) r = std::move(wider);
-  }
-  obstacles.setBoundsMargin(0.0);
-  return r;
-}
-
-std::optional<TrajectoryResult> Navigator::Impl::solveScaled(const std::vector<Eigen::Vector3d>& waypoints,
-                                                            std::vector<double> durations, double scale,
-                                                            const EndpointDerivatives& begin,
-                                                            const EndpointDerivatives& end) const {
-  for (double& d : durations) d *= scale;
-  TrajectoryResult tr = solveWithDurations(waypoints, durations, begin, end, config.planning.limits,
-                                           config.planning.time_allocation.check_interval);
-  if (!tr.within_limits || replanner.firstCollision(tr.trajectory)) return std::nullopt;
-  return tr;
-}
-
-ReplanResult Navigator::Impl::withMovingEnds(const ReplanResult& rest, const VehicleState& start,
-                                             const GoalOptions& options) {
-  const ScopedTimer timer(stats.timing.planning);
-  // The rest-to-rest plan's time scaling is exact; with the real end derivatives the same path is
-  // solved again in closed form at a few uniform scales of its durations, the first within the limits
-  // and free taken. Bounded work, unlike the time-scaling search with moving ends (see "Notes").
-  std::vector<double> durations;
-  for (const auto& segment : rest.trajectory.segments()) durations.push_back(segment.duration);
-  ReplanResult r = rest;
-  r.status = PlanStatus::Infeasible;
-  if (durations.size() + 1 != rest.waypoints.size()) return r;
-  const EndpointDerivatives begin{start.velocity, start.acceleration};
-  const EndpointDerivatives end{options.velocity, Eigen::Vector3d::Zero()};
-  for (const double scale : {1.0, 1.1, 1.25, 1.4, 1.6, 1.8, 2.0, 2.5, 3.0}) {
-    const std::optional<TrajectoryResult> tr = solveScaled(rest.waypoints, durations, scale, begin, end);
-    if (!tr) continue;
-    r.status = PlanStatus::Ok;
-    r.message.clear();
-    r.trajectory = tr->trajectory;
-    r.trajectory.setYaw(planYaw(tr->trajectory, start.yaw, start.yaw_rate, options.yaw, config.planning));
-    r.max_velocity = tr->max_velocity;
-    r.max_acceleration = tr->max_acceleration;
-    return r;
-  }
-  r.message = "no duration scale up to 3 of the rest-to-rest plan meets the limits with the moving ends";
-  return r;
-}
-
 ReplanResult Navigator::Impl::planTo(const VehicleState& start, const Eigen::Vector3d& target,
                                      const GoalOptions& options) {
-  const double v = start.velocity.norm();
-  const bool moving_start = v > config.rest_speed, moving_end = options.velocity.norm() > 0.0;
-  if (!moving_start && !moving_end) return plan([&] { return replanner.plan(start, target, options); });
-  // From a moving start the path first continues straight along the velocity for 1.5 braking
-  // distances: a moving vehicle cannot turn on the spot, and a short first leg against the velocity
-  // is what no duration scale can meet.
-  std::vector<Eigen::Vector3d> goals{target};
-  if (moving_start) {
-    const double lead_length = std::max(1.5 * v * v / (2.0 * config.planning.limits.max_acceleration),
-                                        2.0 * config.planning.search.resolution);
-    const Eigen::Vector3d lead = start.position + start.velocity / v * lead_length;
-    if ((target - start.position).norm() > 2.0 * lead_length &&
-        obstacles.isSegmentFree(start.position, lead, config.planning.search.check_step))
-      goals.insert(goals.begin(), lead);
-  }
-  VehicleState rest = start;
-  rest.velocity.setZero();
-  rest.acceleration.setZero();
-  GoalOptions rest_options = options;
-  rest_options.velocity.setZero();
-  const ReplanResult base = plan([&] { return replanner.planThrough(rest, goals, rest_options); });
-  if (base.ok()) {
-    ReplanResult r = withMovingEnds(base, start, options);
-    if (r.ok()) return r;
-  } else if (base.status != PlanStatus::InCollision && base.status != PlanStatus::Infeasible) {
-    return base;  // no path (or a blocked start or goal): the moving ends change nothing about that
-  }
-  // The planner's own time scaling, with its trial budget cut (moving_replanner).
-  ReplanResult r = plan([&] { return moving_replanner.planThrough(start, goals, options); });
-  if (!r.ok() && goals.size() > 1) r = plan([&] { return moving_replanner.plan(start, target, options); });
-  if (!r.ok() && r.message.empty()) r.message = describe(base);
-  return r;
+  const ScopedTimer timer(stats.timing.planning);
+  return planner.planTo(start, target, options);
 }
 
 std::optional<SurfaceApproach> Navigator::Impl::firstGraze(const MinSnapTrajectory& trajectory,
@@ -137,7 +43,11 @@ void Navigator::Impl::brake(double t, const VehicleState& state, const std::set<
     // Straight on is not free: a planned (collision-checked) stop at the braking point, or back here.
     for (const Eigen::Vector3d& target : {stop.stop_position, state.position}) {
       if (!obstacles.isFree(target)) continue;
-      ReplanResult r = plan([&] { return moving_replanner.plan(state, target); });
+      ReplanResult r;
+      {
+        const ScopedTimer timer(stats.timing.planning);
+        r = planner.planStopAt(state, target);
+      }
       if (!r.ok()) continue;
       stop.trajectory = std::move(r.trajectory);
       how = "a planned stop";
@@ -193,7 +103,7 @@ std::optional<MinSnapTrajectory> Navigator::Impl::slowDown(const MinSnapTrajecto
   waypoints.push_back(candidate.position(candidate.duration()));
   const EndpointDerivatives begin{candidate.velocity(0.0), candidate.acceleration(0.0)};
   const EndpointDerivatives end{candidate.velocity(candidate.duration()), Eigen::Vector3d::Zero()};
-  const std::optional<TrajectoryResult> tr = solveScaled(waypoints, durations, scale, begin, end);
+  const std::optional<TrajectoryResult> tr = planner.solveScaled(waypoints, durations, scale, begin, end);
   if (!tr) return std::nullopt;
   MinSnapTrajectory out = tr->trajectory;
   out.setYaw(planYaw(out, state.yaw, state.yaw_rate, final_yaw, config.planning));
@@ -360,7 +270,7 @@ ReplanResult Navigator::Impl::planApproach(const TouchAction& action, const Vehi
   const TrajectoryResult tr =
       generateTrajectory({state.position, back, action.ready_position}, {state.velocity, state.acceleration},
                          end, config.planning.limits, config.planning.time_allocation);
-  if (!tr.ok() || replanner.firstCollision(tr.trajectory)) return r;
+  if (!tr.ok() || planner.firstCollision(tr.trajectory)) return r;
   ReplanResult b;
   b.status = PlanStatus::Ok;
   b.trajectory = tr.trajectory;

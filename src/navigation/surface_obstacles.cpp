@@ -78,16 +78,7 @@ void SurfaceObstacles::setBoundsMargin(double margin) {
 }
 
 AxisAlignedBox SurfaceObstacles::bounds() const {
-  AxisAlignedBox b = base_.bounds();
-  if (bounds_margin_ <= 0) return b;
-  for (int a = 0; a < 3; ++a) {
-    // Unbounded sides stay unbounded; a side too thin for the margin keeps its middle.
-    if (!std::isfinite(b.min[a]) || !std::isfinite(b.max[a])) continue;
-    const double m = std::min(bounds_margin_, 0.5 * (b.max[a] - b.min[a]));
-    b.min[a] += m;
-    b.max[a] -= m;
-  }
-  return b;
+  return base_.bounds().shrunk(bounds_margin_);
 }
 
 bool SurfaceObstacles::isFree(const Eigen::Vector3d& p) const {

@@ -16,6 +16,7 @@
 #include "glassnav/navigation/committed_safety.hpp"
 #include "glassnav/navigation/timing.hpp"
 #include "glassnav/perception/glass_detector.hpp"
+#include "glassnav/planning/motion_planner.hpp"
 #include "glassnav/planning/replanner.hpp"
 #include "glassnav/planning/touch_action.hpp"
 
@@ -67,12 +68,12 @@ struct TouchRecord {
   double time = 0.0;                                ///< when it was decided [s]
 };
 
-/// The planning configuration a NavigatorConfig starts from: PlanningConfig{} with the time-scaling
-/// search of generateTrajectory limited to 4 trials. With a moving start or end (a replan in flight,
-/// an approach arriving at v_touch, a return from an aborted touch) that search can find no feasible
-/// scale and then grows the durations as α^k; 30 trials sample trajectories of ~10⁹ s and do not return
-/// (docs/NAVIGATION.md, "Notes"). Rest-to-rest problems need 2 trials (the first prediction is exact);
-/// with moving ends 4 trials leave durations up to ~1.4× the shortest feasible scale.
+/// The planning configuration a NavigatorConfig starts from: motionPlanningDefaults(), PlanningConfig{}
+/// with the time-scaling search of generateTrajectory limited to 4 trials. With a moving start or end (a
+/// replan in flight, an approach arriving at v_touch, a return from an aborted touch) that search can
+/// find no feasible scale and then grows the durations as α^k; 30 trials sample trajectories of ~10⁹ s
+/// and do not return (docs/NAVIGATION.md, "Notes"). Rest-to-rest problems need 2 trials (the first
+/// prediction is exact); with moving ends 4 trials leave durations up to ~1.4× the shortest feasible scale.
 PlanningConfig navigatorPlanningDefaults();
 
 /// Parameters of the Navigator. Each part keeps its own config; this struct groups them.
@@ -97,7 +98,7 @@ struct NavigatorConfig {
   /// Surfaces treated as obstacles (SurfaceObstacles) block the vehicle centre within
   /// planning.vehicle_radius plus this margin of their polygon [m].
   double surface_clearance_margin = 0.05;
-  /// A* keeps this far inside the map bounds (SurfaceObstacles::setBoundsMargin) so that smooth
+  /// A* keeps this far inside the map bounds (MotionPlannerConfig::bounds_margin) so that smooth
   /// trajectories do not overshoot them; a plan whose start or goal lies in the margin is retried
   /// without it, one still colliding after the waypoint insertions with twice the margin [m].
   double bounds_margin = 0.1;
@@ -129,6 +130,9 @@ struct NavigatorConfig {
   ContactGeometryConfig contact;   ///< module tips in the body frame
   /// Throws glassnav::Error naming the field and value of the first invalid field.
   void validate() const;
+  /// The navigator's MotionPlanner configuration: `planning`, `bounds_margin` and `rest_speed`, the
+  /// facade's other parameters at their defaults. The contact-based baseline plans with the same.
+  MotionPlannerConfig motionPlanner() const;
 };
 
 /// The trajectory the vehicle should follow, in the navigator's time base.

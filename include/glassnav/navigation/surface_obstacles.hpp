@@ -42,7 +42,8 @@ class SurfaceObstacles : public CollisionChecker {
 
   /// Shrinks the region offered to the planner (bounds()) by `margin` [m] ≥ 0 on every side, while
   /// isFree() still accepts the base bounds: A* then keeps that far from the boundary, so a smooth
-  /// trajectory through its waypoints does not overshoot out of the bounds. 0 turns it off.
+  /// trajectory through its waypoints does not overshoot out of the bounds. 0 turns it off. (The
+  /// navigator's MotionPlanner applies its margin with a BoundsMarginChecker instead, over any checker.)
   void setBoundsMargin(double margin);
   double boundsMargin() const { return bounds_margin_; }
 
