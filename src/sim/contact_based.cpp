@@ -29,15 +29,25 @@ void ContactBasedConfig::validate() const {
           collision_horizon, "must be finite and > 0 s");
   require(std::isfinite(retry_interval) && retry_interval > 0, "ContactBasedConfig.retry_interval",
           retry_interval, "must be finite and > 0 s");
+  require(std::isfinite(bounds_margin) && bounds_margin >= 0, "ContactBasedConfig.bounds_margin", bounds_margin,
+          "must be finite and >= 0 m");
   planning.validate();
   volumetric.validate();
+}
+
+MotionPlannerConfig ContactBasedConfig::motionPlanner() const {
+  MotionPlannerConfig c;
+  c.planning = planning;
+  c.bounds_margin = bounds_margin;
+  c.rest_speed = rest_speed;
+  return c;
 }
 
 struct ContactBasedNavigator::Impl {
   PinholeIntrinsics intrinsics;
   ContactBasedConfig config;
   VolumetricMap map;
-  Replanner replanner;
+  MotionPlanner planner;  // over `map`: the navigator's planning path
   NavigatorMode mode = NavigatorMode::Idle;
   std::optional<Eigen::Vector3d> goal;
   std::optional<Eigen::Vector3d> pending_contact;
@@ -48,7 +58,7 @@ struct ContactBasedNavigator::Impl {
   ContactBasedStats stats;
 
   Impl(PinholeIntrinsics k, ContactBasedConfig c)
-      : intrinsics(k), config(std::move(c)), map(config.volumetric), replanner(map, config.planning) {}
+      : intrinsics(k), config(std::move(c)), map(config.volumetric), planner(map, config.motionPlanner()) {}
 
   NavigatorCommand command(bool fresh, std::string reason) const {
     NavigatorCommand cmd;
@@ -76,7 +86,7 @@ struct ContactBasedNavigator::Impl {
     ReplanResult r;
     {
       const ScopedTimer timer(stats.timing.planning);
-      r = replanner.plan(state, *goal);
+      r = planner.planTo(planner.plannable(state), *goal);
     }
     if (r.ok()) {
       mode = NavigatorMode::Following;
@@ -193,7 +203,7 @@ NavigatorCommand ContactBasedNavigator::step(double t, const VehicleState& state
   if (local >= m.trajectory->duration()) return m.replan(t, state, "trajectory ended short of the goal");
   if (t - m.last_check >= m.config.collision_check_interval) {
     m.last_check = t;
-    const auto hit = m.replanner.firstCollision(*m.trajectory, local);
+    const auto hit = m.planner.firstCollision(*m.trajectory, local);
     if (hit && *hit - local <= m.config.collision_horizon) {
       ++m.stats.collision_replans;
       return m.replan(t, state, "new depth hits the trajectory");

@@ -28,6 +28,8 @@ struct Simulator::Impl {
     c.volumetric = n.volumetric;
     c.goal_tolerance = n.goal_tolerance;
     c.rest_speed = n.rest_speed;
+    // planning, rest_speed and bounds_margin make up n.motionPlanner(): the baseline plans as the navigator.
+    c.bounds_margin = n.bounds_margin;
     c.collision_check_interval = n.collision_check_interval;
     c.collision_horizon = n.collision_horizon;
     return c;

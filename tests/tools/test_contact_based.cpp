@@ -5,6 +5,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <vector>
+
 using namespace glassnav;
 
 namespace {
@@ -68,6 +71,38 @@ TEST_CASE("ContactBasedNavigator: bump, mark, back off, replan around the mark",
   CHECK(cmd.mode == NavigatorMode::Reached);
 }
 
+TEST_CASE("ContactBasedNavigator: a replan in flight goes through the navigator's planner", "[contact-based]") {
+  ContactBasedNavigator cb(PinholeIntrinsics{}, roomConfig());
+  const Eigen::Vector3d start(1, 0, 1.5), goal(7, 0, 1.5);
+  cb.setGoal(goal);
+  REQUIRE(cb.step(0.0, at(start)).mode == NavigatorMode::Following);
+  // Something appears on the straight line ahead (as new depth would map it).
+  std::vector<Eigen::Vector3d> wall;
+  for (double y = -0.6; y <= 0.6; y += 0.05)
+    for (double z = 1.0; z <= 2.0; z += 0.05) wall.emplace_back(3.5, y, z);
+  REQUIRE(cb.volumetricMap().insertGlassPoints(wall) > 0);
+  // In flight, a little faster than v_m (tracking error): the planner starts from the state clipped to
+  // 0.98 v_m, as the navigator's does, instead of failing on it.
+  VehicleState flying = at({1.5, 0, 1.5});
+  flying.velocity = {1.02, 0, 0};
+  const NavigatorCommand cmd = cb.step(0.25, flying);
+  REQUIRE(cmd.mode == NavigatorMode::Following);
+  REQUIRE(cmd.new_trajectory);
+  CHECK(cb.stats().collision_replans == 1);
+  const MinSnapTrajectory& traj = *cmd.trajectory;
+  CHECK((traj.velocity(0.0) - Eigen::Vector3d(0.98, 0, 0)).norm() < 1e-6);
+  // The moving start's lead leg: straight on for 1.5 braking distances before turning off the line.
+  const Eigen::Vector3d lead = flying.position + Eigen::Vector3d(1.5 * 0.98 * 0.98 / 2.0, 0, 0);
+  double closest = 1e9;
+  for (double t = 0; t <= traj.duration(); t += 0.001) closest = std::min(closest, (traj.position(t) - lead).norm());
+  CHECK(closest < 2e-3);
+  CHECK((traj.position(traj.duration()) - goal).norm() < 1e-6);
+  for (double t = 0; t <= traj.duration(); t += 0.01) {
+    INFO("t = " << t);
+    REQUIRE(cb.volumetricMap().isFree(traj.position(t)));
+  }
+}
+
 TEST_CASE("ContactBasedNavigator: no path means hovering, retried", "[contact-based]") {
   ContactBasedConfig c = roomConfig();
   c.retry_interval = 1.0;
@@ -89,6 +124,9 @@ TEST_CASE("ContactBasedConfig::validate and input errors name the value", "[cont
   ContactBasedConfig c;
   c.mark_radius = 0;
   CHECK_THROWS_WITH(c.validate(), Catch::Contains("ContactBasedConfig.mark_radius"));
+  c = {};
+  c.bounds_margin = -0.1;
+  CHECK_THROWS_WITH(c.validate(), Catch::Contains("ContactBasedConfig.bounds_margin"));
   c = {};
   c.bumper_radius = -1;
   CHECK_THROWS_WITH(ContactBasedNavigator(PinholeIntrinsics{}, c),

@@ -4,12 +4,15 @@
 /// vision is ignored (depth still maps what it sees, so glass stays invisible), the vehicle flies its
 /// standard trajectories at normal speed behind a protective bumper, and a bumper contact stops it. The
 /// region around the contact point is then marked occupied in the volumetric map's glass layer (depth
-/// never clears it), the vehicle backs off and replans. Planning uses the same VolumetricMap and
-/// Replanner as the proposed navigator, so the comparison isolates the contact strategy.
+/// never clears it), the vehicle backs off and replans. Every plan goes through the same MotionPlanner
+/// as the proposed navigator's (bounds-margin retries, moving-start handling, the state clipped to the
+/// limits) over the same kind of VolumetricMap, with the navigator's parameters in the simulator, so the
+/// comparison isolates the contact strategy.
 
 #include "glassnav/geometry/camera.hpp"
 #include "glassnav/map/volumetric_map.hpp"
 #include "glassnav/navigation/navigator.hpp"
+#include "glassnav/planning/motion_planner.hpp"
 #include "glassnav/planning/replanner.hpp"
 
 #include <memory>
@@ -19,19 +22,31 @@ namespace glassnav {
 
 /// Parameters of ContactBasedNavigator.
 struct ContactBasedConfig {
-  double bumper_radius = 0.30;            ///< radius of the protective bumper sphere around the centre [m]
-  double mark_radius = 0.30;              ///< region around a contact point marked occupied [m]
+  /// Radius of the protective bumper sphere around the centre [m]. Tiercel (Mulgaonkar et al. 2020) is
+  /// the source of the strategy only (fly behind a protective cage, map what it hits); the sizes here
+  /// are this project's choice, not the paper's: the bumper encloses the 0.25 m body sphere
+  /// (PlanningConfig::vehicle_radius) with 5 cm to spare, so it meets an obstacle before the body does.
+  double bumper_radius = 0.30;
+  /// Ball around a contact point marked occupied [m]: the bumper's size (this project's choice). A
+  /// contact gives one point of an unseen obstacle; a ball as large as the bumper blocks a patch of it
+  /// about the bumper's width, so that the next plan moves off the contact by that much, not by a voxel.
+  double mark_radius = 0.30;
   double back_off_distance = 0.6;         ///< distance flown back from a contact before replanning [m]
   double goal_tolerance = 0.15;           ///< the goal is reached within this distance [m]
-  double rest_speed = 0.05;               ///< and below this speed [m/s]
+  double rest_speed = 0.05;               ///< and below this speed; a slower start is at rest [m/s]
+  /// MotionPlannerConfig::bounds_margin: A* keeps this far inside the map bounds, with the retries [m].
+  double bounds_margin = 0.1;
   double collision_check_interval = 0.2;  ///< new depth is checked against the trajectory this often [s]
   double collision_horizon = 4.0;         ///< look-ahead of that check [s]
   double retry_interval = 1.0;            ///< while no path is found, replan this often [s]
-  PlanningConfig planning;                ///< dynamics and replanner (the proposed navigator's defaults)
+  PlanningConfig planning = motionPlanningDefaults();  ///< dynamics and replanner (the navigator's defaults)
   VolumetricMapConfig volumetric;         ///< octree, collision radius, bounds
 
   /// Throws glassnav::Error naming the field and value of the first invalid field.
   void validate() const;
+  /// The MotionPlanner configuration: `planning`, `bounds_margin` and `rest_speed`, the facade's other
+  /// parameters at their defaults, as NavigatorConfig::motionPlanner() builds the navigator's.
+  MotionPlannerConfig motionPlanner() const;
 };
 
 /// Counters of the baseline.
