@@ -2,6 +2,7 @@
 #include "glassnav/sim/contact_based.hpp"
 
 #include "glassnav/error.hpp"
+#include "glassnav/navigation/stop.hpp"
 #include "glassnav/planning/time_allocation.hpp"
 
 #include <cmath>
@@ -78,15 +79,17 @@ struct ContactBasedNavigator::Impl {
     start_time = t;
   }
 
-  // Standard trajectory to the goal from the current state; Hovering when there is none.
-  NavigatorCommand replan(double t, const VehicleState& state, const std::string& why) {
+  // Standard trajectory to the goal from the current state; when there is none, braking first from
+  // speed, else Hovering.
+  NavigatorCommand replan(double t, const VehicleState& measured, const std::string& why) {
     last_attempt = t;
     last_check = t;
     ++stats.replans;
+    const VehicleState state = planner.plannable(measured);
     ReplanResult r;
     {
       const ScopedTimer timer(stats.timing.planning);
-      r = planner.planTo(planner.plannable(state), *goal);
+      r = planner.planTo(state, *goal);
     }
     if (r.ok()) {
       mode = NavigatorMode::Following;
@@ -95,11 +98,39 @@ struct ContactBasedNavigator::Impl {
       return command(true, why);
     }
     ++stats.failed_replans;
+    const std::string failed = why + ": " + toString(r.status) + (r.message.empty() ? "" : " (" + r.message + ")");
+    const bool dynamics = r.status == PlanStatus::Infeasible || r.status == PlanStatus::InCollision;
+    if (dynamics && state.velocity.norm() > config.rest_speed) return brake(t, state, failed);
     const bool was_hovering = mode == NavigatorMode::Hovering;
     mode = NavigatorMode::Hovering;
     if (!was_hovering) hover(t, state.position, state.yaw);
-    return command(!was_hovering,
-                   why + ": " + toString(r.status) + (r.message.empty() ? "" : " (" + r.message + ")"));
+    return command(!was_hovering, failed);
+  }
+
+  // No trajectory from this speed, which is not a lack of paths: brake as the navigator does (along the
+  // direction of travel, else a stop planned to the braking point or back here) and plan again from rest
+  // at its end. Hovering on the spot instead would be flown, under perfect tracking, as an instant stop.
+  NavigatorCommand brake(double t, const VehicleState& state, const std::string& why) {
+    StopPlan stop = planStop(state, config.planning, &map, config.rest_speed, config.planning.search.check_step);
+    std::string how = stop.message;
+    if (!stop.verified_free) {
+      for (const Eigen::Vector3d& target : {stop.stop_position, state.position}) {
+        if (!map.isFree(target)) continue;
+        ReplanResult r;
+        {
+          const ScopedTimer timer(stats.timing.planning);
+          r = planner.planStopAt(state, target);
+        }
+        if (!r.ok()) continue;
+        stop.trajectory = std::move(r.trajectory);
+        how = "a planned stop";
+        break;
+      }
+    }
+    mode = NavigatorMode::Following;
+    trajectory = std::make_shared<MinSnapTrajectory>(std::move(stop.trajectory));
+    start_time = t;
+    return command(true, why + "; braking first (" + how + ")");
   }
 
   // Marks the contact region, then flies straight back from it, away from the contact point.

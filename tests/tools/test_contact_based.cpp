@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <string>
 #include <vector>
 
 using namespace glassnav;
@@ -101,6 +102,32 @@ TEST_CASE("ContactBasedNavigator: a replan in flight goes through the navigator'
     INFO("t = " << t);
     REQUIRE(cb.volumetricMap().isFree(traj.position(t)));
   }
+}
+
+TEST_CASE("ContactBasedNavigator: no trajectory from this speed brakes first, as the navigator does",
+          "[contact-based]") {
+  ContactBasedNavigator cb(PinholeIntrinsics{}, roomConfig());
+  cb.setGoal({7, 0, 1.5});
+  REQUIRE(cb.step(0.0, at({1, 0, 1.5})).mode == NavigatorMode::Following);
+  // A wall appears 0.5 m ahead of a vehicle flying at 0.98 m/s (braking takes 0.48 m), with a way round
+  // it at the side: there is a path, but no trajectory from this speed.
+  std::vector<Eigen::Vector3d> wall;
+  for (double y = -3.0; y <= 1.5; y += 0.05)
+    for (double z = 0.0; z <= 3.0; z += 0.05) wall.emplace_back(2.0, y, z);
+  REQUIRE(cb.volumetricMap().insertGlassPoints(wall) > 0);
+  VehicleState flying = at({1.5, 0, 1.5});
+  flying.velocity = {0.98, 0, 0};
+  const NavigatorCommand cmd = cb.step(0.25, flying);
+  INFO(cmd.reason);
+  CHECK(cb.stats().failed_replans == 1);
+  // Not an instant stop on the spot (Hovering): a braking trajectory from the current velocity to rest.
+  REQUIRE(cmd.mode == NavigatorMode::Following);
+  REQUIRE(cmd.new_trajectory);
+  CHECK(cmd.reason.find("braking first") != std::string::npos);
+  const MinSnapTrajectory& traj = *cmd.trajectory;
+  CHECK((traj.velocity(0.0) - flying.velocity).norm() < 1e-6);
+  CHECK(traj.velocity(traj.duration()).norm() < 1e-6);
+  CHECK(traj.duration() > 0.5);
 }
 
 TEST_CASE("ContactBasedNavigator: no path means hovering, retried", "[contact-based]") {
