@@ -42,6 +42,28 @@ function(glassnav_add_library part)
   set_property(GLOBAL PROPERTY GLASSNAV_PART_${part}_FIND "${A_FIND}")
 endfunction()
 
+# glassnav_add_header_library(<part> PARTS <parts> PUBLIC <libs> FIND <packages>) -> INTERFACE target
+# glassnav::<part>: header-only, nothing compiled; exported and found like the compiled parts.
+function(glassnav_add_header_library part)
+  cmake_parse_arguments(A "" "" "PARTS;PUBLIC;FIND" ${ARGN})
+  set(tgt glassnav_${part})
+  add_library(${tgt} INTERFACE)
+  add_library(glassnav::${part} ALIAS ${tgt})
+  set_target_properties(${tgt} PROPERTIES EXPORT_NAME ${part})
+  target_compile_features(${tgt} INTERFACE cxx_std_17)
+  target_include_directories(${tgt} INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  foreach(p IN LISTS A_PARTS)
+    target_link_libraries(${tgt} INTERFACE glassnav::${p})
+  endforeach()
+  target_link_libraries(${tgt} INTERFACE ${A_PUBLIC})
+  install(TARGETS ${tgt} EXPORT glassnav-${part}-targets)
+  install(EXPORT glassnav-${part}-targets NAMESPACE glassnav:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/glassnav)
+  set_property(GLOBAL APPEND PROPERTY GLASSNAV_PARTS ${part})
+  set_property(GLOBAL PROPERTY GLASSNAV_PART_${part}_PARTS "${A_PARTS}")
+  set_property(GLOBAL PROPERTY GLASSNAV_PART_${part}_FIND "${A_FIND}")
+endfunction()
+
 # glassnav_add_tool(<name> SOURCES <files> LINK <libs>)
 function(glassnav_add_tool name)
   cmake_parse_arguments(A "" "" "SOURCES;LINK" ${ARGN})

@@ -1,6 +1,6 @@
 # glassnav::core — Eigen only: planes, RANSAC, 2D polygons, glass surface type.
 glassnav_add_library(core
-  SOURCES plane.cpp ransac.cpp polygon.cpp glass_surface.cpp
+  SOURCES plane.cpp ransac.cpp polygon.cpp glass_surface.cpp collision_checker.cpp
   PUBLIC Eigen3::Eigen
   FIND "Eigen3 3.3 NO_MODULE")
 

@@ -12,6 +12,6 @@ glassnav_add_library(surface_map
 find_package(octomap REQUIRED)
 glassnav_add_library(map
   SOURCES volumetric_map.cpp volumetric_depth.cpp
-  PARTS core polygon planning surface_map
+  PARTS core polygon surface_map
   PUBLIC octomap
   FIND "octomap")

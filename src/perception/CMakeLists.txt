@@ -9,7 +9,7 @@ find_package(ONNX REQUIRED)
 glassnav_add_library(perception
   SOURCES mask_segmenter.cpp boundary.cpp glass_detector.cpp yolo_decode.cpp yolo_seg_segmenter.cpp
           onnx_rewrite.cpp depth_pieces.cpp depth_cue_segmenter.cpp
-  PARTS core
+  PARTS core frame
   PUBLIC opencv_core
   PRIVATE opencv_imgproc opencv_dnn onnx onnx_proto
   FIND "OpenCV REQUIRED COMPONENTS core imgproc dnn" "Protobuf REQUIRED" "ONNX REQUIRED")

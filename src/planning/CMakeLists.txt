@@ -6,7 +6,7 @@
 find_package(NLopt REQUIRED)
 find_package(nlohmann_json 3.2 REQUIRED)
 glassnav_add_library(planning
-  SOURCES planning_config.cpp min_snap.cpp time_allocation.cpp yaw.cpp collision_checker.cpp path_search.cpp
+  SOURCES planning_config.cpp min_snap.cpp time_allocation.cpp yaw.cpp path_search.cpp
           replanner.cpp motion_planner.cpp safety_check.cpp touch_action.cpp waypoints_io.cpp
   PARTS core
   PRIVATE NLopt::nlopt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>

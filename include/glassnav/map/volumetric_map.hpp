@@ -8,7 +8,7 @@
 
 #include "glassnav/geometry/camera.hpp"
 #include "glassnav/geometry/glass_surface.hpp"
-#include "glassnav/planning/collision_checker.hpp"
+#include "glassnav/geometry/collision_checker.hpp"
 
 #include <Eigen/Geometry>
 

@@ -1,4 +1,4 @@
-#include "glassnav/planning/collision_checker.hpp"
+#include "glassnav/geometry/collision_checker.hpp"
 
 #include "glassnav/error.hpp"
 
