@@ -322,6 +322,7 @@ NavigatorCommand Navigator::step(double t, const VehicleState& state) {
   c.start_time = m.start_time;
   c.new_trajectory = m.trajectory_version != version;
   c.touching = m.mode == NavigatorMode::Touching;
+  c.contact_stop_distance = c.touching ? m.config.contact_stop_distance : 0.0;
   c.reason = m.reason;
   return c;
 }

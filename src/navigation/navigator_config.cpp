@@ -94,6 +94,10 @@ void NavigatorConfig::validate() const {
           "must be finite and > 0 m/s");
   require(std::isfinite(ready_tolerance) && ready_tolerance > 0, "NavigatorConfig.ready_tolerance",
           ready_tolerance, "must be finite and > 0 m");
+  require(std::isfinite(contact_stop_distance) && contact_stop_distance > 0 &&
+              contact_stop_distance < planning.touch.start_distance,
+          "NavigatorConfig.contact_stop_distance", contact_stop_distance,
+          "must be finite, > 0 m and below planning.touch.start_distance");
   planning.validate();
   safety.validate();
   volumetric.validate();

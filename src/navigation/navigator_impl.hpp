@@ -181,7 +181,9 @@ struct Navigator::Impl {
   void finishTouchWithoutContact(double t, const VehicleState& state);
   void finishReturn(double t, const VehicleState& state);
   /// Returning to the ready pose of the touch: straight back from rest, after braking when moving.
-  void startReturn(double t, const VehicleState& state, const std::string& why);
+  /// After a contact (`after_contact`) the executor has stopped at the contact pose
+  /// (NavigatorCommand::contact_stop_distance): the return starts there at rest, never toward the pane.
+  void startReturn(double t, const VehicleState& state, const std::string& why, bool after_contact = false);
   void record(TouchOutcome outcome, const Eigen::Vector3d& point, double t);
 
  private:

@@ -32,7 +32,7 @@ void Navigator::Impl::processEvents(double t, const VehicleState& state) {
           ++surface_version;
           record(TouchOutcome::Confirmed, e.point, t);
           touch_confirmed = true;
-          startReturn(t, state, detail::concat("surface ", id, " confirmed by contact"));
+          startReturn(t, state, detail::concat("surface ", id, " confirmed by contact"), true);
         } else if (mode == NavigatorMode::Returning && touch_confirmed) {
           ++stats.ignored_events;  // the other module on the same pane
         } else {
@@ -108,8 +108,15 @@ void Navigator::Impl::finishTouchWithoutContact(double t, const VehicleState& st
   decide(t, state, why);
 }
 
-void Navigator::Impl::startReturn(double t, const VehicleState& state, const std::string& why) {
-  const VehicleState s = plannable(state);
+void Navigator::Impl::startReturn(double t, const VehicleState& state, const std::string& why,
+                                   bool after_contact) {
+  VehicleState s = plannable(state);
+  if (after_contact) {
+    // Braking from the reported speed would carry on into the pane the executor has stopped at.
+    s.velocity.setZero();
+    s.acceleration.setZero();
+    s.yaw_rate = 0.0;
+  }
   if (s.velocity.norm() > config.rest_speed) {
     // From a moving start the time allocation stretches the return and lets it drift on along the
     // touch direction (possibly through the pane); from rest it is a straight line back.

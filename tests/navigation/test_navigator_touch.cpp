@@ -156,3 +156,38 @@ TEST_CASE("a contact outside a touch marks an obstacle; release events are count
   ContactEvent bad = event(ContactEventType::Contact, f.t, 7);
   CHECK_THROWS_WITH(nav.addContactEvent(bad, f.bodyPose()), Catch::Contains("module"));
 }
+
+TEST_CASE("after a contact the command holds the contact pose and returns, never toward the pane") {
+  Navigator nav(testIntrinsics(), testConfig(kCorridor));
+  nav.addDetections({closingPane()});
+  Flight f(nav, kStart);
+  nav.setGoal(kGoal);
+  REQUIRE(f.runUntil([](const Flight& g) { return g.command.mode == NavigatorMode::Touching; }, 30.0));
+  // While touching the command states the executor's duty at the first contact.
+  CHECK(f.command.touching);
+  CHECK(f.command.contact_stop_distance == nav.config().contact_stop_distance);
+  const TouchAction a = *nav.currentTouch();
+  f.runUntil([](const Flight&) { return false; }, 1.0);
+  // The contact is reported while the state the step sees still moves toward the pane at v_touch (an
+  // executor a step late): the next command must not carry on into the pane to brake.
+  REQUIRE(f.state.velocity.dot(-a.normal) > 0.1);
+  nav.addContactEvent(event(ContactEventType::Contact, f.t), f.bodyPose());
+  const NavigatorCommand cmd = nav.step(f.t, f.state);
+  REQUIRE(cmd.mode == NavigatorMode::Returning);
+  REQUIRE(cmd.new_trajectory);
+  CHECK(cmd.contact_stop_distance == 0.0);
+  const MinSnapTrajectory& tr = *cmd.trajectory;
+  CHECK((tr.position(0.0) - f.state.position).norm() < 1e-9);
+  CHECK(tr.velocity(0.0).norm() < 1e-9);
+  for (double tau = 0.0; tau <= tr.duration(); tau += 0.01) {
+    CAPTURE(tau);
+    CHECK(tr.velocity(tau).dot(-a.normal) <= 1e-9);
+    CHECK((tr.position(tau) - a.target).dot(a.normal) >= (f.state.position - a.target).dot(a.normal) - 1e-9);
+  }
+  CHECK((tr.position(tr.duration()) - a.ready_position).norm() < 0.02);
+  REQUIRE(nav.stats().touches.size() == 1);
+  CHECK(nav.stats().touches[0].outcome == TouchOutcome::Confirmed);
+  NavigatorConfig bad = testConfig(kCorridor);
+  bad.contact_stop_distance = 0.0;
+  CHECK_THROWS_WITH(bad.validate(), Catch::Contains("contact_stop_distance"));
+}

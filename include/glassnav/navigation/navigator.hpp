@@ -116,6 +116,11 @@ struct NavigatorConfig {
   /// approach is replanned when its target surface's ready pose moved by more (new detections), and an
   /// unreachable verdict is dropped once the surface's centroid moved by more [m].
   double ready_tolerance = 0.3;
+  /// The executor's duty at the first contact of a touch (NavigatorCommand::contact_stop_distance): stop
+  /// within this distance of the pose at the contact and hold. The flex modules reach 0.10 m past the
+  /// 0.25 m safety sphere (ContactGeometryConfig tips at 0.35 m); stopping within half of that keeps the
+  /// body off the pane with the modules bent, not broken [m].
+  double contact_stop_distance = 0.05;
   /// Dynamics, replanner, safety check, touch action (tab:params). The touch target is set by
   /// `policy` (Paper: Centroid, Smart: Crossing); planning.touch.target is overridden. Defaults are
   /// the planning module's except time_allocation.max_scaling_iterations = 4
@@ -145,6 +150,12 @@ struct NavigatorCommand {
   bool new_trajectory = false;  ///< true when this step replaced the previous trajectory
   /// During Touching: the executor stops the touch at the first contact (report it with addContact).
   bool touching = false;
+  /// With `touching`: at the first contact the executor must stop the vehicle within this distance of
+  /// its pose at the contact and hold there until the next command (NavigatorConfig::
+  /// contact_stop_distance). The command after the contact is the return to the ready pose, planned from
+  /// that pose at rest: it never moves toward the pane, even when the step that reports it still sees
+  /// the vehicle moving; 0 when not touching [m].
+  double contact_stop_distance = 0.0;
   std::string reason;  ///< why the last replan or mode change happened (for logs)
 };
 
