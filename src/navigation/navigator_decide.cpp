@@ -45,59 +45,16 @@ bool Navigator::Impl::reconsiderUnreachable() {
   return any;
 }
 
-namespace {
-
-// Distance from `p` to the nearest occupied (or glass) voxel centre, searched up to `limit` [m].
-double voxelClearance(const VolumetricMap& map, const Eigen::Vector3d& p, double limit) {
-  const double res = map.config().resolution;
-  const int n = static_cast<int>(std::ceil(limit / res)) + 1;
-  double best = limit;
-  const Eigen::Vector3d base = ((p / res).array().floor() + 0.5).matrix() * res;  // p's voxel centre
-  for (int i = -n; i <= n; ++i)
-    for (int j = -n; j <= n; ++j)
-      for (int k = -n; k <= n; ++k) {
-        const Eigen::Vector3d c = base + res * Eigen::Vector3d(i, j, k);
-        const double d = (c - p).norm();
-        if (d < best && map.state(c) == VoxelState::Occupied) best = d;
-      }
-  return best;
-}
-
-}  // namespace
-
 bool Navigator::Impl::stepOut(double t, const VehicleState& state, const std::set<int>& blocked,
                               const std::string& why) {
-  // The map's clearance (collision_radius + res/2 around voxel centres) is wider than the vehicle's
-  // safety sphere: a vehicle that braked to rest inside it is not in danger, but no plan can start there.
-  const double res = vmap.config().resolution;
-  const double body = config.planning.vehicle_radius + 0.5 * res;
-  const double reach = vmap.config().collision_radius + 2.0 * res;
-  if (voxelClearance(vmap, state.position, body + res) < body) return false;  // really too close
+  // Really too close (stepOutTarget says so too): leave the obstacle set as it is.
+  const double body = config.planning.vehicle_radius + 0.5 * vmap.config().resolution;
+  if (voxelClearance(vmap, state.position, body + vmap.config().resolution) < body) return false;
   configureObstacles(blocked);
-  // Along each of the 26 lattice directions, march outward while the vehicle's own sphere stays clear of
-  // mapped voxels; the first free point is that direction's candidate. The nearest candidate wins, ties
-  // by clearance.
-  const double step = 0.5 * res;
-  const int steps = static_cast<int>(std::floor(reach / step + 1e-9));
-  std::optional<Eigen::Vector3d> best;
-  int best_s = 0;
-  double best_clearance = 0.0;
-  for (int i = -1; i <= 1; ++i)
-    for (int j = -1; j <= 1; ++j)
-      for (int k = -1; k <= 1; ++k) {
-        if (i == 0 && j == 0 && k == 0) continue;
-        const Eigen::Vector3d u = Eigen::Vector3d(i, j, k).normalized();
-        for (int s = 1; s <= steps && (!best || s <= best_s); ++s) {
-          const Eigen::Vector3d p = state.position + (s * step) * u;
-          if (voxelClearance(vmap, p, body + res) < body) break;
-          if (!obstacles.isFree(p)) continue;
-          const double c = voxelClearance(vmap, p, reach + res);
-          if (!best || s < best_s || c > best_clearance) best = p, best_s = s, best_clearance = c;
-          break;
-        }
-      }
+  const std::optional<Eigen::Vector3d> best =
+      stepOutTarget(vmap, obstacles, state.position, config.planning.vehicle_radius);
   if (best) {
-    const double d = best_s * step;
+    const double d = (*best - state.position).norm();
     TrajectoryResult out = generateTrajectory({state.position, *best}, {}, {}, config.planning.limits,
                                               config.planning.time_allocation);
     if (!out.ok()) return false;

@@ -85,4 +85,47 @@ StopPlan planStop(const VehicleState& state, const PlanningConfig& config, const
   return *fallback;
 }
 
+double voxelClearance(const VolumetricMap& map, const Eigen::Vector3d& p, double limit) {
+  const double res = map.config().resolution;
+  const int n = static_cast<int>(std::ceil(limit / res)) + 1;
+  double best = limit;
+  const Eigen::Vector3d base = ((p / res).array().floor() + 0.5).matrix() * res;  // p's voxel centre
+  for (int i = -n; i <= n; ++i)
+    for (int j = -n; j <= n; ++j)
+      for (int k = -n; k <= n; ++k) {
+        const Eigen::Vector3d c = base + res * Eigen::Vector3d(i, j, k);
+        const double d = (c - p).norm();
+        if (d < best && map.state(c) == VoxelState::Occupied) best = d;
+      }
+  return best;
+}
+
+std::optional<Eigen::Vector3d> stepOutTarget(const VolumetricMap& map, const CollisionChecker& free,
+                                             const Eigen::Vector3d& position, double vehicle_radius) {
+  const double res = map.config().resolution;
+  const double body = vehicle_radius + 0.5 * res;
+  const double reach = map.config().collision_radius + 2.0 * res;
+  if (voxelClearance(map, position, body + res) < body) return std::nullopt;  // really too close
+  const double step = 0.5 * res;
+  const int steps = static_cast<int>(std::floor(reach / step + 1e-9));
+  std::optional<Eigen::Vector3d> best;
+  int best_s = 0;
+  double best_clearance = 0.0;
+  for (int i = -1; i <= 1; ++i)
+    for (int j = -1; j <= 1; ++j)
+      for (int k = -1; k <= 1; ++k) {
+        if (i == 0 && j == 0 && k == 0) continue;
+        const Eigen::Vector3d u = Eigen::Vector3d(i, j, k).normalized();
+        for (int s = 1; s <= steps && (!best || s <= best_s); ++s) {
+          const Eigen::Vector3d p = position + (s * step) * u;
+          if (voxelClearance(map, p, body + res) < body) break;
+          if (!free.isFree(p)) continue;
+          const double c = voxelClearance(map, p, reach + res);
+          if (!best || s < best_s || c > best_clearance) best = p, best_s = s, best_clearance = c;
+          break;
+        }
+      }
+  return best;
+}
+
 }  // namespace glassnav

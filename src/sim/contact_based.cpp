@@ -101,6 +101,24 @@ struct ContactBasedNavigator::Impl {
     const std::string failed = why + ": " + toString(r.status) + (r.message.empty() ? "" : " (" + r.message + ")");
     const bool dynamics = r.status == PlanStatus::Infeasible || r.status == PlanStatus::InCollision;
     if (dynamics && state.velocity.norm() > config.rest_speed) return brake(t, state, failed);
+    // Backed off (or braked) to rest inside the map's clearance of a mark: step out as the navigator
+    // does, else no plan could ever start here again.
+    if (r.status == PlanStatus::StartBlocked && state.velocity.norm() <= config.rest_speed) {
+      if (const auto out = stepOutTarget(map, map, state.position, config.planning.vehicle_radius)) {
+        TrajectoryResult step = generateTrajectory({state.position, *out}, {}, {}, config.planning.limits,
+                                                   config.planning.time_allocation);
+        if (step.ok()) {
+          ++stats.step_outs;
+          step.trajectory.setYaw(YawProfile::constant(state.yaw, step.trajectory.duration()));
+          // Flown like a back-off (Returning: not checked against depth, it starts inside the
+          // clearance by definition); its end plans again.
+          mode = NavigatorMode::Returning;
+          trajectory = std::make_shared<MinSnapTrajectory>(std::move(step.trajectory));
+          start_time = t;
+          return command(true, failed + "; within the map's clearance: stepping out");
+        }
+      }
+    }
     const bool was_hovering = mode == NavigatorMode::Hovering;
     mode = NavigatorMode::Hovering;
     if (!was_hovering) hover(t, state.position, state.yaw);

@@ -147,6 +147,31 @@ TEST_CASE("ContactBasedNavigator: no path means hovering, retried", "[contact-ba
   CHECK(cb.stats().failed_replans == 2);
 }
 
+TEST_CASE("ContactBasedNavigator: at rest inside the map's clearance it steps out, then plans", "[contact-based]") {
+  ContactBasedNavigator cb(PinholeIntrinsics{}, roomConfig());
+  // A wall of voxels at x ∈ [2.0, 2.1]: the vehicle at x = 1.72 is clear of it by more than its 0.25 m sphere plus half a
+  // voxel, but inside the map's 0.30 m clearance, so no plan can start there.
+  std::vector<Eigen::Vector3d> wall;
+  for (double y = -1.0; y <= 1.0; y += 0.05)
+    for (double z = 0.5; z <= 2.5; z += 0.05) wall.emplace_back(2.0, y, z);
+  REQUIRE(cb.volumetricMap().insertGlassPoints(wall) > 0);
+  const Eigen::Vector3d p(1.72, 0.0, 1.5);  // 0.33 m from the wall voxels' centres (x = 2.05)
+  REQUIRE_FALSE(cb.volumetricMap().isFree(p));
+  cb.setGoal({1.0, 2.5, 1.5});
+  NavigatorCommand cmd = cb.step(0.0, at(p));
+  INFO(cmd.reason);
+  REQUIRE(cmd.mode == NavigatorMode::Returning);
+  CHECK(cmd.reason.find("stepping out") != std::string::npos);
+  CHECK(cb.stats().step_outs == 1);
+  const Eigen::Vector3d out = cmd.trajectory->position(cmd.trajectory->duration());
+  CHECK(cb.volumetricMap().isFree(out));
+  CHECK(out.x() < p.x());  // away from the wall
+  CHECK((out - p).norm() < 0.5);
+  // At its end a plan starts from there.
+  cmd = cb.step(cmd.trajectory->duration() + 0.01, at(out));
+  CHECK(cmd.mode == NavigatorMode::Following);
+}
+
 TEST_CASE("ContactBasedConfig::validate and input errors name the value", "[contact-based]") {
   ContactBasedConfig c;
   c.mark_radius = 0;

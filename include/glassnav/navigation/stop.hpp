@@ -3,9 +3,11 @@
 /// Stopping and holding: what the navigator commands when no feasible path remains
 /// (subsec:exp_two_glass: "the vehicle stops and hovers safely") or when its goal is dropped.
 
+#include "glassnav/map/volumetric_map.hpp"
 #include "glassnav/planning/collision_checker.hpp"
 #include "glassnav/planning/replanner.hpp"
 
+#include <optional>
 #include <string>
 
 namespace glassnav {
@@ -31,5 +33,19 @@ struct StopPlan {
 /// stop position afterwards at the current yaw. Bounded work: at most 16 candidate segments.
 StopPlan planStop(const VehicleState& state, const PlanningConfig& config, const CollisionChecker* checker,
                   double rest_speed = 0.05, double check_step = 0.05);
+
+/// Distance from `p` [m] to the nearest occupied (or glass) voxel centre of `map`, searched up to
+/// `limit` [m] (returned when nothing is nearer).
+double voxelClearance(const VolumetricMap& map, const Eigen::Vector3d& p, double limit);
+
+/// Where a vehicle at rest inside the map's clearance but physically clear steps out to, so that a plan
+/// can start again. The map's clearance (collision_radius + res/2 round voxel centres) is wider than the
+/// vehicle's sphere: braked to rest in it late, the vehicle is not in danger, yet no plan starts there.
+/// Along each of the 26 lattice directions it marches outward in half voxels, up to collision_radius +
+/// 2 voxels, while the sphere of `vehicle_radius` + res/2 stays clear of mapped voxels; the first point
+/// `free` accepts is that direction's candidate; the nearest wins, ties by clearance. Nothing when the
+/// vehicle is really too close (inside that sphere) or no direction leads out.
+std::optional<Eigen::Vector3d> stepOutTarget(const VolumetricMap& map, const CollisionChecker& free,
+                                             const Eigen::Vector3d& position, double vehicle_radius);
 
 }  // namespace glassnav

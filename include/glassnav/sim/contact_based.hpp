@@ -56,11 +56,12 @@ struct ContactBasedStats {
   int collision_replans = 0;  ///< replans because new depth hit the trajectory [-]
   int bumper_contacts = 0;    ///< contacts reported by the bumper [-]
   long marked_voxels = 0;     ///< voxels marked occupied around contact points [-]
+  int step_outs = 0;          ///< straight moves out of the map's clearance before a plan (stepOutTarget) [-]
   NavigatorTiming timing;     ///< where its time went (no detection, no surface map) [s]
 };
 
 /// The baseline's navigator: the same step()/NavigatorCommand contract as Navigator (modes Following,
-/// also while braking from a speed no trajectory starts from; Returning while backing off; Hovering
+/// also while braking from a speed no trajectory starts from; Returning while backing off or stepping out of the map's clearance; Hovering
 /// without a path; Reached). Not thread-safe: call from one loop.
 class ContactBasedNavigator {
  public:
