@@ -77,6 +77,7 @@ CommittedSafety::CommittedSafety(const VolumetricMap& map, const PlanningConfig&
   require(std::isfinite(rest_speed) && rest_speed >= 0, "CommittedSafety rest_speed", rest_speed,
           "must be finite and >= 0 m/s");
   radius_ = planning_.vehicle_radius;
+  observed_radius_ = std::max(radius_, map_.config().collision_radius);
   res_ = map_.config().resolution;
 }
 
@@ -165,7 +166,7 @@ bool CommittedSafety::isSafe(const Eigen::Vector3d& p, const std::vector<GlassSu
     return false;
   }
   bool observed = true;
-  forSphere(p, radius_, [&](long x, long y, long z) {
+  forSphere(p, observed_radius_, [&](long x, long y, long z) {
     if (observedFree(x, y, z)) return true;
     observed = false;
     if (unobserved) *unobserved = Eigen::Vector3d((x + 0.5) * res_, (y + 0.5) * res_, (z + 0.5) * res_);

@@ -214,9 +214,11 @@ TEST_CASE("turnOnSpot turns a full circle in place within the yaw limits") {
 }
 
 TEST_CASE("The take-off assumption is a flat cylinder: beside the body, not above it") {
-  const VolumetricMap map(mapConfig(5.0));  // nothing observed
+  VolumetricMapConfig mc = mapConfig(5.0);
+  mc.collision_radius = 0.01;
+  const VolumetricMap map(mc);  // nothing observed
   PlanningConfig pc;
-  pc.vehicle_radius = 0.01;  // a sphere of one voxel centre: isSafe looks up exactly that voxel
+  pc.vehicle_radius = 0.01;  // with the map's radius: a sphere of one voxel centre, isSafe looks up that voxel
   CommittedSafetyConfig sc;  // 0.5 m radius, 0.35 m half height
   CommittedSafety rule(map, pc, sc);
   const Eigen::Vector3d start(0.05, 0.05, 1.05);  // a voxel centre
@@ -236,6 +238,30 @@ TEST_CASE("The take-off assumption is a flat cylinder: beside the body, not abov
   CHECK(rule.sweptVoxelCount() == 81u * 7u);
   sc.initial_free_half_height = -0.1;
   CHECK_THROWS_WITH(CommittedSafety(map, pc, sc), Catch::Contains("initial_free_half_height"));
+}
+
+TEST_CASE("The observed sphere is the map's collision sphere: no unknown voxel it could later see occupied") {
+  // Vehicle radius 0.25 m, map clearance 0.30 m: a voxel whose centre is 0.33 m away is outside the body
+  // sphere (0.25 + res/2) but inside the map's (0.30 + res/2). Left unknown, a verified backup through
+  // it would be taken away mid-flight once that voxel is seen occupied.
+  VolumetricMapConfig mc = mapConfig(5.0);
+  mc.collision_radius = 0.30;
+  const VolumetricMap map(mc);
+  PlanningConfig pc;
+  pc.vehicle_radius = 0.25;
+  CommittedSafety rule(map, pc, CommittedSafetyConfig{});
+  CHECK(rule.observedRadius() == Approx(0.30));
+  const Eigen::Vector3d p(2.05, 0.05, 1.05);  // a voxel centre
+  rule.markFree(p, 0.25);                    // what sweeping the body there marks
+  std::string problem;
+  Eigen::Vector3d unobserved = Eigen::Vector3d::Zero();
+  CHECK_FALSE(rule.isSafe(p, {}, -1, &problem, &unobserved));
+  CHECK(problem.find("unobserved") != std::string::npos);
+  const double d = (unobserved - p).norm();
+  CHECK(d > 0.25 + 0.05);
+  CHECK(d <= 0.30 + 0.05 + 1e-9);
+  rule.markFree(p, 0.30);
+  CHECK(rule.isSafe(p, {}));
 }
 
 // ---------------------------------------------------------------------------------------------------

@@ -79,6 +79,11 @@ class CommittedSafety {
 
   const CommittedSafetyConfig& config() const { return config_; }
   double vehicleRadius() const { return radius_; }
+  /// The sphere that must be observed free round each sample: the larger of the vehicle radius and the
+  /// map's collision_radius. The map calls a point blocked when an occupied voxel centre lies within
+  /// collision_radius + res/2; a voxel of that sphere still unknown when a backup is verified could be
+  /// seen occupied a moment later and take the verified backup away mid-flight [m].
+  double observedRadius() const { return observed_radius_; }
 
   /// The vehicle's body was centred at `position` [m]: the voxels of its sphere count as observed free.
   void markSwept(const Eigen::Vector3d& position);
@@ -92,8 +97,8 @@ class CommittedSafety {
   void clearSwept();
   size_t sweptVoxelCount() const { return swept_.size(); }
 
-  /// True when the sphere at `p` is free in the map, every voxel whose centre lies within the vehicle
-  /// radius + res/2 of `p` is observed free or swept (the same voxels markSwept(p) marks), and `p` is farther than the vehicle radius from
+  /// True when the sphere at `p` is free in the map, every voxel whose centre lies within observedRadius()
+  /// + res/2 of `p` is observed free or swept, and `p` is farther than the vehicle radius from
   /// every surface polygon in `surfaces` except the one with id `exempt`. Sets `problem` when not.
   /// `unobserved`, when given, gets the centre of the unobserved voxel that failed it [m].
   bool isSafe(const Eigen::Vector3d& p, const std::vector<GlassSurface>& surfaces, int exempt = -1,
@@ -120,6 +125,7 @@ class CommittedSafety {
   CommittedSafetyConfig config_;
   double rest_speed_;
   double radius_;
+  double observed_radius_;
   double res_;
   std::unordered_set<std::uint64_t> swept_;
   mutable std::unordered_map<std::uint64_t, bool> memo_;
