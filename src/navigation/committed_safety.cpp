@@ -120,7 +120,12 @@ void CommittedSafety::markFree(const Eigen::Vector3d& position, double radius) {
 
 void CommittedSafety::markTakeOff(const Eigen::Vector3d& position) {
   if (!position.allFinite()) fail("CommittedSafety::markTakeOff: position must be finite");
-  const double r = config_.initial_free_radius, h = config_.initial_free_half_height;
+  // The half height covers the observed sphere (not only the body's) plus a voxel, as the default does
+  // for the body: otherwise no first move up or down could ever be verified (0 still assumes nothing).
+  const double r = config_.initial_free_radius;
+  const double h = config_.initial_free_half_height > 0
+                       ? std::max(config_.initial_free_half_height, observed_radius_ + res_)
+                       : 0.0;
   const double r2 = r * r + 1e-12;
   long lo[3], hi[3];
   for (int a = 0; a < 3; ++a) {

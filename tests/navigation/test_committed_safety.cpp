@@ -421,3 +421,21 @@ TEST_CASE("The navigator counts the detector's rejections by reason") {
   CHECK(nav.surfaces().surfaces().empty());
   CHECK(nav.volumetricMap().state(T * Eigen::Vector3d(0.0, 0.0, 1.5)) == VoxelState::Free);
 }
+
+TEST_CASE("The take-off cylinder covers the observed sphere plus a voxel vertically") {
+  VolumetricMapConfig mc = mapConfig(5.0);
+  mc.collision_radius = 0.30;  // the simulator's: the observed sphere reaches 0.35 m
+  const VolumetricMap map(mc);
+  PlanningConfig pc;
+  pc.vehicle_radius = 0.25;
+  CommittedSafety rule(map, pc, CommittedSafetyConfig{});
+  const Eigen::Vector3d start(0.05, 0.05, 1.05);  // a voxel centre
+  rule.markTakeOff(start);
+  // At rest at the start, and a voxel's move down or up, are verified: the cylinder reaches 0.40 m.
+  CHECK(rule.isSafe(start, {}));
+  CHECK(rule.isSafe(start + Eigen::Vector3d(0, 0, -0.05), {}));
+  CHECK(rule.isSafe(start + Eigen::Vector3d(0, 0, 0.05), {}));
+  CHECK_FALSE(rule.isSafe(start + Eigen::Vector3d(0, 0, 0.25), {}));
+  // 81 columns within 0.5 m; centres within 0.40 m vertically: 9 of them (the body's 0.35 m: 7).
+  CHECK(rule.sweptVoxelCount() == 81u * 9u);
+}

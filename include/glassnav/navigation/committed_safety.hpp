@@ -47,7 +47,9 @@ struct CommittedSafetyConfig {
   /// no first move could be verified without it. The defaults cover that blind zone for the body and
   /// nothing more: the body's sphere plus a voxel vertically, so that a climb is never assumed clear
   /// (it must be observed, e.g. after looking back) and an obstacle above the take-off position that is
-  /// more than 0.35 m over the body's centre is never assumed away. It must be true of the take-off
+  /// more than 0.35 m over the body's centre is never assumed away. Where the observed sphere
+  /// (observedRadius(): the map's collision radius) is larger than the body's, markTakeOff raises it to
+  /// that sphere plus a voxel (0.40 m with the simulator's 0.30 m). It must be true of the take-off
   /// site; 0 assumes nothing.
   double initial_free_half_height = 0.35;
   /// The vehicle looks round (a full turn on the spot) at most once within this distance of a place
@@ -90,8 +92,8 @@ class CommittedSafety {
   /// Voxels whose centre lies within `radius` + res/2 [m] of `position` count as observed free.
   void markFree(const Eigen::Vector3d& position, double radius);
   /// The take-off assumption at the vehicle's first position: voxels whose centre lies within the
-  /// vertical cylinder of CommittedSafetyConfig::initial_free_radius and initial_free_half_height
-  /// round `position` count as observed free.
+  /// vertical cylinder of CommittedSafetyConfig::initial_free_radius and initial_free_half_height (at
+  /// least observedRadius() + res when it is not 0) round `position` count as observed free.
   void markTakeOff(const Eigen::Vector3d& position);
   /// Forgets every swept voxel (a new flight).
   void clearSwept();
