@@ -162,22 +162,22 @@ int main(int argc, char** argv) {
       // was when the module bent, which the estimator reports a little later.
       while (!pending.empty()) {
         const ContactEvent& e = pending.front();
+        bool wait = false, posed = false;
         std::optional<Eigen::Isometry3d> T_world_body;
-        bool wait = false;
         {
           const std::lock_guard<std::mutex> lock(shared.poses_mutex);
           T_world_body = shared.poses.at(e.t);
           const auto newest = shared.poses.newest();
           wait = !T_world_body && (!newest || *newest < e.t) && shared.now() - e.t < kMaxPoseWait;
+          if (!wait) posed = nav.addContactEvent(e, shared.poses);  // the pose at the event's time
         }
         if (wait) break;
         contacts += e.type == ContactEventType::Contact;
         releases += e.type == ContactEventType::Release;
         faults += e.type == ContactEventType::Fault;
-        if (!T_world_body) {  // before the first pose, in a gap, or never covered: never a guessed pose
+        if (!posed) {  // before the first pose, in a gap, or never covered: never a guessed pose
           ++without_pose;
         } else {
-          nav.addContactEvent(e, *T_world_body);
           std::printf("contact event: %s on module %d at t = %.3f s, body at (%.2f, %.2f, %.2f)\n",
                       std::string(toString(e.type)).c_str(), e.module, e.t, T_world_body->translation().x(),
                       T_world_body->translation().y(), T_world_body->translation().z());

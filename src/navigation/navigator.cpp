@@ -237,6 +237,16 @@ void Navigator::addContactEvent(const ContactEvent& event, const Eigen::Isometry
   impl_->pending.push_back(e);
 }
 
+bool Navigator::addContactEvent(const ContactEvent& event, const PoseBuffer& poses) {
+  const std::optional<Eigen::Isometry3d> T_world_body = poses.at(event.t);
+  if (!T_world_body) {
+    ++impl_->stats.events_without_pose;
+    return false;
+  }
+  addContactEvent(event, *T_world_body);
+  return true;
+}
+
 NavigatorCommand Navigator::step(double t, const VehicleState& state) {
   Impl& m = *impl_;
   const ScopedTimer total(m.stats.timing.total);

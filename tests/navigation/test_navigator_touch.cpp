@@ -191,3 +191,23 @@ TEST_CASE("after a contact the command holds the contact pose and returns, never
   bad.contact_stop_distance = 0.0;
   CHECK_THROWS_WITH(bad.validate(), Catch::Contains("contact_stop_distance"));
 }
+
+TEST_CASE("addContactEvent with a pose history: the pose at the event's time, or counted without one") {
+  Navigator nav(testIntrinsics(), testConfig(kCorridor));
+  PoseBuffer poses;
+  const auto body = [](double x) { return TouchActionPlanner::bodyPose(Eigen::Vector3d(x, 0, 1.2), 0.0); };
+  poses.add(1.0, body(1.0));
+  poses.add(1.05, body(1.1));
+  // At t = 1.025 the body was at x = 1.05: module 0's tip is 0.35 m ahead of it.
+  CHECK(nav.addContactEvent(event(ContactEventType::Contact, 1.025), poses));
+  CHECK_FALSE(nav.addContactEvent(event(ContactEventType::Contact, 1.2), poses));  // after the newest pose
+  CHECK_FALSE(nav.addContactEvent(event(ContactEventType::Contact, 0.5), poses));  // before the oldest
+  CHECK(nav.stats().events_without_pose == 2);
+  Flight f(nav, kStart);
+  nav.setGoal(kGoal);
+  const long before = static_cast<long>(nav.volumetricMap().glassVoxelCount());
+  f.once();
+  CHECK(nav.stats().unexpected_contacts == 1);
+  CHECK(static_cast<long>(nav.volumetricMap().glassVoxelCount()) == before + 1);
+  CHECK(nav.volumetricMap().state(Eigen::Vector3d(1.05 + 0.35, 0.10, 1.2)) == VoxelState::Occupied);
+}

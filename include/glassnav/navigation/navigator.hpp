@@ -13,6 +13,7 @@
 #include "glassnav/contact/contact_geometry.hpp"
 #include "glassnav/map/glass_surface_map.hpp"
 #include "glassnav/map/volumetric_map.hpp"
+#include "glassnav/geometry/pose_buffer.hpp"
 #include "glassnav/navigation/committed_safety.hpp"
 #include "glassnav/navigation/timing.hpp"
 #include "glassnav/perception/glass_detector.hpp"
@@ -190,6 +191,9 @@ struct NavigatorStats {
   /// Contact events outside a touch segment: the contact point joins the glass layer as an obstacle [-].
   int unexpected_contacts = 0;
   int ignored_events = 0;  ///< Release events and Contact events after the touch's first one [-]
+  /// Events addContactEvent(event, poses) dropped because the pose history did not cover their time
+  /// (before its oldest pose, after its newest, or in a gap): counted, never given a guessed pose [-].
+  int events_without_pose = 0;
   int faults = 0;          ///< Fault events [-]
   /// Stops whose braking path could not be verified in observed free space (issue 14's last resort):
   /// the committed-safe rule found no safe plan and no safe backup [-].
@@ -237,6 +241,11 @@ class Navigator {
   /// Touching confirms the target (contact point from ContactGeometry); a Fault during Touching aborts
   /// the touch (surface unresolved); Recovered allows unresolved surfaces to be touched again.
   void addContactEvent(const ContactEvent& event, const Eigen::Isometry3d& T_world_body);
+  /// The same with the body pose taken from the caller's pose history at the event's time
+  /// (PoseBuffer::at(event.t), in the same clock). Returns false, and counts the event in
+  /// NavigatorStats::events_without_pose, when the history does not cover that time: a caller whose
+  /// estimator lags may hold the event until it does (examples/06_serial_adc_loop.cpp).
+  bool addContactEvent(const ContactEvent& event, const PoseBuffer& poses);
 
   /// Advances the state machine at time `t` [s] with the vehicle's current state: replans, runs the
   /// safety check, starts and finishes touch actions. Never throws for planning outcomes.
