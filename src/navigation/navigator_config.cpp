@@ -61,11 +61,7 @@ PlanningConfig navigatorPlanningDefaults() {
 }
 
 MotionPlannerConfig NavigatorConfig::motionPlanner() const {
-  MotionPlannerConfig c;
-  c.planning = planning;
-  c.bounds_margin = bounds_margin;
-  c.rest_speed = rest_speed;
-  return c;
+  return motionPlannerConfig(planning, bounds_margin, rest_speed);
 }
 
 void NavigatorConfig::validate() const {

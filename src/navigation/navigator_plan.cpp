@@ -36,24 +36,8 @@ void Navigator::Impl::brake(double t, const VehicleState& state, const std::set<
     return;
   }
   configureObstacles(ids);
-  StopPlan stop =
-      planStop(state, config.planning, &obstacles, config.rest_speed, config.planning.search.check_step);
+  const StopPlan stop = brakeToRest(state, obstacles, planner, config.rest_speed, stats.timing.planning);
   how = stop.message;
-  if (!stop.verified_free) {
-    // Straight on is not free: a planned (collision-checked) stop at the braking point, or back here.
-    for (const Eigen::Vector3d& target : {stop.stop_position, state.position}) {
-      if (!obstacles.isFree(target)) continue;
-      ReplanResult r;
-      {
-        const ScopedTimer timer(stats.timing.planning);
-        r = planner.planStopAt(state, target);
-      }
-      if (!r.ok()) continue;
-      stop.trajectory = std::move(r.trajectory);
-      how = "a planned stop";
-      break;
-    }
-  }
   if (config.safety.enabled) {
     ++stats.last_resort_stops;
     how = "last resort, not verified in observed free space: " + how;

@@ -1,6 +1,7 @@
 #include "glassnav/navigation/stop.hpp"
 
 #include "glassnav/error.hpp"
+#include "glassnav/navigation/timing.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -83,6 +84,27 @@ StopPlan planStop(const VehicleState& state, const PlanningConfig& config, const
   fallback->message += fallback->within_limits ? " (its path is not verified free)"
                                                : " (exceeds the dynamics limits: the least excess found)";
   return *fallback;
+}
+
+StopPlan brakeToRest(const VehicleState& state, const CollisionChecker& checker, MotionPlanner& planner,
+                     double rest_speed, double& planning_seconds) {
+  const PlanningConfig& pc = planner.config().planning;
+  StopPlan stop = planStop(state, pc, &checker, rest_speed, pc.search.check_step);
+  if (stop.verified_free) return stop;
+  // Straight on is not free: a planned (collision-checked) stop at the braking point, or back here.
+  for (const Eigen::Vector3d& target : {stop.stop_position, state.position}) {
+    if (!checker.isFree(target)) continue;
+    ReplanResult r;
+    {
+      const ScopedTimer timer(planning_seconds);
+      r = planner.planStopAt(state, target);
+    }
+    if (!r.ok()) continue;
+    stop.trajectory = std::move(r.trajectory);
+    stop.message = "a planned stop";
+    break;
+  }
+  return stop;
 }
 
 double voxelClearance(const VolumetricMap& map, const Eigen::Vector3d& p, double limit) {

@@ -66,6 +66,14 @@ void MotionPlannerConfig::validate() const {
           "must be >= 1");
 }
 
+MotionPlannerConfig motionPlannerConfig(const PlanningConfig& planning, double bounds_margin, double rest_speed) {
+  MotionPlannerConfig c;
+  c.planning = planning;
+  c.bounds_margin = bounds_margin;
+  c.rest_speed = rest_speed;
+  return c;
+}
+
 void BoundsMarginChecker::setMargin(double margin) {
   require(std::isfinite(margin) && margin >= 0, "BoundsMarginChecker margin", margin, "must be finite and >= 0 m");
   margin_ = margin;

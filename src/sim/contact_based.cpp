@@ -37,11 +37,7 @@ void ContactBasedConfig::validate() const {
 }
 
 MotionPlannerConfig ContactBasedConfig::motionPlanner() const {
-  MotionPlannerConfig c;
-  c.planning = planning;
-  c.bounds_margin = bounds_margin;
-  c.rest_speed = rest_speed;
-  return c;
+  return motionPlannerConfig(planning, bounds_margin, rest_speed);
 }
 
 struct ContactBasedNavigator::Impl {
@@ -129,22 +125,8 @@ struct ContactBasedNavigator::Impl {
   // direction of travel, else a stop planned to the braking point or back here) and plan again from rest
   // at its end. Hovering on the spot instead would be flown, under perfect tracking, as an instant stop.
   NavigatorCommand brake(double t, const VehicleState& state, const std::string& why) {
-    StopPlan stop = planStop(state, config.planning, &map, config.rest_speed, config.planning.search.check_step);
-    std::string how = stop.message;
-    if (!stop.verified_free) {
-      for (const Eigen::Vector3d& target : {stop.stop_position, state.position}) {
-        if (!map.isFree(target)) continue;
-        ReplanResult r;
-        {
-          const ScopedTimer timer(stats.timing.planning);
-          r = planner.planStopAt(state, target);
-        }
-        if (!r.ok()) continue;
-        stop.trajectory = std::move(r.trajectory);
-        how = "a planned stop";
-        break;
-      }
-    }
+    StopPlan stop = brakeToRest(state, map, planner, config.rest_speed, stats.timing.planning);
+    const std::string how = stop.message;
     mode = NavigatorMode::Following;
     trajectory = std::make_shared<MinSnapTrajectory>(std::move(stop.trajectory));
     start_time = t;

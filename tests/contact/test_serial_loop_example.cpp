@@ -6,6 +6,7 @@
 #include "glassnav/geometry/pose_buffer.hpp"
 
 #include "contact_test_support.hpp"
+#include "read_file.hpp"
 #include "spawn.hpp"
 
 #include <catch2/catch.hpp>
@@ -22,10 +23,7 @@ using namespace glassnav::test;
 namespace {
 
 std::string slurp(const std::filesystem::path& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
+  return test::readFile(path);
 }
 
 // data/scenes/corridor.traj.txt (10 Hz) resampled at 30 Hz over its first `seconds`, through PoseBuffer.

@@ -5,6 +5,7 @@
 #include "glassnav/sim/scene_truth.hpp"
 #include "glassnav/sim/simulator.hpp"
 #include "sim_test_support.hpp"
+#include "read_file.hpp"
 #include "spawn.hpp"
 
 #include <catch2/catch.hpp>
@@ -23,10 +24,7 @@ using namespace glassnav;
 namespace {
 
 std::string slurp(const std::filesystem::path& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
+  return test::readFile(path);
 }
 
 /// Runs the tool with stdout and stderr into files of `dir`; returns its exit code (-1: killed by a signal).

@@ -5,6 +5,7 @@
 
 #include "glassnav/map/volumetric_map.hpp"
 #include "glassnav/planning/collision_checker.hpp"
+#include "glassnav/planning/motion_planner.hpp"
 #include "glassnav/planning/replanner.hpp"
 
 #include <optional>
@@ -33,6 +34,13 @@ struct StopPlan {
 /// stop position afterwards at the current yaw. Bounded work: at most 16 candidate segments.
 StopPlan planStop(const VehicleState& state, const PlanningConfig& config, const CollisionChecker* checker,
                   double rest_speed = 0.05, double check_step = 0.05);
+
+/// planStop against `checker`; when its braking path is not verified free, a stop that `planner` plans
+/// (MotionPlanner::planStopAt, collision-checked) to the braking point, else back to the current
+/// position, where that point is free in `checker` (message "a planned stop"). The time spent in the
+/// planner is added to `planning_seconds` [s]. Used alike by the navigator and the contact-based baseline.
+StopPlan brakeToRest(const VehicleState& state, const CollisionChecker& checker, MotionPlanner& planner,
+                     double rest_speed, double& planning_seconds);
 
 /// Distance from `p` [m] to the nearest occupied (or glass) voxel centre of `map`, searched up to
 /// `limit` [m] (returned when nothing is nearer).

@@ -50,6 +50,10 @@ struct MotionPlannerConfig {
   void validate() const;
 };
 
+/// The facade's configuration of a navigator: its `planning`, `bounds_margin` [m] and `rest_speed`
+/// [m/s], the facade's own parameters at their defaults (NavigatorConfig and ContactBasedConfig).
+MotionPlannerConfig motionPlannerConfig(const PlanningConfig& planning, double bounds_margin, double rest_speed);
+
 /// A CollisionChecker that offers the planner the bounds of `base` shrunk by a margin on every finite
 /// side (AxisAlignedBox::shrunk), while isFree() and isSegmentFree() are the base's own: A* then keeps
 /// that far from the boundary, and a point in the margin is still free. Keeps `base` by reference.
