@@ -17,47 +17,37 @@ endfunction()
 
 # glassnav_add_library(<part> SOURCES <files> [PARTS <other parts>] [PUBLIC <libs>] [PRIVATE <libs>]
 #                      [FIND "<Pkg args>" ...])
-# Creates the static library glassnav_<part> with alias glassnav::<part>, exported on its own so that a
-# consumer only needs the dependencies of the parts it links. FIND entries become find_dependency() calls
-# in the installed package config; list every package whose targets appear in PUBLIC or PRIVATE.
+# Creates the static library glassnav_<part> (HEADER_ONLY: an INTERFACE target, nothing compiled) with
+# alias glassnav::<part>, exported on its own so that a consumer only needs the dependencies of the parts
+# it links. FIND entries become find_dependency() calls in the installed package config; list every
+# package whose targets appear in PUBLIC or PRIVATE.
 function(glassnav_add_library part)
-  cmake_parse_arguments(A "" "" "SOURCES;PARTS;PUBLIC;PRIVATE;FIND" ${ARGN})
+  cmake_parse_arguments(A "HEADER_ONLY" "" "SOURCES;PARTS;PUBLIC;PRIVATE;FIND" ${ARGN})
   set(tgt glassnav_${part})
-  add_library(${tgt} STATIC ${A_SOURCES})
-  add_library(glassnav::${part} ALIAS ${tgt})
-  set_target_properties(${tgt} PROPERTIES EXPORT_NAME ${part} POSITION_INDEPENDENT_CODE ON)
-  target_compile_features(${tgt} PUBLIC cxx_std_17)
-  target_include_directories(${tgt} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  foreach(p IN LISTS A_PARTS)
-    target_link_libraries(${tgt} PUBLIC glassnav::${p})
-  endforeach()
-  target_link_libraries(${tgt} PUBLIC ${A_PUBLIC} PRIVATE ${A_PRIVATE})
-  glassnav_target_defaults(${tgt})
-  install(TARGETS ${tgt} EXPORT glassnav-${part}-targets
-          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-  install(EXPORT glassnav-${part}-targets NAMESPACE glassnav:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/glassnav)
-  set_property(GLOBAL APPEND PROPERTY GLASSNAV_PARTS ${part})
-  set_property(GLOBAL PROPERTY GLASSNAV_PART_${part}_PARTS "${A_PARTS}")
-  set_property(GLOBAL PROPERTY GLASSNAV_PART_${part}_FIND "${A_FIND}")
-endfunction()
-
-# glassnav_add_header_library(<part> PARTS <parts> PUBLIC <libs> FIND <packages>) -> INTERFACE target
-# glassnav::<part>: header-only, nothing compiled; exported and found like the compiled parts.
-function(glassnav_add_header_library part)
-  cmake_parse_arguments(A "" "" "PARTS;PUBLIC;FIND" ${ARGN})
-  set(tgt glassnav_${part})
-  add_library(${tgt} INTERFACE)
+  if(A_HEADER_ONLY)
+    add_library(${tgt} INTERFACE)
+    set(scope INTERFACE)
+  else()
+    add_library(${tgt} STATIC ${A_SOURCES})
+    set_target_properties(${tgt} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    set(scope PUBLIC)
+  endif()
   add_library(glassnav::${part} ALIAS ${tgt})
   set_target_properties(${tgt} PROPERTIES EXPORT_NAME ${part})
-  target_compile_features(${tgt} INTERFACE cxx_std_17)
-  target_include_directories(${tgt} INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(${tgt} ${scope} cxx_std_17)
+  target_include_directories(${tgt} ${scope} $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   foreach(p IN LISTS A_PARTS)
-    target_link_libraries(${tgt} INTERFACE glassnav::${p})
+    target_link_libraries(${tgt} ${scope} glassnav::${p})
   endforeach()
-  target_link_libraries(${tgt} INTERFACE ${A_PUBLIC})
-  install(TARGETS ${tgt} EXPORT glassnav-${part}-targets)
+  if(A_HEADER_ONLY)
+    target_link_libraries(${tgt} INTERFACE ${A_PUBLIC})
+  else()
+    target_link_libraries(${tgt} PUBLIC ${A_PUBLIC} PRIVATE ${A_PRIVATE})
+    glassnav_target_defaults(${tgt})
+  endif()
+  install(TARGETS ${tgt} EXPORT glassnav-${part}-targets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(EXPORT glassnav-${part}-targets NAMESPACE glassnav:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/glassnav)
   set_property(GLOBAL APPEND PROPERTY GLASSNAV_PARTS ${part})
   set_property(GLOBAL PROPERTY GLASSNAV_PART_${part}_PARTS "${A_PARTS}")

@@ -3,7 +3,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(nlohmann_json 3.2 REQUIRED)
 # glassnav::frame — RgbdFrame (include/glassnav/io/rgbd_frame.hpp), header-only over OpenCV core: the
 # type perception consumes and io reads and writes, so that perception needs no io.
-glassnav_add_header_library(frame
+glassnav_add_library(frame HEADER_ONLY
   PARTS core
   PUBLIC opencv_core
   FIND "OpenCV REQUIRED COMPONENTS core")
