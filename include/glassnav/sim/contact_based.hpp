@@ -61,8 +61,8 @@ struct ContactBasedStats {
 };
 
 /// The baseline's navigator: the same step()/NavigatorCommand contract as Navigator (modes Following,
-/// also while braking from a speed no trajectory starts from; Returning while backing off or stepping out of the map's clearance; Hovering
-/// without a path; Reached). Not thread-safe: call from one loop.
+/// also while braking from a speed no trajectory starts from; Returning while backing off or stepping
+/// out of the map's clearance; Hovering without a path; Reached). Not thread-safe: call from one loop.
 class ContactBasedNavigator {
  public:
   /// Validates `config` and `intrinsics` (glassnav::Error).
