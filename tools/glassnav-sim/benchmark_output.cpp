@@ -69,21 +69,14 @@ nlohmann::json runScalars(const RunResult& r, int case_index) {
     per_goal["path_length_m"].push_back(round3(g.path_length));
     per_goal["contacts"].push_back(g.contacts);
   }
-  return {{"case", case_index},
-          {"scene", r.scene},
-          {"per_goal", per_goal},
-          {"method", toString(r.method)},
-          {"policy", r.policy ? nlohmann::json(toString(*r.policy)) : nlohmann::json(nullptr)},
-          {"seed", r.seed},
-          {"goals", r.goals.size()},
-          {"goals_reached", reached},
-          {"duration_s", round3(r.duration_s)},
-          {"path_length_m", round3(r.path_length_m)},
-          {"contacts", r.contacts},
-          {"impacts", r.impacts},
-          {"collisions", r.collisions},
-          {"min_clearance_m", clearanceJson(r.min_clearance_m)},
-          {"error", r.error.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.error)}};
+  // The scalars as the run object has them (one place for their names and rounding).
+  const nlohmann::json full = runToJson(r);
+  nlohmann::json out = {{"case", case_index}, {"per_goal", per_goal}, {"goals", r.goals.size()},
+                        {"goals_reached", reached}};
+  for (const char* key : {"scene", "method", "policy", "seed", "duration_s", "path_length_m", "contacts", "impacts",
+                          "collisions", "min_clearance_m", "error"})
+    out[key] = full.at(key);
+  return out;
 }
 
 }  // namespace
