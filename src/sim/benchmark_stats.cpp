@@ -2,6 +2,8 @@
 // case-resampling bootstrap.
 #include "glassnav/sim/benchmark.hpp"
 
+#include "splitmix.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -147,14 +149,7 @@ PairedRatio pairOf(const std::vector<RunResult>& runs, const std::vector<int>& c
   for (const CaseSums& s : sums) all.push_back(&s);
   out.ratio = ratioOf(all);
   if (!out.ratio || sums.size() < 2) return out;
-  // SplitMix64: portable and repeatable (std distributions are not specified bit for bit).
-  std::uint64_t state = seed;
-  const auto next = [&state] {
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31);
-  };
+  sim_detail::SplitMix64 next(seed);
   std::vector<double> boot;
   std::vector<const CaseSums*> pick(sums.size());
   for (int r = 0; r < resamples; ++r) {

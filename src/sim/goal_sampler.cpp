@@ -3,6 +3,7 @@
 
 #include "glassnav/error.hpp"
 #include "glassnav/sim/scene_truth.hpp"
+#include "splitmix.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -174,13 +175,7 @@ std::vector<Eigen::Vector3d> sampleGoals(const Scene& scene, std::uint64_t seed,
   scene.validate();
   TruthGrid grid(scene, config.clearance, config.resolution);
   // SplitMix64 of the seed: nearby seeds give unrelated sequences; modulo draws keep it portable.
-  std::uint64_t state = seed + 0x9E3779B97F4A7C15ULL;
-  const auto next = [&state] {
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31);
-  };
+  sim_detail::SplitMix64 next(seed + 0x9E3779B97F4A7C15ULL);
   const Eigen::AlignedBox3d inner(scene.bounds.min().array() + config.bounds_clearance,
                                   scene.bounds.max().array() - config.bounds_clearance);
   std::vector<Eigen::Vector3d> goals;

@@ -6,7 +6,7 @@
 #include "glassnav/geometry/pose_buffer.hpp"
 
 #include "contact_test_support.hpp"
-#include "read_file.hpp"
+#include "shell_tool.hpp"
 #include "spawn.hpp"
 
 #include <catch2/catch.hpp>
@@ -23,7 +23,7 @@ using namespace glassnav::test;
 namespace {
 
 std::string slurp(const std::filesystem::path& path) {
-  return test::readFile(path);
+  return test::readText(path);
 }
 
 // data/scenes/corridor.traj.txt (10 Hz) resampled at 30 Hz over its first `seconds`, through PoseBuffer.

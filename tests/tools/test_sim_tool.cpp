@@ -5,7 +5,7 @@
 #include "glassnav/sim/scene_truth.hpp"
 #include "glassnav/sim/simulator.hpp"
 #include "sim_test_support.hpp"
-#include "read_file.hpp"
+#include "shell_tool.hpp"
 #include "spawn.hpp"
 
 #include <catch2/catch.hpp>
@@ -24,7 +24,7 @@ using namespace glassnav;
 namespace {
 
 std::string slurp(const std::filesystem::path& path) {
-  return test::readFile(path);
+  return test::readText(path);
 }
 
 /// Runs the tool with stdout and stderr into files of `dir`; returns its exit code (-1: killed by a signal).
