@@ -46,12 +46,7 @@ PlanningConfig motionPlanningDefaults() {
   return c;
 }
 
-void MotionPlannerConfig::validate() const {
-  planning.validate();
-  require(std::isfinite(bounds_margin) && bounds_margin >= 0, "MotionPlannerConfig.bounds_margin", bounds_margin,
-          "must be finite and >= 0 m");
-  require(std::isfinite(rest_speed) && rest_speed > 0, "MotionPlannerConfig.rest_speed", rest_speed,
-          "must be finite and > 0 m/s");
+void MotionPlannerTuning::validate() const {
   require(!moving_end_scales.empty(), "MotionPlannerConfig.moving_end_scales", moving_end_scales.size(),
           "must not be empty");
   for (size_t i = 0; i < moving_end_scales.size(); ++i) {
@@ -62,12 +57,31 @@ void MotionPlannerConfig::validate() const {
   }
   require(std::isfinite(lead_braking_distances) && lead_braking_distances > 0,
           "MotionPlannerConfig.lead_braking_distances", lead_braking_distances, "must be finite and > 0");
+  require(std::isfinite(lead_min_cells) && lead_min_cells > 0, "MotionPlannerConfig.lead_min_cells",
+          lead_min_cells, "must be finite and > 0");
+  require(std::isfinite(lead_target_factor) && lead_target_factor >= 1,
+          "MotionPlannerConfig.lead_target_factor", lead_target_factor, "must be finite and >= 1");
   require(moving_scaling_trials >= 1, "MotionPlannerConfig.moving_scaling_trials", moving_scaling_trials,
           "must be >= 1");
+  require(std::isfinite(state_limit_fraction) && state_limit_fraction > 0 && state_limit_fraction <= 1,
+          "MotionPlannerConfig.state_limit_fraction", state_limit_fraction, "must be in (0, 1]");
+  require(std::isfinite(collision_margin_factor) && collision_margin_factor >= 1,
+          "MotionPlannerConfig.collision_margin_factor", collision_margin_factor, "must be finite and >= 1");
 }
 
-MotionPlannerConfig motionPlannerConfig(const PlanningConfig& planning, double bounds_margin, double rest_speed) {
+void MotionPlannerConfig::validate() const {
+  planning.validate();
+  require(std::isfinite(bounds_margin) && bounds_margin >= 0, "MotionPlannerConfig.bounds_margin",
+          bounds_margin, "must be finite and >= 0 m");
+  require(std::isfinite(rest_speed) && rest_speed > 0, "MotionPlannerConfig.rest_speed", rest_speed,
+          "must be finite and > 0 m/s");
+  MotionPlannerTuning::validate();
+}
+
+MotionPlannerConfig motionPlannerConfig(const PlanningConfig& planning, double bounds_margin,
+                                        double rest_speed, const MotionPlannerTuning& tuning) {
   MotionPlannerConfig c;
+  static_cast<MotionPlannerTuning&>(c) = tuning;
   c.planning = planning;
   c.bounds_margin = bounds_margin;
   c.rest_speed = rest_speed;
@@ -94,7 +108,7 @@ ReplanResult MotionPlanner::withBoundsRetries(const std::function<ReplanResult()
     margin_.setMargin(0.0);
     r = plan();
   } else if (m > 0 && r.status == PlanStatus::InCollision) {
-    margin_.setMargin(2.0 * m);
+    margin_.setMargin(config_.collision_margin_factor * m);
     ReplanResult wider = plan();
     if (wider.ok() || wider.status == PlanStatus::InCollision) r = std::move(wider);
   }
@@ -120,8 +134,9 @@ VehicleState MotionPlanner::plannable(const VehicleState& state) const {
   VehicleState s = state;
   const DynamicLimits& l = config_.planning.limits;
   const double v = s.velocity.norm(), a = s.acceleration.norm();
-  if (v > 0.98 * l.max_velocity) s.velocity *= 0.98 * l.max_velocity / v;
-  if (a > 0.98 * l.max_acceleration) s.acceleration *= 0.98 * l.max_acceleration / a;
+  const double f = config_.state_limit_fraction;
+  if (v > f * l.max_velocity) s.velocity *= f * l.max_velocity / v;
+  if (a > f * l.max_acceleration) s.acceleration *= f * l.max_acceleration / a;
   if (std::abs(s.yaw_rate) > l.max_yaw_rate) s.yaw_rate = std::copysign(l.max_yaw_rate, s.yaw_rate);
   s.yaw = wrapAngle(s.yaw);
   return s;
@@ -162,10 +177,11 @@ ReplanResult MotionPlanner::planTo(const VehicleState& start, const Eigen::Vecto
   const PlanningConfig& p = config_.planning;
   std::vector<Eigen::Vector3d> goals{target};
   if (moving_start) {
-    const double lead_length = std::max(config_.lead_braking_distances * v * v / (2.0 * p.limits.max_acceleration),
-                                        2.0 * p.search.resolution);
+    const double lead_length =
+        std::max(config_.lead_braking_distances * v * v / (2.0 * p.limits.max_acceleration),
+                 config_.lead_min_cells * p.search.resolution);
     const Eigen::Vector3d lead = start.position + start.velocity / v * lead_length;
-    if ((target - start.position).norm() > 2.0 * lead_length &&
+    if ((target - start.position).norm() > config_.lead_target_factor * lead_length &&
         checker().isSegmentFree(start.position, lead, p.search.check_step))
       goals.insert(goals.begin(), lead);
   }

@@ -1,6 +1,7 @@
 #include "glassnav/planning/planning_config.hpp"
 
 #include "glassnav/error.hpp"
+#include "glassnav/planning/vehicle_geometry.hpp"
 
 #include <cmath>
 
@@ -61,6 +62,13 @@ void TimeAllocationConfig::validate() const {
           "must be finite and > 0 s");
   require(max_scaling_iterations >= 1, "TimeAllocationConfig.max_scaling_iterations", max_scaling_iterations,
           "must be >= 1");
+  require(std::isfinite(corner_speed_fraction) && corner_speed_fraction > 0 && corner_speed_fraction <= 1,
+          "TimeAllocationConfig.corner_speed_fraction", corner_speed_fraction, "must be in (0, 1]");
+  require(positive(refine_log_range), "TimeAllocationConfig.refine_log_range", refine_log_range,
+          "must be finite and > 0");
+  require(positive(refine_initial_step) && refine_initial_step <= refine_log_range,
+          "TimeAllocationConfig.refine_initial_step", refine_initial_step,
+          "must be in (0, refine_log_range]");
 }
 
 void PathSearchConfig::validate() const {
@@ -100,6 +108,10 @@ void TouchActionConfig::validate() const {
           "(v_touch) must be finite and > 0 m/s");
   require(std::isfinite(crossing_margin) && crossing_margin >= 0, "TouchActionConfig.crossing_margin",
           crossing_margin, "must be finite and >= 0 m");
+  require(positive(ramp_min_duration), "TouchActionConfig.ramp_min_duration", ramp_min_duration,
+          "must be finite and > 0 s");
+  require(positive(ramp_time_factor), "TouchActionConfig.ramp_time_factor", ramp_time_factor,
+          "must be finite and > 0");
   const Eigen::Matrix3d r = T_body_camera.linear();
   require(T_body_camera.matrix().allFinite() &&
               (r.transpose() * r - Eigen::Matrix3d::Identity()).norm() < 1e-6 && r.determinant() > 0,
@@ -121,6 +133,21 @@ void PlanningConfig::validate() const {
           heading_min_speed, "must be finite and >= 0 m/s");
   require(touch.touch_velocity <= limits.max_velocity, "TouchActionConfig.touch_velocity",
           touch.touch_velocity, "must not exceed DynamicLimits.max_velocity");
+}
+
+void VehicleGeometry::validate() const {
+  require(std::isfinite(body_radius) && body_radius >= 0, "VehicleGeometry.body_radius", body_radius,
+          "must be finite and >= 0 m");
+  require(std::isfinite(map_clearance) && map_clearance >= 0, "VehicleGeometry.map_clearance", map_clearance,
+          "must be finite and >= 0 m");
+  // The volumetric map's range (VolumetricMapConfig::validate).
+  require(std::isfinite(resolution) && resolution >= 0.01 && resolution <= 10.0, "VehicleGeometry.resolution",
+          resolution, "must be in [0.01, 10] m");
+}
+
+void requireRelation(bool ok, const std::string& field, double value, const char* relation,
+                     const std::string& other, double other_value, const char* reason) {
+  if (!ok) fail(field, " (", value, ") must be ", relation, " ", other, " (", other_value, "): ", reason);
 }
 
 }  // namespace glassnav

@@ -129,13 +129,13 @@ int refine(const std::vector<Eigen::Vector3d>& waypoints, const std::vector<int>
   // here; it needs at least two parameters.
   nlopt_opt opt = nlopt_create(n >= 2 ? NLOPT_LN_BOBYQA : NLOPT_LN_SBPLX, n);
   if (opt == nullptr) return 0;
-  nlopt_set_lower_bounds1(opt, -2.0);
-  nlopt_set_upper_bounds1(opt, 2.0);
+  nlopt_set_lower_bounds1(opt, -config.refine_log_range);
+  nlopt_set_upper_bounds1(opt, config.refine_log_range);
   nlopt_set_min_objective(opt, refinementObjective, &data);
   nlopt_set_maxeval(opt, config.max_evaluations);
   nlopt_set_xtol_abs1(opt, config.relative_tolerance);
   nlopt_set_ftol_rel(opt, config.relative_tolerance * 1e-2);
-  nlopt_set_initial_step1(opt, 0.25);
+  nlopt_set_initial_step1(opt, config.refine_initial_step);
   std::vector<double> x(n, 0.0);
   double best = 0.0;
   const nlopt_result result = nlopt_optimize(opt, x.data(), &best);
@@ -171,8 +171,11 @@ std::vector<Eigen::Vector3d> splitLongLegs(const std::vector<Eigen::Vector3d>& w
 }
 
 std::vector<double> trapezoidalDurations(const std::vector<Eigen::Vector3d>& waypoints, double start_speed,
-                                         double end_speed, const DynamicLimits& limits, double min_duration) {
+                                         double end_speed, const DynamicLimits& limits, double min_duration,
+                                         double corner_speed_fraction) {
   limits.validate();
+  require(std::isfinite(corner_speed_fraction) && corner_speed_fraction > 0 && corner_speed_fraction <= 1,
+          "trapezoidalDurations: corner_speed_fraction", corner_speed_fraction, "must be in (0, 1]");
   const size_t m = waypoints.size() < 2 ? 0 : waypoints.size() - 1;
   const double vm = limits.max_velocity, am = limits.max_acceleration;
   std::vector<double> length(m), speed(m + 1, vm);
@@ -182,7 +185,7 @@ std::vector<double> trapezoidalDurations(const std::vector<Eigen::Vector3d>& way
     const Eigen::Vector3d a = waypoints[k] - waypoints[k - 1], b = waypoints[k + 1] - waypoints[k];
     if (a.norm() < 1e-9 || b.norm() < 1e-9) continue;
     const double cos_turn = std::clamp(a.dot(b) / (a.norm() * b.norm()), -1.0, 1.0);
-    speed[k] = std::max(0.2 * vm, vm * 0.5 * (1.0 + cos_turn));
+    speed[k] = std::max(corner_speed_fraction * vm, vm * 0.5 * (1.0 + cos_turn));
   }
   speed[0] = std::min(std::max(start_speed, 0.0), vm);
   speed[m] = std::min(std::max(end_speed, 0.0), vm);
@@ -264,8 +267,9 @@ TrajectoryResult generateTrajectory(const std::vector<Eigen::Vector3d>& waypoint
   // peak acceleration, so a trapezoid at the full a_m leaves the end pieces too short.
   DynamicLimits trapezoid = limits;
   trapezoid.max_acceleration *= config.trapezoid_acceleration_fraction;
-  std::vector<double> durations = trapezoidalDurations(
-      r.waypoints, start.velocity.norm(), end.velocity.norm(), trapezoid, config.min_segment_duration);
+  std::vector<double> durations =
+      trapezoidalDurations(r.waypoints, start.velocity.norm(), end.velocity.norm(), trapezoid,
+                           config.min_segment_duration, config.corner_speed_fraction);
   for (double d : durations) r.initial_duration += d;
   if (config.refine && durations.size() > 1)
     r.evaluations = refine(r.waypoints, r.leg_of_segment, durations, start, end, limits, config);

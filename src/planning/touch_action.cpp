@@ -90,8 +90,10 @@ MinSnapTrajectory TouchActionPlanner::planTouch(const TouchAction& action) const
   Eigen::Vector3d from = action.ready_position;
   double remaining = distance;
   if (tc.arrive_at_rest) {
-    // Ramp from rest to v_touch over T_r at half the touch speed on average: a gentle 7th-order blend.
-    const double t_ramp = std::max(1.0, 4.0 * tc.touch_velocity / config_.limits.max_acceleration);
+    // Ramp from rest to v_touch over T_r at half the touch speed on average: a gentle 7th-order blend
+    // (TouchActionConfig::ramp_min_duration, ramp_time_factor).
+    const double t_ramp = std::max(tc.ramp_min_duration,
+                                   tc.ramp_time_factor * tc.touch_velocity / config_.limits.max_acceleration);
     const double d_ramp = std::min(0.5 * tc.touch_velocity * t_ramp, 0.5 * distance);
     EndpointDerivatives end;
     end.velocity = action.touch_velocity;

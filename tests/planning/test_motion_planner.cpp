@@ -1,6 +1,7 @@
 // MotionPlanner, the planning path every navigator shares: bounds-margin retries, moving starts and
 // ends, the planned stop, and its configuration.
 #include "glassnav/planning/motion_planner.hpp"
+#include "glassnav/planning/vehicle_geometry.hpp"
 
 #include "glassnav/error.hpp"
 #include "planning_helpers.hpp"
@@ -178,6 +179,33 @@ TEST_CASE("MotionPlanner: plannable clips the state to the limits") {
   CHECK(p.yaw_rate == Approx(-l.max_yaw_rate));
   CHECK(std::abs(p.yaw) == Approx(M_PI));
   CHECK(p.position == s.position);
+  // The fraction is MotionPlannerConfig::state_limit_fraction.
+  MotionPlannerConfig c = testConfig();
+  c.state_limit_fraction = 0.5;
+  MotionPlanner half(world, c);
+  const VehicleState h = half.plannable(s);
+  CHECK(h.velocity.norm() == Approx(0.5 * l.max_velocity));
+  CHECK(h.acceleration.norm() == Approx(0.5 * l.max_acceleration));
+}
+
+TEST_CASE("motionPlannerConfig: the facade's own tuning travels with the shared fields") {
+  MotionPlannerTuning tuning;
+  tuning.moving_end_scales = {1.0, 1.5};
+  tuning.state_limit_fraction = 0.9;
+  tuning.collision_margin_factor = 3.0;
+  PlanningConfig planning;
+  planning.limits.max_velocity = 2.0;
+  const MotionPlannerConfig c = motionPlannerConfig(planning, 0.2, 0.1, tuning);
+  CHECK(c.planning.limits.max_velocity == 2.0);
+  CHECK(c.bounds_margin == 0.2);
+  CHECK(c.rest_speed == 0.1);
+  CHECK(c.moving_end_scales == std::vector<double>{1.0, 1.5});
+  CHECK(c.state_limit_fraction == 0.9);
+  CHECK(c.collision_margin_factor == 3.0);
+  // Without tuning: the defaults.
+  const MotionPlannerConfig d = motionPlannerConfig(planning, 0.2, 0.1);
+  CHECK(d.state_limit_fraction == 0.98);
+  CHECK(d.moving_end_scales == MotionPlannerConfig{}.moving_end_scales);
 }
 
 TEST_CASE("MotionPlannerConfig::validate names the bad field and value") {
@@ -202,6 +230,19 @@ TEST_CASE("MotionPlannerConfig::validate names the bad field and value") {
   c.moving_scaling_trials = 0;
   CHECK_THROWS_WITH(c.validate(), Catch::Contains("MotionPlannerConfig.moving_scaling_trials"));
   c = {};
+  c.state_limit_fraction = 0;
+  CHECK_THROWS_WITH(c.validate(), "MotionPlannerConfig.state_limit_fraction must be in (0, 1] (got 0)");
+  c = {};
+  c.lead_min_cells = -1;
+  CHECK_THROWS_WITH(c.validate(), "MotionPlannerConfig.lead_min_cells must be finite and > 0 (got -1)");
+  c = {};
+  c.lead_target_factor = 0.5;
+  CHECK_THROWS_WITH(c.validate(), "MotionPlannerConfig.lead_target_factor must be finite and >= 1 (got 0.5)");
+  c = {};
+  c.collision_margin_factor = 0.5;
+  CHECK_THROWS_WITH(c.validate(),
+                    "MotionPlannerConfig.collision_margin_factor must be finite and >= 1 (got 0.5)");
+  c = {};
   c.planning.limits.max_velocity = -1;
   CHECK_THROWS_WITH(c.validate(), Catch::Contains("DynamicLimits.max_velocity"));
   // The planner validates what it is given.
@@ -209,4 +250,22 @@ TEST_CASE("MotionPlannerConfig::validate names the bad field and value") {
   c = {};
   c.bounds_margin = INFINITY;
   CHECK_THROWS_AS(MotionPlanner(world, c), Error);
+}
+
+TEST_CASE("VehicleGeometry: one owner of the shared radii and resolution; requireRelation names both sides") {
+  VehicleGeometry g;
+  CHECK(g.body_radius == PlanningConfig{}.vehicle_radius);
+  CHECK(g.resolution == PathSearchConfig{}.resolution);
+  CHECK(g.collisionRadius() == g.body_radius);
+  g.map_clearance = 0.05;
+  CHECK(g.collisionRadius() == 0.30);
+  CHECK_NOTHROW(g.validate());
+  g.body_radius = -0.1;
+  CHECK_THROWS_WITH(g.validate(), "VehicleGeometry.body_radius must be finite and >= 0 m (got -0.1)");
+  g = {};
+  g.resolution = 20;
+  CHECK_THROWS_WITH(g.validate(), "VehicleGeometry.resolution must be in [0.01, 10] m (got 20)");
+  CHECK_NOTHROW(requireRelation(true, "A.x", 1.0, "<=", "A.y", 2.0, "why"));
+  CHECK_THROWS_WITH(requireRelation(false, "A.x", 3.0, "<=", "A.y", 2.0, "why"),
+                    "A.x (3) must be <= A.y (2): why");
 }

@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <random>
 
 using namespace glassnav;
@@ -130,6 +131,53 @@ TEST_CASE("splitLongLegs and trapezoidalDurations") {
   DynamicLimits bad_limits;
   bad_limits.max_velocity = 0;
   CHECK_THROWS_WITH(bad_limits.validate(), Catch::Contains("DynamicLimits.max_velocity"));
+}
+
+TEST_CASE("Time allocation: the corner speed and the refinement's bounds are TimeAllocationConfig's") {
+  const DynamicLimits l;
+  // A reversal (cos θ = −1) slows to the floor: corner_speed_fraction · v_m.
+  const std::vector<Eigen::Vector3d> reversal{{0, 0, 0}, {2, 0, 0}, {0, 0, 0}};
+  const auto sum = [](const std::vector<double>& d) {
+    double t = 0;
+    for (double x : d) t += x;
+    return t;
+  };
+  const auto floor02 = trapezoidalDurations(reversal, 0, 0, l, 0.05);
+  CHECK(floor02 ==
+        trapezoidalDurations(reversal, 0, 0, l, 0.05, TimeAllocationConfig{}.corner_speed_fraction));
+  const auto floor05 = trapezoidalDurations(reversal, 0, 0, l, 0.05, 0.5);
+  CHECK(sum(floor05) < sum(floor02) - 0.1);
+  CHECK_THROWS_WITH(trapezoidalDurations(reversal, 0, 0, l, 0.05, 0.0),
+                    "trapezoidalDurations: corner_speed_fraction must be in (0, 1] (got 0)");
+  // generateTrajectory takes the fraction from its config.
+  TimeAllocationConfig c;
+  c.refine = false;
+  const auto slow = generateTrajectory(reversal, {}, {}, l, c);
+  c.corner_speed_fraction = 0.5;
+  const auto fast = generateTrajectory(reversal, {}, {}, l, c);
+  REQUIRE(slow.ok());
+  REQUIRE(fast.ok());
+  CHECK(fast.initial_duration < slow.initial_duration);
+  TimeAllocationConfig bad;
+  bad.corner_speed_fraction = 1.5;
+  CHECK_THROWS_WITH(bad.validate(), "TimeAllocationConfig.corner_speed_fraction must be in (0, 1] (got 1.5)");
+  bad = {};
+  bad.refine_log_range = 0;
+  CHECK_THROWS_WITH(bad.validate(), "TimeAllocationConfig.refine_log_range must be finite and > 0 (got 0)");
+  bad = {};
+  bad.refine_initial_step = 3.0;
+  CHECK_THROWS_WITH(bad.validate(),
+                    "TimeAllocationConfig.refine_initial_step must be in (0, refine_log_range] (got 3)");
+  // The refinement searches within refine_log_range: a range of 1 % leaves it almost the trapezoid.
+  const std::vector<Eigen::Vector3d> path{{0, 0, 0}, {3, 0, 0}, {3, 2, 0}, {0, 2, 1}};
+  const auto wide = generateTrajectory(path, {}, {}, l);
+  TimeAllocationConfig narrow;
+  narrow.refine_log_range = 0.01;
+  narrow.refine_initial_step = 0.005;
+  const auto tight = generateTrajectory(path, {}, {}, l, narrow);
+  REQUIRE(wide.ok());
+  REQUIRE(tight.ok());
+  CHECK(std::abs(tight.trajectory.duration() - wide.trajectory.duration()) > 1e-3);
 }
 
 TEST_CASE("Time allocation: repeated waypoints are merged, a single point is a hover") {

@@ -64,6 +64,29 @@ TEST_CASE("TouchAction: arrive-at-rest option ramps smoothly up to v_touch") {
   CHECK(touch.maxAcceleration() <= config.limits.max_acceleration);
 }
 
+TEST_CASE("TouchAction: the arrive-at-rest ramp's length is TouchActionConfig's") {
+  PlanningConfig config;
+  config.touch.arrive_at_rest = true;
+  const GlassSurface pane = verticalPane(1, 5.0, -1, 1, 0, 2);
+  const auto rampDuration = [&](const PlanningConfig& c) {
+    TouchActionPlanner planner(c);
+    return planner.planTouch(planner.prepare(pane, {0, 0, 1})).segments().front().duration;
+  };
+  // v_touch = 0.2 m/s, a_m = 1 m/s²: 4 · v_touch / a_m = 0.8 s, so the 1 s minimum decides.
+  CHECK(rampDuration(config) == Approx(1.0));
+  config.touch.ramp_min_duration = 2.0;
+  CHECK(rampDuration(config) == Approx(2.0));
+  config.touch.ramp_min_duration = 1.0;
+  config.touch.ramp_time_factor = 10.0;  // 10 · 0.2 / 1 = 2 s
+  CHECK(rampDuration(config) == Approx(2.0));
+  PlanningConfig bad;
+  bad.touch.ramp_min_duration = 0;
+  CHECK_THROWS_WITH(bad.validate(), "TouchActionConfig.ramp_min_duration must be finite and > 0 s (got 0)");
+  bad = PlanningConfig{};
+  bad.touch.ramp_time_factor = -1;
+  CHECK_THROWS_WITH(bad.validate(), "TouchActionConfig.ramp_time_factor must be finite and > 0 (got -1)");
+}
+
 TEST_CASE("TouchAction: approach arrives at the ready pose at v_touch toward the surface, return at rest") {
   BoxWorld world({Eigen::Vector3d(0, -5, 0), Eigen::Vector3d(10, 5, 3)});
   PlanningConfig config;

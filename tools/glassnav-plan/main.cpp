@@ -4,6 +4,7 @@
 #include "glassnav/error.hpp"
 #include "glassnav/map/volumetric_map.hpp"
 #include "glassnav/planning/replanner.hpp"
+#include "glassnav/planning/vehicle_geometry.hpp"
 #include "glassnav/planning/waypoints_io.hpp"
 
 #include <CLI/CLI.hpp>
@@ -35,11 +36,16 @@ void writeFile(const std::string& path, const std::string& text) {
 int run(const Args& a) {
   using namespace glassnav;
   const WaypointsRequest req = readWaypointsFile(a.waypoints);
+  // One owner for the radius: the body sphere of the safety check, which the --map keeps clear as well
+  // (no extra clearance); the map's resolution is the file's.
+  VehicleGeometry geometry;
+  geometry.body_radius = a.radius;
+  geometry.validate();
   PlanningConfig config;
   config.limits.max_velocity = req.v_max;
   config.limits.max_acceleration = req.a_max;
   config.touch.touch_velocity = std::min(config.touch.touch_velocity, req.v_max);
-  config.vehicle_radius = a.radius;
+  config.vehicle_radius = geometry.body_radius;
   config.search.resolution = a.search_resolution;
   config.validate();
   const EndpointDerivatives start{req.start_velocity, Eigen::Vector3d::Zero()};
@@ -59,7 +65,7 @@ int run(const Args& a) {
     note = r.within_limits ? "within limits" : "EXCEEDS the limits (fixed durations are not scaled)";
   } else if (!a.map.empty()) {
     VolumetricMapConfig mc;
-    mc.collision_radius = a.radius;
+    mc.collision_radius = geometry.collisionRadius();
     if (!a.bounds.empty())
       mc.bounds = AxisAlignedBox{Eigen::Vector3d(a.bounds[0], a.bounds[1], a.bounds[2]),
                                  Eigen::Vector3d(a.bounds[3], a.bounds[4], a.bounds[5])};

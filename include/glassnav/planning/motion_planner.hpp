@@ -22,17 +22,10 @@ namespace glassnav {
 /// to ~1.4× the shortest feasible scale.
 PlanningConfig motionPlanningDefaults();
 
-/// Parameters of MotionPlanner. The defaults are the Navigator's.
-struct MotionPlannerConfig {
-  /// Dynamics, A*, time allocation and yaw of every plan (see motionPlanningDefaults()).
-  PlanningConfig planning = motionPlanningDefaults();
-  /// A* keeps this far inside the checker's bounds so that smooth trajectories through its waypoints do
-  /// not overshoot them; a plan whose start or goal lies in the margin (OutOfBounds) is retried without
-  /// it, one still colliding after the waypoint insertions (InCollision) with twice the margin. 0 turns
-  /// the margin and its retries off [m].
-  double bounds_margin = 0.1;
-  /// Below this speed a start counts as at rest: planned rest-to-rest, without the lead leg [m/s].
-  double rest_speed = 0.05;
+/// MotionPlanner's own parameters, beyond the planning configuration, bounds margin and rest speed that
+/// a navigator shares with it: FlightConfig::motion_tuning holds them for the Navigator and the contact-based
+/// baseline, so that both tune them in one place. Errors name them as MotionPlannerConfig's fields.
+struct MotionPlannerTuning {
   /// With moving ends, the rest-to-rest plan's durations are scaled by each of these in turn and the path
   /// solved again in closed form with the real end derivatives; the first within the limits and free is
   /// taken. Increasing, so the first found is the fastest; bounded work, unlike the time-scaling search
@@ -42,17 +35,51 @@ struct MotionPlannerConfig {
   /// distances v²/(2 a_m): a moving vehicle cannot turn on the spot, and a short first leg against the
   /// velocity is what no duration scale can meet [-].
   double lead_braking_distances = 1.5;
+  /// ... but at least this many A* cells (PathSearchConfig::resolution), so that at low speed the lead
+  /// point is still a lattice cell of its own, apart from the start's [-].
+  double lead_min_cells = 2.0;
+  /// The lead point is used only when the target lies farther than this many lead lengths from the
+  /// start: nearer, a path forced straight on for most of the way would have to turn back to the target [-].
+  double lead_target_factor = 2.0;
   /// Trials of the replanner's time-scaling search for plans with a moving start or end, when the
   /// closed-form re-solve failed: 4 bound the durations' growth to α³ (see motionPlanningDefaults()) [-].
   int moving_scaling_trials = 4;
+  /// plannable() clips the speed and acceleration of a start state to this fraction of v_m and a_m: the
+  /// replanner rejects a start beyond the limits, tracking error may exceed them, and a start exactly at
+  /// a limit leaves the time scaling no room to meet it [-].
+  double state_limit_fraction = 0.98;
+  /// A plan still colliding after the waypoint insertions (InCollision) is retried with the bounds margin
+  /// times this: farther from the bounds, the smooth trajectory has room to overshoot its waypoints [-].
+  double collision_margin_factor = 2.0;
+
+  /// Throws glassnav::Error naming the field (as MotionPlannerConfig.<field>) and value of the first
+  /// invalid field.
+  void validate() const;
+};
+
+/// Parameters of MotionPlanner. The defaults are the Navigator's.
+struct MotionPlannerConfig : MotionPlannerTuning {
+  /// Defaults as below. User-provided so that `config = {}` value-initializes through it: GCC 12 warns
+  /// (-Wmaybe-uninitialized, falsely) on brace-initialising the tuning base of an aggregate.
+  MotionPlannerConfig() {}
+  /// Dynamics, A*, time allocation and yaw of every plan (see motionPlanningDefaults()).
+  PlanningConfig planning = motionPlanningDefaults();
+  /// A* keeps this far inside the checker's bounds so that smooth trajectories through its waypoints do
+  /// not overshoot them; a plan whose start or goal lies in the margin (OutOfBounds) is retried without
+  /// it, one still colliding after the waypoint insertions (InCollision) with collision_margin_factor
+  /// times the margin. 0 turns the margin and its retries off [m].
+  double bounds_margin = 0.1;
+  /// Below this speed a start counts as at rest: planned rest-to-rest, without the lead leg [m/s].
+  double rest_speed = 0.05;
 
   /// Throws glassnav::Error naming the field and value of the first invalid field.
   void validate() const;
 };
 
-/// The facade's configuration of a navigator: its `planning`, `bounds_margin` [m] and `rest_speed`
-/// [m/s], the facade's own parameters at their defaults (NavigatorConfig and ContactBasedConfig).
-MotionPlannerConfig motionPlannerConfig(const PlanningConfig& planning, double bounds_margin, double rest_speed);
+/// The facade's configuration of a navigator: its `planning`, `bounds_margin` [m], `rest_speed` [m/s] and
+/// the facade's own `tuning` (FlightConfig::motionPlanner(), for NavigatorConfig and ContactBasedConfig).
+MotionPlannerConfig motionPlannerConfig(const PlanningConfig& planning, double bounds_margin,
+                                        double rest_speed, const MotionPlannerTuning& tuning = {});
 
 /// A CollisionChecker that offers the planner the bounds of `base` shrunk by a margin on every finite
 /// side (AxisAlignedBox::shrunk), while isFree() and isSegmentFree() are the base's own: A* then keeps
@@ -103,8 +130,9 @@ class MotionPlanner {
                                               const EndpointDerivatives& end) const;
   /// Earliest sample time [s] from `t_begin` at which `trajectory` is not free (Replanner::firstCollision).
   std::optional<double> firstCollision(const MinSnapTrajectory& trajectory, double t_begin = 0.0) const;
-  /// `state` with velocity and acceleration clipped to 98 % of v_m and a_m (the replanner rejects a start
-  /// beyond them, and tracking error may exceed them), the yaw rate to ξ̇_m, the yaw wrapped.
+  /// `state` with velocity and acceleration clipped to state_limit_fraction (98 %) of v_m and a_m (the
+  /// replanner rejects a start beyond them, and tracking error may exceed them), the yaw rate to ξ̇_m, the
+  /// yaw wrapped.
   VehicleState plannable(const VehicleState& state) const;
 
   /// Runs `plan` (a call on replanner() or movingReplanner()) with the bounds margin and its retries.

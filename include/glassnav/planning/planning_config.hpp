@@ -52,13 +52,29 @@ struct TimeAllocationConfig {
   double check_interval = 0.02;         ///< sampling interval of the final limit check (peaks refined) [s]
   double min_segment_duration = 0.05;   ///< no segment is shorter than this [s]
   int max_scaling_iterations = 30;      ///< trial solves of the final limit check and time scaling [-]
+  /// The trapezoidal start slows to v_m·(1 + cos θ)/2 at a turn of θ between legs, but not below this
+  /// fraction of v_m: a polynomial through a sharp turn still moves, and a stop there would cost a
+  /// full deceleration and acceleration [-].
+  double corner_speed_fraction = 0.2;
+  /// The refinement searches each log-duration within ±this of the trapezoidal start, i.e. durations
+  /// between e⁻² ≈ 0.14 and e² ≈ 7.4 times it: wide enough for any time-optimal reshaping, bounded so
+  /// that BOBYQA's quadratic model stays local [-].
+  double refine_log_range = 2.0;
+  /// The refinement's first step on the log-durations (±28 % of a duration): a quarter of a unit moves the
+  /// objective measurably at the first evaluations, far from the bounds [-].
+  double refine_initial_step = 0.25;
 
   void validate() const;
 };
 
 /// A* path search and the collision-aware replanner.
 struct PathSearchConfig {
-  double resolution = 0.1;        ///< A* grid cell size [m]
+  /// A* grid cell size: by default the map's voxel (VehicleGeometry::resolution). Another lattice is
+  /// allowed, so no relation to the map's resolution is enforced: a coarser one searches faster but
+  /// misses passages narrower than its cells; a finer one also has points inside voxels, where a lattice
+  /// on the voxels' faces has none (VolumetricMap::isFree tests the voxels on both sides of a face), and
+  /// can find a passage one voxel wide that such a lattice misses [m].
+  double resolution = 0.1;
   int coarse_factor = 4;          ///< first search on a lattice this many times coarser (1: off) [-]
   double heuristic_weight = 1.5;  ///< ε of weighted A* (1 = optimal; larger expands fewer cells) [-]
   int max_expansions = 2000000;   ///< A* node expansions at most before reporting NoPath [-]
@@ -85,6 +101,13 @@ struct TouchActionConfig {
   bool arrive_at_rest = false;  ///< approach ends at rest instead of at v_touch toward the surface [-]
   TouchTarget target = TouchTarget::Centroid;  ///< see TouchTarget [-]
   double crossing_margin = 0.3;  ///< Crossing: minimal distance of the aim point from the polygon edge [m]
+  /// arrive_at_rest: the touch segment first ramps from rest to v_touch over
+  /// max(ramp_min_duration, ramp_time_factor · v_touch / a_m), at half the touch speed on average: at
+  /// least this long, so that the ramp is a gentle blend even where a_m is large [s] ...
+  double ramp_min_duration = 1.0;
+  /// ... and this many times the shortest ramp v_touch / a_m, i.e. at about a quarter of a_m: the
+  /// approach toward a pane is never an acceleration at the limit [-].
+  double ramp_time_factor = 4.0;
   /// Camera mounting in the body frame (x forward, y left, z up): default 0.1 m ahead of the centre,
   /// optical axis along body +x, image x along body −y, image y along body −z.
   Eigen::Isometry3d T_body_camera = defaultBodyCamera();
@@ -99,7 +122,9 @@ struct PlanningConfig {
   TimeAllocationConfig time_allocation;  ///< see TimeAllocationConfig
   PathSearchConfig search;               ///< see PathSearchConfig
   TouchActionConfig touch;               ///< see TouchActionConfig
-  double vehicle_radius = 0.25;          ///< safety sphere; grows glass polygons in the safety check [m]
+  /// Body sphere (VehicleGeometry::body_radius); grows glass polygons in the safety check. A navigator's
+  /// volumetric map must keep at least this clearance (FlightConfig::validate) [m].
+  double vehicle_radius = 0.25;
   double safety_sample_interval = 0.02;  ///< sampling interval of the safety check [s]
   double yaw_sample_interval = 0.01;     ///< sampling interval of planned yaw profiles [s]
   double heading_min_speed = 0.05;       ///< below this speed the travel direction is undefined [m/s]

@@ -35,11 +35,12 @@ std::vector<Eigen::Vector3d> splitLongLegs(const std::vector<Eigen::Vector3d>& w
                                            std::vector<int>* leg_of_segment = nullptr);
 
 /// Durations of a velocity profile along the polyline: speed at most v_m, slower at corners
-/// (v_m·(1 + cos θ)/2 for a turn by θ, at least v_m/5), start and end at the given speeds, accelerating
-/// at a_m (forward and backward passes), trapezoidal within each segment; no duration below
-/// `min_duration` [s].
+/// (v_m·(1 + cos θ)/2 for a turn by θ, at least `corner_speed_fraction`·v_m, see
+/// TimeAllocationConfig::corner_speed_fraction), start and end at the given speeds, accelerating at a_m
+/// (forward and backward passes), trapezoidal within each segment; no duration below `min_duration` [s].
 std::vector<double> trapezoidalDurations(const std::vector<Eigen::Vector3d>& waypoints, double start_speed,
-                                         double end_speed, const DynamicLimits& limits, double min_duration);
+                                         double end_speed, const DynamicLimits& limits, double min_duration,
+                                         double corner_speed_fraction = 0.2);
 
 /// The full pipeline: split, trapezoid, NLopt refinement, sampled limit check with time scaling.
 /// Consecutive waypoints closer than 1 µm are merged first (a zero-length leg has no duration).
