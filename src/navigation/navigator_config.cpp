@@ -60,19 +60,51 @@ PlanningConfig navigatorPlanningDefaults() {
   return motionPlanningDefaults();
 }
 
-MotionPlannerConfig NavigatorConfig::motionPlanner() const {
-  return motionPlannerConfig(planning, bounds_margin, rest_speed);
+void FlightConfig::setGeometry(const VehicleGeometry& geometry) {
+  geometry.validate();
+  planning.vehicle_radius = geometry.body_radius;
+  planning.search.resolution = geometry.resolution;
+  volumetric.collision_radius = geometry.collisionRadius();
+  volumetric.resolution = geometry.resolution;
+}
+
+MotionPlannerConfig FlightConfig::motionPlanner() const {
+  return motionPlannerConfig(planning, bounds_margin, rest_speed, motion_tuning);
+}
+
+void FlightConfig::validate(const std::string& owner) const {
+  const auto name = [&owner](const char* field) { return owner + "." + field; };
+  require(std::isfinite(goal_tolerance) && goal_tolerance > 0, name("goal_tolerance").c_str(), goal_tolerance,
+          "must be finite and > 0 m");
+  require(std::isfinite(rest_speed) && rest_speed > 0, name("rest_speed").c_str(), rest_speed,
+          "must be finite and > 0 m/s");
+  require(std::isfinite(bounds_margin) && bounds_margin >= 0, name("bounds_margin").c_str(), bounds_margin,
+          "must be finite and >= 0 m");
+  require(std::isfinite(collision_check_interval) && collision_check_interval >= 0,
+          name("collision_check_interval").c_str(), collision_check_interval, "must be finite and >= 0 s");
+  require(std::isfinite(collision_horizon) && collision_horizon > 0, name("collision_horizon").c_str(),
+          collision_horizon, "must be finite and > 0 s");
+  planning.validate();
+  motion_tuning.validate();
+  volumetric.validate();
+  // Stepping out of the map's clearance (stepOutTarget), the committed-safe rule's observed sphere and the
+  // tracking margin all take the map's sphere to be at least the body's.
+  requireRelation(volumetric.collision_radius >= planning.vehicle_radius, name("volumetric.collision_radius"),
+                  volumetric.collision_radius, ">=", name("planning.vehicle_radius"), planning.vehicle_radius,
+                  "a smaller map sphere lets the body touch what the map holds");
+}
+
+NavigatorConfig NavigatorConfig::withGeometry(const VehicleGeometry& geometry) const {
+  NavigatorConfig n = *this;
+  n.setGeometry(geometry);
+  n.surfaces.resolution = geometry.resolution;
+  n.detector.cloud_resolution = geometry.resolution;
+  return n;
 }
 
 void NavigatorConfig::validate() const {
   require(policy == TouchPolicy::Paper || policy == TouchPolicy::Smart || policy == TouchPolicy::NoContact,
           "NavigatorConfig.policy", static_cast<int>(policy), "must be Paper, Smart or NoContact");
-  require(std::isfinite(goal_tolerance) && goal_tolerance > 0, "NavigatorConfig.goal_tolerance",
-          goal_tolerance, "must be finite and > 0 m");
-  require(std::isfinite(collision_check_interval) && collision_check_interval >= 0,
-          "NavigatorConfig.collision_check_interval", collision_check_interval, "must be finite and >= 0 s");
-  require(std::isfinite(collision_horizon) && collision_horizon > 0, "NavigatorConfig.collision_horizon",
-          collision_horizon, "must be finite and > 0 s");
   require(std::isfinite(detour_advantage) && detour_advantage > 0 && detour_advantage <= 1,
           "NavigatorConfig.detour_advantage", detour_advantage, "must be in (0, 1]");
   require(min_observations >= 1, "NavigatorConfig.min_observations", min_observations, "must be >= 1");
@@ -80,26 +112,33 @@ void NavigatorConfig::validate() const {
           "NavigatorConfig.hover_retry_interval", hover_retry_interval, "must be finite and > 0 s");
   require(std::isfinite(surface_clearance_margin) && surface_clearance_margin >= 0,
           "NavigatorConfig.surface_clearance_margin", surface_clearance_margin, "must be finite and >= 0 m");
-  require(std::isfinite(bounds_margin) && bounds_margin >= 0, "NavigatorConfig.bounds_margin", bounds_margin,
-          "must be finite and >= 0 m");
   require(max_decision_iterations >= 1 && max_decision_iterations <= 100,
           "NavigatorConfig.max_decision_iterations", max_decision_iterations, "must be in [1, 100]");
   require(std::isfinite(confirmed_glass_extension) && confirmed_glass_extension >= 0,
-          "NavigatorConfig.confirmed_glass_extension", confirmed_glass_extension, "must be finite and >= 0 m");
-  require(std::isfinite(rest_speed) && rest_speed > 0, "NavigatorConfig.rest_speed", rest_speed,
-          "must be finite and > 0 m/s");
+          "NavigatorConfig.confirmed_glass_extension", confirmed_glass_extension,
+          "must be finite and >= 0 m");
   require(std::isfinite(ready_tolerance) && ready_tolerance > 0, "NavigatorConfig.ready_tolerance",
           ready_tolerance, "must be finite and > 0 m");
+  FlightConfig::validate("NavigatorConfig");
   require(std::isfinite(contact_stop_distance) && contact_stop_distance > 0 &&
               contact_stop_distance < planning.touch.start_distance,
           "NavigatorConfig.contact_stop_distance", contact_stop_distance,
           "must be finite, > 0 m and below planning.touch.start_distance");
-  planning.validate();
   safety.validate();
-  volumetric.validate();
   surfaces.validate();
   detector.validate();
   contact.validate();
+  // Outlines are simplified with surfaces.resolution and then voxelised into the glass layer: a coarser
+  // tolerance than the voxel cuts corners off confirmed glass by more than the map resolves.
+  requireRelation(surfaces.resolution <= volumetric.resolution, "NavigatorConfig.surfaces.resolution",
+                  surfaces.resolution, "<=", "NavigatorConfig.volumetric.resolution", volumetric.resolution,
+                  "a coarser outline tolerance loses glass the map would hold");
+  // A touch stops at the first contact of a module: the modules must meet the pane before the body sphere
+  // does, and by more than the executor may travel after the contact.
+  const double beyond_body = ContactGeometry(contact).reach() - planning.vehicle_radius;
+  requireRelation(contact_stop_distance < beyond_body, "NavigatorConfig.contact_stop_distance",
+                  contact_stop_distance, "<", "the contact modules' reach beyond planning.vehicle_radius",
+                  beyond_body, "stopping after a contact would carry the body onto the pane");
 }
 
 }  // namespace glassnav

@@ -244,3 +244,114 @@ TEST_CASE("addFrame: depth maps the wall, the detector finds the window in it, t
   REQUIRE(nav.currentTouch());
   CHECK(nav.currentTouch()->ready_position.x() == Approx(2.0).margin(0.05));
 }
+
+namespace {
+
+// The message of NavigatorConfig::validate after `mutate`, or "valid".
+template <typename F>
+std::string validation(F&& mutate) {
+  NavigatorConfig c;
+  mutate(c);
+  try {
+    c.validate();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "valid";
+}
+
+}  // namespace
+
+TEST_CASE("NavigatorConfig: the shared geometry is checked across fields, naming both") {
+  // The map's sphere below the body's: the map would let the body touch what it holds.
+  CHECK(
+      validation([](NavigatorConfig& c) { c.volumetric.collision_radius = 0.2; }) ==
+      "NavigatorConfig.volumetric.collision_radius (0.2) must be >= NavigatorConfig.planning.vehicle_radius "
+      "(0.25): a smaller map sphere lets the body touch what the map holds");
+  CHECK(validation([](NavigatorConfig& c) { c.planning.vehicle_radius = 0.3; })
+            .find("NavigatorConfig.volumetric.collision_radius (0.25) must be >= "
+                  "NavigatorConfig.planning.vehicle_radius "
+                  "(0.3)") == 0);
+  CHECK(validation([](NavigatorConfig& c) { c.volumetric.collision_radius = 0.3; }) == "valid");
+  // Outlines simplified more coarsely than the voxel.
+  CHECK(validation([](NavigatorConfig& c) { c.surfaces.resolution = 0.2; }) ==
+        "NavigatorConfig.surfaces.resolution (0.2) must be <= NavigatorConfig.volumetric.resolution (0.1): a "
+        "coarser outline tolerance loses glass the map would hold");
+  CHECK(validation([](NavigatorConfig& c) { c.volumetric.resolution = 0.05; })
+            .find("NavigatorConfig.surfaces.resolution (0.1) must be <= "
+                  "NavigatorConfig.volumetric.resolution (0.05)") == 0);
+  CHECK(validation([](NavigatorConfig& c) { c.surfaces.resolution = 0.05; }) == "valid");
+  // Modules that do not reach past the body by more than the stop after a contact.
+  const std::string short_tips = validation([](NavigatorConfig& c) {
+    c.contact.tips = {Eigen::Vector3d(0.28, 0.0, 0.0)};  // 3 cm past the 0.25 m body
+  });
+  CHECK(short_tips.find(
+            "NavigatorConfig.contact_stop_distance (0.05) must be < the contact modules' reach beyond "
+            "planning.vehicle_radius (0.03") == 0);
+  CHECK(short_tips.find("would carry the body onto the pane") != std::string::npos);
+  CHECK(validation([](NavigatorConfig& c) {
+          c.contact.tips = {Eigen::Vector3d(0.28, 0.0, 0.0)};
+          c.contact_stop_distance = 0.02;
+        }) == "valid");
+  // The A* lattice may differ from the voxel either way (PathSearchConfig::resolution): no rule.
+  CHECK(validation([](NavigatorConfig& c) { c.planning.search.resolution = 0.2; }) == "valid");
+  CHECK(validation([](NavigatorConfig& c) { c.planning.search.resolution = 0.05; }) == "valid");
+  // The shared block's parts are validated too (motion_tuning under MotionPlannerConfig's names).
+  CHECK(validation([](NavigatorConfig& c) {
+          c.motion_tuning.state_limit_fraction = 1.5;
+        }).find("MotionPlannerConfig.state_limit_fraction") == 0);
+}
+
+TEST_CASE("NavigatorConfig::withGeometry writes every copy of the geometry from one VehicleGeometry") {
+  VehicleGeometry g;
+  g.body_radius = 0.3;
+  g.map_clearance = 0.05;
+  g.resolution = 0.05;
+  const NavigatorConfig base;
+  const NavigatorConfig c = base.withGeometry(g);
+  CHECK(c.planning.vehicle_radius == 0.3);
+  CHECK(c.volumetric.collision_radius == g.collisionRadius());
+  CHECK(c.volumetric.collision_radius == Approx(0.35));
+  for (const double r : {c.volumetric.resolution, c.planning.search.resolution, c.surfaces.resolution,
+                         c.detector.cloud_resolution})
+    CHECK(r == 0.05);
+  CHECK_NOTHROW(c.validate());
+  // Nothing else changes; the defaults are one geometry.
+  CHECK(c.goal_tolerance == base.goal_tolerance);
+  CHECK(c.planning.limits.max_velocity == base.planning.limits.max_velocity);
+  const NavigatorConfig same = base.withGeometry(VehicleGeometry{});
+  CHECK(same.planning.vehicle_radius == base.planning.vehicle_radius);
+  CHECK(same.volumetric.collision_radius == base.volumetric.collision_radius);
+  CHECK(same.surfaces.resolution == base.surfaces.resolution);
+  // The simulator's margin gives its 0.30 m map sphere exactly.
+  g = VehicleGeometry{};
+  g.map_clearance = 0.05;
+  CHECK(base.withGeometry(g).volumetric.collision_radius == 0.30);
+  // An invalid geometry is refused before anything is written.
+  g.map_clearance = -0.1;
+  CHECK_THROWS_WITH(base.withGeometry(g),
+                    "VehicleGeometry.map_clearance must be finite and >= 0 m (got -0.1)");
+  g = VehicleGeometry{};
+  g.resolution = 0;
+  CHECK_THROWS_WITH(base.withGeometry(g), Catch::StartsWith("VehicleGeometry.resolution"));
+}
+
+TEST_CASE("NavigatorConfig: the FlightConfig block reaches the motion planner whole") {
+  NavigatorConfig c;
+  c.bounds_margin = 0.2;
+  c.rest_speed = 0.1;
+  c.planning.limits.max_velocity = 2.0;
+  c.motion_tuning.state_limit_fraction = 0.9;
+  c.motion_tuning.moving_end_scales = {1.0, 2.0};
+  const MotionPlannerConfig m = c.motionPlanner();
+  CHECK(m.bounds_margin == 0.2);
+  CHECK(m.rest_speed == 0.1);
+  CHECK(m.planning.limits.max_velocity == 2.0);
+  CHECK(m.state_limit_fraction == 0.9);
+  CHECK(m.moving_end_scales == std::vector<double>{1.0, 2.0});
+  // A FlightConfig taken from the navigator's is the same block.
+  FlightConfig flight = c;
+  CHECK(flight.motionPlanner().state_limit_fraction == 0.9);
+  flight.goal_tolerance = 0;
+  CHECK_THROWS_WITH(flight.validate(), "FlightConfig.goal_tolerance must be finite and > 0 m (got 0)");
+}

@@ -15,6 +15,7 @@
 #include "glassnav/map/volumetric_map.hpp"
 #include "glassnav/geometry/pose_buffer.hpp"
 #include "glassnav/navigation/committed_safety.hpp"
+#include "glassnav/navigation/flight_config.hpp"
 #include "glassnav/navigation/timing.hpp"
 #include "glassnav/perception/glass_detector.hpp"
 #include "glassnav/planning/motion_planner.hpp"
@@ -77,8 +78,12 @@ struct TouchRecord {
 /// prediction is exact); with moving ends 4 trials leave durations up to ~1.4× the shortest feasible scale.
 PlanningConfig navigatorPlanningDefaults();
 
-/// Parameters of the Navigator. Each part keeps its own config; this struct groups them.
-struct NavigatorConfig {
+/// Parameters of the Navigator. Each part keeps its own config; this struct groups them. The block every
+/// navigator shares (goal tolerance, rest speed, bounds margin, collision checks, `planning`,
+/// `motion_tuning`, `volumetric`) is FlightConfig; the geometry several parts copy (body radius, map
+/// clearance, resolution) has one owner, VehicleGeometry: withGeometry() writes every copy, validate()
+/// checks them against each other.
+struct NavigatorConfig : FlightConfig {
   TouchPolicy policy = TouchPolicy::Paper;  ///< see TouchPolicy
   /// Smart policy: weight the touch-or-detour decision by P(glass) = the surface's confidence [-].
   bool weight_by_confidence = false;
@@ -86,11 +91,6 @@ struct NavigatorConfig {
   /// touch it replaces. Detours cross space not seen yet, where invisible glass lengthens them more
   /// often than it lengthens flying on through a touched opening [-].
   double detour_advantage = 0.8;
-  double goal_tolerance = 0.15;  ///< the goal is reached within this distance [m]
-  /// New depth is checked against the remaining trajectory at most this often; a collision within
-  /// `collision_horizon` triggers a replan [s].
-  double collision_check_interval = 0.2;
-  double collision_horizon = 4.0;  ///< look-ahead of that check [s]
   /// Surfaces seen fewer times than this are not yet acted on (the safety check ignores them) [-].
   int min_observations = 1;
   /// While hovering for want of a path, planning is retried this often (new depth, detections or a
@@ -99,14 +99,8 @@ struct NavigatorConfig {
   /// Surfaces treated as obstacles (SurfaceObstacles) block the vehicle centre within
   /// planning.vehicle_radius plus this margin of their polygon [m].
   double surface_clearance_margin = 0.05;
-  /// A* keeps this far inside the map bounds (MotionPlannerConfig::bounds_margin) so that smooth
-  /// trajectories do not overshoot them; a plan whose start or goal lies in the margin is retried
-  /// without it, one still colliding after the waypoint insertions with twice the margin [m].
-  double bounds_margin = 0.1;
   /// Plans tried per decision at most (each unreachable surface or Smart detour costs one) [-].
   int max_decision_iterations = 8;
-  /// Below this speed the vehicle counts as at rest (stop and hover) [m/s].
-  double rest_speed = 0.05;
   /// Beyond the paper: glass fills its frame. A confirmed surface seen only in part (from the ready pose a
   /// wide pane does not fit the image) is extended in its plane up to the occupied voxels of its frame,
   /// where the frame lies within this distance of the detected outline; potential and unresolved
@@ -120,25 +114,32 @@ struct NavigatorConfig {
   /// The executor's duty at the first contact of a touch (NavigatorCommand::contact_stop_distance): stop
   /// within this distance of the pose at the contact and hold. The flex modules reach 0.10 m past the
   /// 0.25 m safety sphere (ContactGeometryConfig tips at 0.35 m); stopping within half of that keeps the
-  /// body off the pane with the modules bent, not broken [m].
+  /// body off the pane with the modules bent, not broken. validate() requires it below the modules'
+  /// reach beyond the body sphere [m].
   double contact_stop_distance = 0.05;
-  /// Dynamics, replanner, safety check, touch action (tab:params). The touch target is set by
-  /// `policy` (Paper: Centroid, Smart: Crossing); planning.touch.target is overridden. Defaults are
-  /// the planning module's except time_allocation.max_scaling_iterations = 4
-  /// (navigatorPlanningDefaults(): it bounds the time-scaling search, see docs/NAVIGATION.md).
-  PlanningConfig planning = navigatorPlanningDefaults();
+  // FlightConfig::planning: the touch target is set by `policy` (Paper: Centroid, Smart: Crossing);
+  // planning.touch.target is overridden.
   /// The committed-safe rule (CommittedSafety): latency, slower plans, look before moving. Its commit
   /// horizon is collision_check_interval + safety.latency; its body sphere is planning.vehicle_radius.
   CommittedSafetyConfig safety;
-  VolumetricMapConfig volumetric;  ///< octree, collision radius, bounds
-  GlassSurfaceMapConfig surfaces;  ///< τ_n, τ_c, τ_i
-  GlassDetectorConfig detector;    ///< τ_s, ring, RANSAC
-  ContactGeometryConfig contact;   ///< module tips in the body frame
-  /// Throws glassnav::Error naming the field and value of the first invalid field.
+  /// τ_n, τ_c, τ_i; `resolution` (the simplification tolerance of outlines, the spacing of C_k) is the
+  /// map resolution (VehicleGeometry::resolution), at most volumetric.resolution.
+  GlassSurfaceMapConfig surfaces;
+  /// τ_s, ring, RANSAC. `cloud_resolution` is written by withGeometry() but has no effect on the
+  /// navigator: GlassSurfaceMap resamples every surface's cloud at surfaces.resolution.
+  GlassDetectorConfig detector;
+  ContactGeometryConfig contact;  ///< module tips in the body frame
+
+  /// This configuration with `geometry` written into every copy of it: FlightConfig::setGeometry
+  /// (planning.vehicle_radius, volumetric.collision_radius, volumetric.resolution,
+  /// planning.search.resolution), surfaces.resolution and detector.cloud_resolution. The one place the
+  /// simulator and glassnav-replay set the geometry. Throws glassnav::Error for an invalid geometry.
+  NavigatorConfig withGeometry(const VehicleGeometry& geometry) const;
+  /// Throws glassnav::Error naming the field and value of the first invalid field, then of the first
+  /// inconsistent pair (both fields and values): volumetric.collision_radius >= planning.vehicle_radius,
+  /// surfaces.resolution <= volumetric.resolution, the contact modules reaching beyond the body sphere by
+  /// more than contact_stop_distance.
   void validate() const;
-  /// The navigator's MotionPlanner configuration: `planning`, `bounds_margin` and `rest_speed`, the
-  /// facade's other parameters at their defaults. The contact-based baseline plans with the same.
-  MotionPlannerConfig motionPlanner() const;
 };
 
 /// The trajectory the vehicle should follow, in the navigator's time base.
