@@ -19,25 +19,15 @@ void ContactBasedConfig::validate() const {
           "must be finite and > 0 m");
   require(std::isfinite(back_off_distance) && back_off_distance > 0, "ContactBasedConfig.back_off_distance",
           back_off_distance, "must be finite and > 0 m");
-  require(std::isfinite(goal_tolerance) && goal_tolerance > 0, "ContactBasedConfig.goal_tolerance",
-          goal_tolerance, "must be finite and > 0 m");
-  require(std::isfinite(rest_speed) && rest_speed > 0, "ContactBasedConfig.rest_speed", rest_speed,
-          "must be finite and > 0 m/s");
-  require(std::isfinite(collision_check_interval) && collision_check_interval > 0,
-          "ContactBasedConfig.collision_check_interval", collision_check_interval,
-          "must be finite and > 0 s");
-  require(std::isfinite(collision_horizon) && collision_horizon > 0, "ContactBasedConfig.collision_horizon",
-          collision_horizon, "must be finite and > 0 s");
+  require(std::isfinite(back_off_shrink) && back_off_shrink > 0 && back_off_shrink < 1,
+          "ContactBasedConfig.back_off_shrink", back_off_shrink, "must be in (0, 1)");
+  require(back_off_retries >= 0, "ContactBasedConfig.back_off_retries", back_off_retries, "must be >= 0");
   require(std::isfinite(retry_interval) && retry_interval > 0, "ContactBasedConfig.retry_interval",
           retry_interval, "must be finite and > 0 s");
-  require(std::isfinite(bounds_margin) && bounds_margin >= 0, "ContactBasedConfig.bounds_margin", bounds_margin,
-          "must be finite and >= 0 m");
-  planning.validate();
-  volumetric.validate();
-}
-
-MotionPlannerConfig ContactBasedConfig::motionPlanner() const {
-  return motionPlannerConfig(planning, bounds_margin, rest_speed);
+  FlightConfig::validate("ContactBasedConfig");
+  requireRelation(bumper_radius > planning.vehicle_radius, "ContactBasedConfig.bumper_radius", bumper_radius,
+                  ">", "ContactBasedConfig.planning.vehicle_radius", planning.vehicle_radius,
+                  "the bumper must meet an obstacle before the body does");
 }
 
 struct ContactBasedNavigator::Impl {
@@ -154,8 +144,8 @@ struct ContactBasedNavigator::Impl {
     away.normalize();
     // Back off along `away`; shorten it if the full distance would end in something already mapped.
     Eigen::Vector3d target = state.position + config.back_off_distance * away;
-    for (int i = 0; i < 4 && !map.isFree(target); ++i)
-      target = state.position + config.back_off_distance * std::pow(0.6, i + 1) * away;
+    for (int i = 0; i < config.back_off_retries && !map.isFree(target); ++i)
+      target = state.position + config.back_off_distance * std::pow(config.back_off_shrink, i + 1) * away;
     TrajectoryResult back = generateTrajectory({state.position, target}, {}, {}, config.planning.limits,
                                                config.planning.time_allocation);
     if (!back.ok()) return replan(t, state, "bumper contact (back-off infeasible)");

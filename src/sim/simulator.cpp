@@ -22,19 +22,6 @@ struct Simulator::Impl {
     return n;
   }
 
-  ContactBasedConfig contactBasedConfig(const NavigatorConfig& n) const {
-    ContactBasedConfig c = config.contact_based;
-    c.planning = n.planning;
-    c.volumetric = n.volumetric;
-    c.goal_tolerance = n.goal_tolerance;
-    c.rest_speed = n.rest_speed;
-    // planning, rest_speed and bounds_margin make up n.motionPlanner(): the baseline plans as the navigator.
-    c.bounds_margin = n.bounds_margin;
-    c.collision_check_interval = n.collision_check_interval;
-    c.collision_horizon = n.collision_horizon;
-    return c;
-  }
-
   RunResult run(const SimProgressFn& progress);
 };
 
@@ -72,7 +59,7 @@ RunResult Simulator::Impl::run(const SimProgressFn& progress) {
   cb.reset();
   const PinholeIntrinsics& K = config.camera.intrinsics;
   if (config.method == SimMethod::ContactBased)
-    cb.emplace(K, contactBasedConfig(nc));
+    cb.emplace(K, config.contactBased(nc));  // the navigator's FlightConfig block, with the scene's bounds
   else
     nav.emplace(K, nc);
   sim_detail::RunLoop loop(scene, config, nc, nav ? &*nav : nullptr, cb ? &*cb : nullptr);

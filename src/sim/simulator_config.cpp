@@ -55,15 +55,22 @@ RgbdCameraConfig simulatorCameraDefaults() {
   return c;
 }
 
-NavigatorConfig simulatorNavigatorDefaults() {
-  NavigatorConfig n;
-  // Every second pixel in u and v: 19 200 rays per 320×240 frame still cover each 0.1 m voxel several
-  // times within the 5 m range, at a quarter of the cost.
-  n.volumetric.pixel_stride = 2;
+VehicleGeometry simulatorGeometry() {
+  VehicleGeometry g;
+  g.body_radius = 0.25;
   // The map tests the sphere at the centre of the vehicle's voxel against occupied voxel centres, so at an
   // obstacle's corner the true clearance can fall a few centimetres below the radius (grazing collisions
   // of the 0.25 m safety sphere were seen at furniture corners). Plan with a 5 cm margin over it.
-  n.volumetric.collision_radius = 0.30;
+  g.map_clearance = 0.05;
+  g.resolution = 0.1;
+  return g;
+}
+
+NavigatorConfig simulatorNavigatorDefaults() {
+  NavigatorConfig n = NavigatorConfig{}.withGeometry(simulatorGeometry());
+  // Every second pixel in u and v: 19 200 rays per 320×240 frame still cover each 0.1 m voxel several
+  // times within the 5 m range, at a quarter of the cost.
+  n.volumetric.pixel_stride = 2;
   // A smart touch of an opening flies through it at the aim point, which is kept crossing_margin inside
   // the *detected* polygon; detected polygons overlap the frame by up to ~0.15 m, so 0.3 m let the
   // safety sphere clip the frame (seen on benchmark.json). Keep the aim point a sphere radius further in.
@@ -107,7 +114,20 @@ void SimulatorConfig::validate() const {
   flex.validate();
   flex_detector.validate();
   navigator.validate();
-  contact_based.validate();
+  contactBased(navigator).validate();  // the baseline as it flies: with the navigator's block
+  requireRelation(
+      safety_radius <= navigator.planning.vehicle_radius, "SimulatorConfig.safety_radius", safety_radius,
+      "<=", "SimulatorConfig.navigator.planning.vehicle_radius", navigator.planning.vehicle_radius,
+      "the navigator keeps only its body sphere off glass; a larger truth sphere counts collisions "
+      "it was never asked to avoid");
+  // With ContactBasedConfig's bumper_radius > planning.vehicle_radius this keeps the bumper larger than
+  // the truth's sphere too: it stops the vehicle before the truth counts a collision.
+}
+
+ContactBasedConfig SimulatorConfig::contactBased(const FlightConfig& flight) const {
+  ContactBasedConfig c = contact_based;
+  static_cast<FlightConfig&>(c) = flight;  // the navigator's block: the baseline plans as the navigator
+  return c;
 }
 
 }  // namespace glassnav

@@ -2,6 +2,7 @@
 // around the contact point occupied, backs off away from it and replans around it.
 #include "glassnav/error.hpp"
 #include "glassnav/sim/contact_based.hpp"
+#include "glassnav/sim/simulator.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -186,4 +187,95 @@ TEST_CASE("ContactBasedConfig::validate and input errors name the value", "[cont
   ContactBasedNavigator cb(PinholeIntrinsics{}, ContactBasedConfig{});
   CHECK_THROWS_AS(cb.setGoal({NAN, 0, 0}), Error);
   CHECK_THROWS_AS(cb.addBumperContact(0.0, {0, INFINITY, 0}), Error);
+}
+
+namespace {
+
+template <typename Config, typename F>
+std::string validation(F&& mutate) {
+  Config c;
+  mutate(c);
+  try {
+    c.validate();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "valid";
+}
+
+}  // namespace
+
+TEST_CASE("ContactBasedConfig: the shared block and the bumper are checked across fields",
+          "[contact-based]") {
+  using C = ContactBasedConfig;
+  CHECK(validation<C>([](C&) {}) == "valid");
+  // The bumper must enclose the body.
+  CHECK(
+      validation<C>([](C& c) { c.bumper_radius = 0.25; }) ==
+      "ContactBasedConfig.bumper_radius (0.25) must be > ContactBasedConfig.planning.vehicle_radius (0.25): "
+      "the bumper must meet an obstacle before the body does");
+  // FlightConfig's rule, under the baseline's name.
+  CHECK(validation<C>([](C& c) { c.volumetric.collision_radius = 0.2; })
+            .find("ContactBasedConfig.volumetric.collision_radius (0.2) must be >= "
+                  "ContactBasedConfig.planning.vehicle_radius (0.25)") == 0);
+  CHECK(validation<C>([](C& c) { c.back_off_shrink = 1.0; }) ==
+        "ContactBasedConfig.back_off_shrink must be in (0, 1) (got 1)");
+  CHECK(validation<C>([](C& c) { c.back_off_retries = -1; }) ==
+        "ContactBasedConfig.back_off_retries must be >= 0 (got -1)");
+  // As the navigator: a check interval of 0 checks every step.
+  CHECK(validation<C>([](C& c) { c.collision_check_interval = 0; }) == "valid");
+}
+
+TEST_CASE("SimulatorConfig: one geometry, the baseline flies the navigator's block", "[contact-based]") {
+  const SimulatorConfig d;
+  // simulatorGeometry() owns the body radius, the map's clearance and the resolution.
+  CHECK(d.safety_radius == simulatorGeometry().body_radius);
+  CHECK(d.navigator.planning.vehicle_radius == 0.25);
+  CHECK(d.navigator.volumetric.collision_radius == 0.30);
+  CHECK(d.navigator.volumetric.resolution == simulatorGeometry().resolution);
+  CHECK_NOTHROW(d.validate());
+  // contactBased(): the navigator's FlightConfig block with the baseline's own fields.
+  SimulatorConfig c;
+  c.navigator.goal_tolerance = 0.3;
+  c.navigator.collision_horizon = 3.0;
+  c.navigator.motion_tuning.state_limit_fraction = 0.9;
+  c.navigator.volumetric.bounds = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(4, 4, 3)};
+  c.contact_based.back_off_distance = 0.8;
+  c.contact_based.goal_tolerance = 99;  // replaced by the navigator's
+  const ContactBasedConfig b = c.contactBased(c.navigator);
+  CHECK(b.goal_tolerance == 0.3);
+  CHECK(b.collision_horizon == 3.0);
+  CHECK(b.motionPlanner().state_limit_fraction == 0.9);
+  CHECK(b.volumetric.collision_radius == 0.30);
+  CHECK(b.volumetric.bounds.max == Eigen::Vector3d(4, 4, 3));
+  CHECK(b.planning.vehicle_radius == c.navigator.planning.vehicle_radius);
+  CHECK(b.back_off_distance == 0.8);
+  CHECK(b.bumper_radius == c.contact_based.bumper_radius);
+}
+
+TEST_CASE("SimulatorConfig: the truth's sphere and the baseline are checked against the navigator",
+          "[contact-based]") {
+  using S = SimulatorConfig;
+  // A truth sphere larger than the navigator's body.
+  CHECK(validation<S>([](S& c) { c.safety_radius = 0.3; })
+            .find("SimulatorConfig.safety_radius (0.3) must be <= "
+                  "SimulatorConfig.navigator.planning.vehicle_radius "
+                  "(0.25)") == 0);
+  CHECK(validation<S>([](S& c) { c.safety_radius = 0.2; }) == "valid");
+  // A larger navigator body: valid for the navigator, but the baseline flying it would have its bumper
+  // inside the body.
+  const std::string bumper = validation<S>([](S& c) {
+    VehicleGeometry g = simulatorGeometry();
+    g.body_radius = 0.3;
+    c.navigator = c.navigator.withGeometry(g);
+  });
+  CHECK(bumper.find(
+            "ContactBasedConfig.bumper_radius (0.3) must be > ContactBasedConfig.planning.vehicle_radius "
+            "(0.3)") == 0);
+  CHECK(validation<S>([](S& c) {
+          VehicleGeometry g = simulatorGeometry();
+          g.body_radius = 0.3;
+          c.navigator = c.navigator.withGeometry(g);
+          c.contact_based.bumper_radius = 0.35;
+        }) == "valid");
 }

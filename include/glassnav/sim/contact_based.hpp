@@ -11,6 +11,7 @@
 
 #include "glassnav/geometry/camera.hpp"
 #include "glassnav/map/volumetric_map.hpp"
+#include "glassnav/navigation/flight_config.hpp"
 #include "glassnav/navigation/navigator.hpp"
 #include "glassnav/planning/motion_planner.hpp"
 #include "glassnav/planning/replanner.hpp"
@@ -20,33 +21,33 @@
 
 namespace glassnav {
 
-/// Parameters of ContactBasedNavigator.
-struct ContactBasedConfig {
+/// Parameters of ContactBasedNavigator: the FlightConfig block every navigator flies with (goal tolerance,
+/// rest speed, bounds margin, collision checks, planning, motion_tuning, volumetric; the simulator gives
+/// it the navigator's block, SimulatorConfig::contactBased()) and the baseline's own bumper fields.
+struct ContactBasedConfig : FlightConfig {
   /// Radius of the protective bumper sphere around the centre [m]. Tiercel (Mulgaonkar et al. 2020) is
   /// the source of the strategy only (fly behind a protective cage, map what it hits); the sizes here
   /// are this project's choice, not the paper's: the bumper encloses the 0.25 m body sphere
-  /// (PlanningConfig::vehicle_radius) with 5 cm to spare, so it meets an obstacle before the body does.
+  /// (PlanningConfig::vehicle_radius) with 5 cm to spare, so it meets an obstacle before the body does
+  /// (validate() requires it larger than planning.vehicle_radius).
   double bumper_radius = 0.30;
   /// Ball around a contact point marked occupied [m]: the bumper's size (this project's choice). A
   /// contact gives one point of an unseen obstacle; a ball as large as the bumper blocks a patch of it
   /// about the bumper's width, so that the next plan moves off the contact by that much, not by a voxel.
   double mark_radius = 0.30;
-  double back_off_distance = 0.6;         ///< distance flown back from a contact before replanning [m]
-  double goal_tolerance = 0.15;           ///< the goal is reached within this distance [m]
-  double rest_speed = 0.05;               ///< and below this speed; a slower start is at rest [m/s]
-  /// MotionPlannerConfig::bounds_margin: A* keeps this far inside the map bounds, with the retries [m].
-  double bounds_margin = 0.1;
-  double collision_check_interval = 0.2;  ///< new depth is checked against the trajectory this often [s]
-  double collision_horizon = 4.0;         ///< look-ahead of that check [s]
-  double retry_interval = 1.0;            ///< while no path is found, replan this often [s]
-  PlanningConfig planning = motionPlanningDefaults();  ///< dynamics and replanner (the navigator's defaults)
-  VolumetricMapConfig volumetric;         ///< octree, collision radius, bounds
+  double back_off_distance = 0.6;  ///< distance flown back from a contact before replanning [m]
+  /// Where the full back-off would end where the map is not free (a mark or a mapped obstacle behind
+  /// the vehicle), it is shortened by this factor, up to back_off_retries times (0.6, 0.36, 0.22, 0.13
+  /// of it): the back-off is flown without a collision check, so it must not end in what the map
+  /// holds, and a shorter one still moves off the contact [-].
+  double back_off_shrink = 0.6;
+  int back_off_retries = 4;     ///< see back_off_shrink [-]
+  double retry_interval = 1.0;  ///< while no path is found, replan this often [s]
 
-  /// Throws glassnav::Error naming the field and value of the first invalid field.
+  /// Throws glassnav::Error naming the field and value of the first invalid field (FlightConfig's as
+  /// ContactBasedConfig.<field>), then of the first inconsistent pair: FlightConfig's rules and
+  /// bumper_radius > planning.vehicle_radius.
   void validate() const;
-  /// The MotionPlanner configuration: `planning`, `bounds_margin` and `rest_speed`, the facade's other
-  /// parameters at their defaults, as NavigatorConfig::motionPlanner() builds the navigator's.
-  MotionPlannerConfig motionPlanner() const;
 };
 
 /// Counters of the baseline.

@@ -12,6 +12,7 @@
 #include "glassnav/contact/flex_detector.hpp"
 #include "glassnav/io/scene.hpp"
 #include "glassnav/navigation/navigator.hpp"
+#include "glassnav/planning/vehicle_geometry.hpp"
 #include "glassnav/sim/contact_based.hpp"
 #include "glassnav/sim/flex_sensor_sim.hpp"
 #include "glassnav/sim/rgbd_camera.hpp"
@@ -57,7 +58,12 @@ const char* toString(GoalStatus status);
 
 /// The simulator's camera defaults: 320×240, 87° horizontal field of view (a D435's), depth noise on.
 RgbdCameraConfig simulatorCameraDefaults();
-/// The navigator defaults the simulator starts from (NavigatorConfig defaults; depth decimated by 2).
+/// The simulated vehicle's geometry, the one owner of its copies in SimulatorConfig: a 0.25 m body
+/// sphere (the navigator's planning.vehicle_radius and the ground truth's safety_radius), a 0.05 m map
+/// clearance (the navigator's volumetric.collision_radius = 0.30 m) and a 0.1 m resolution.
+VehicleGeometry simulatorGeometry();
+/// The navigator defaults the simulator starts from: NavigatorConfig defaults withGeometry
+/// (simulatorGeometry()), depth decimated by 2, and the simulator's touch margin and observation count.
 NavigatorConfig simulatorNavigatorDefaults();
 
 /// Parameters of one simulated run.
@@ -74,9 +80,11 @@ struct SimulatorConfig {
   double calibration_time = 1.2;
   double goal_timeout = 150.0;      ///< a goal not resolved after this long is a timeout [s]
   double no_path_hover_time = 5.0;  ///< hovering this long without a path is no_path [s]
-  /// Safety sphere of the ground-truth collision check; the navigator plans with its own
-  /// volumetric.collision_radius (same default) [m].
-  double safety_radius = 0.25;
+  /// Safety sphere of the ground-truth collision check: the body sphere, simulatorGeometry().body_radius.
+  /// At most navigator.planning.vehicle_radius (validate()): the navigator keeps only its own body
+  /// sphere off glass, so a larger truth sphere would count collisions it was never asked to avoid.
+  /// The navigator's map keeps volumetric.collision_radius (0.30 m) [m].
+  double safety_radius = simulatorGeometry().body_radius;
   double impact_speed_factor = 1.5;  ///< a contact faster than this · v_touch is an impact [-]
   double contact_merge_gap = 0.3;    ///< contacts with glass closer in time than this are one episode [s]
   double record_interval = 0.1;      ///< spacing of the recorded track [s]
@@ -85,11 +93,19 @@ struct SimulatorConfig {
   /// The navigator's configuration; the simulator sets policy from method/policy, volumetric.bounds from
   /// the scene and the detector's depth scale and range from the camera.
   NavigatorConfig navigator = simulatorNavigatorDefaults();
-  /// The baseline's own fields; its planning and volumetric settings are taken from `navigator`, so
-  /// every method plans with the same map and planner.
+  /// The baseline's own fields (bumper, mark, back-off, retry); its FlightConfig block (goal tolerance,
+  /// rest speed, bounds margin, collision checks, planning, volumetric) is replaced by `navigator`'s
+  /// (contactBased()), so every method plans with the same map and planner. Its bumper is larger than
+  /// the navigator's body sphere (ContactBasedConfig::validate), so larger than safety_radius too: it
+  /// stops the vehicle before the truth counts a collision.
   ContactBasedConfig contact_based;
 
-  /// Throws glassnav::Error naming the field and value of the first invalid field.
+  /// The baseline's configuration: contact_based's own fields with `flight`'s FlightConfig block (the
+  /// navigator's configuration as the simulator completes it), one block assignment.
+  ContactBasedConfig contactBased(const FlightConfig& flight) const;
+  /// Throws glassnav::Error naming the field and value of the first invalid field, then of the first
+  /// inconsistent pair (both fields and values): contactBased(navigator).validate() (the baseline as it
+  /// flies) and safety_radius <= navigator.planning.vehicle_radius.
   void validate() const;
 };
 
