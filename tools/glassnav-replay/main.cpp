@@ -1,11 +1,13 @@
 // glassnav-replay: run a segmenter, GlassDetector and GlassSurfaceMap over a TUM-layout sequence and write
 // the glass surfaces (surfaces.json, glass.ply), the OctoMap of the depth frames plus confirmed glass
-// (map.bt) and, with --overlays, one PNG per frame.
+// (map.bt) and, with --overlays, one PNG per frame. The parts' configurations are the navigator's
+// (NavigatorConfig::withGeometry with --resolution).
 #include "../common/progress.hpp"
 #include "glassnav/error.hpp"
 #include "glassnav/io/tum_sequence.hpp"
 #include "glassnav/map/glass_surface_map.hpp"
 #include "glassnav/map/volumetric_map.hpp"
+#include "glassnav/navigation/navigator.hpp"
 #include "glassnav/perception/depth_cue_segmenter.hpp"
 #include "glassnav/perception/glass_detector.hpp"
 #include "glassnav/perception/yolo_seg.hpp"
@@ -49,17 +51,17 @@ int run(const Args& a) {
   TumSequenceReader reader(a.sequence);
   const PinholeIntrinsics& K = reader.camera().intrinsics;
   auto segmenter = makeSegmenter(a, K);
-  GlassDetectorConfig dc;
+  // One owner for the map resolution: withGeometry writes it into the detector's cloud spacing, the
+  // surface map's tolerance and the voxel size (the navigator's defaults of these parts otherwise).
+  VehicleGeometry geometry;
+  geometry.resolution = a.resolution;
+  const NavigatorConfig parts = NavigatorConfig{}.withGeometry(geometry);
+  GlassDetectorConfig dc = parts.detector;
   dc.confidence_threshold = a.confidence;
-  dc.cloud_resolution = a.resolution;
   dc.depth_scale = reader.camera().depth_scale;
   GlassDetector detector(K, dc);
-  GlassSurfaceMapConfig mc;
-  mc.resolution = a.resolution;
-  GlassSurfaceMap map(mc);
-  VolumetricMapConfig vc;
-  vc.resolution = a.resolution;
-  VolumetricMap volume(vc);
+  GlassSurfaceMap map(parts.surfaces);
+  VolumetricMap volume(parts.volumetric);
 
   const std::filesystem::path out(a.out);
   std::filesystem::create_directories(out);
@@ -139,7 +141,8 @@ int main(int argc, char** argv) {
   app.add_option("--glass-class", a.glass_class, "Class id of glass in the --model")->capture_default_str();
   app.add_option("--confidence", a.confidence, "Segmentation confidence threshold tau_s")
       ->capture_default_str();
-  app.add_option("--resolution", a.resolution, "Map resolution: glass cloud spacing and voxel size [m]")
+  app.add_option("--resolution", a.resolution,
+                 "Map resolution: voxel size, glass outline tolerance and cloud spacing [m]")
       ->capture_default_str();
   app.add_option("--out", a.out, "Output directory")->required();
   app.add_flag("--overlays", a.overlays, "Write OUT/overlays/<stem>.png per frame");
