@@ -79,6 +79,7 @@ int main(int argc, char** argv) {
 
     NavigatorConfig config;
     config.policy = touchPolicyFromString(argc > 1 ? argv[1] : "paper");
+    config.planning.touch.target = defaultTouchTarget(config.policy);  // Smart aims at the crossing
     config.volumetric.bounds = {scene.bounds.min(), scene.bounds.max()};
     config.volumetric.pixel_stride = 2;
     Navigator nav(camera_config.intrinsics, config);

@@ -203,6 +203,7 @@ void integrate(VolumetricMap::Impl& m, const VolumetricMapConfig& c, const Eigen
       m.saturation.set(h, saturated ? SaturationFlags::Occupied : SaturationFlags::None);
     if (m.refresh(h, node != nullptr && m.tree.isNodeOccupied(node))) ++st.changed_voxels;
   }
+  if (st.changed_voxels > 0) ++m.revision;
   if (m.updated.empty() || m.tree.getRoot() == nullptr) return;
   std::sort(m.updated.begin(), m.updated.end());
   settleInnerNodes(m.tree, m.tree.getRoot(), 0, m.updated.data(), m.updated.data() + m.updated.size());

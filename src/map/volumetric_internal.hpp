@@ -399,6 +399,7 @@ struct VolumetricMap::Impl {
   FlatHashSet occupied;  // keys occupied in tree or glass: what the cache holds
   InflationCache cache;
   SaturationFlags saturation;  // voxels at a clamping threshold (volumetric_depth.cpp)
+  long revision = 0;           // VolumetricMap::revision()
   // Per-insertion scratch, kept to avoid re-allocation.
   FlatKeySet hits, ends;
   LocalKeySet free_cells;

@@ -179,6 +179,9 @@ VolumetricMap& VolumetricMap::operator=(VolumetricMap&&) noexcept = default;
 const octomap::OcTree& VolumetricMap::octree() const {
   return impl_->tree;
 }
+long VolumetricMap::revision() const {
+  return impl_->revision;
+}
 size_t VolumetricMap::occupiedVoxelCount() const {
   return impl_->occupied.size();
 }
@@ -210,6 +213,7 @@ long VolumetricMap::insertGlassPoints(const std::vector<Eigen::Vector3d>& points
     if (impl_->occupied.insert(packed)) impl_->cache.add(k);
   }
   if (skipped) *skipped = outside;
+  if (added > 0) ++impl_->revision;
   return added;
 }
 
@@ -413,6 +417,7 @@ VolumetricMap VolumetricMap::load(const std::string& path, VolumetricMapConfig c
   VolumetricMap map(std::move(config));
   map.impl_->tree.swapContent(file_tree);
   map.impl_->rebuild();
+  ++map.impl_->revision;
   return map;
 }
 

@@ -27,6 +27,20 @@ void CommittedSafetyConfig::validate() const {
           "CommittedSafetyConfig.look_around_spacing", look_around_spacing, "must be in (0, 10] m");
   require(std::isfinite(max_heading_error) && max_heading_error >= 0 && max_heading_error <= M_PI,
           "CommittedSafetyConfig.max_heading_error", max_heading_error, "must be in [0, pi] rad");
+  require(std::isfinite(view_fraction) && view_fraction > 0 && view_fraction <= 1,
+          "CommittedSafetyConfig.view_fraction", view_fraction, "must be in (0, 1]");
+  require(std::isfinite(look_back_step) && look_back_step > 0 && look_back_step <= 1.0,
+          "CommittedSafetyConfig.look_back_step", look_back_step, "must be in (0, 1] m");
+  require(std::isfinite(look_back_min) && look_back_min > 0, "CommittedSafetyConfig.look_back_min",
+          look_back_min, "must be finite and > 0 m");
+  require(std::isfinite(look_back_max) && look_back_max >= look_back_min && look_back_max <= 20.0,
+          "CommittedSafetyConfig.look_back_max", look_back_max, "must be in [look_back_min, 20] m");
+  require(std::isfinite(trail_spacing) && trail_spacing > 0 && trail_spacing <= 1.0,
+          "CommittedSafetyConfig.trail_spacing", trail_spacing, "must be in (0, 1] m");
+  require(trail_length >= 1 && trail_length <= 100000, "CommittedSafetyConfig.trail_length", trail_length,
+          "must be in [1, 100000]");
+  require(std::isfinite(trail_min_move) && trail_min_move >= 0, "CommittedSafetyConfig.trail_min_move",
+          trail_min_move, "must be finite and >= 0 m");
 }
 
 namespace {

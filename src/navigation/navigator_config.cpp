@@ -5,25 +5,6 @@
 
 namespace glassnav {
 
-const char* toString(TouchPolicy policy) {
-  switch (policy) {
-    case TouchPolicy::Paper:
-      return "paper";
-    case TouchPolicy::Smart:
-      return "smart";
-    case TouchPolicy::NoContact:
-      return "no-contact";
-  }
-  return "?";
-}
-
-TouchPolicy touchPolicyFromString(const std::string& text) {
-  if (text == "paper") return TouchPolicy::Paper;
-  if (text == "smart") return TouchPolicy::Smart;
-  if (text == "no-contact") return TouchPolicy::NoContact;
-  fail("unknown touch policy '", text, "' (expected paper, smart or no-contact)");
-}
-
 const char* toString(NavigatorMode mode) {
   switch (mode) {
     case NavigatorMode::Idle:
@@ -88,6 +69,8 @@ void NavigatorConfig::validate() const {
           "NavigatorConfig.confirmed_glass_extension", confirmed_glass_extension, "must be finite and >= 0 m");
   require(std::isfinite(rest_speed) && rest_speed > 0, "NavigatorConfig.rest_speed", rest_speed,
           "must be finite and > 0 m/s");
+  require(std::isfinite(re_approach_distance) && re_approach_distance > 0 && re_approach_distance <= 2.0,
+          "NavigatorConfig.re_approach_distance", re_approach_distance, "must be in (0, 2] m");
   require(std::isfinite(ready_tolerance) && ready_tolerance > 0, "NavigatorConfig.ready_tolerance",
           ready_tolerance, "must be finite and > 0 m");
   require(std::isfinite(contact_stop_distance) && contact_stop_distance > 0 &&

@@ -1,42 +1,57 @@
 #pragma once
-// Private state of glassnav::Navigator, shared by navigator.cpp (inputs, step loop),
-// navigator_decide.cpp (standard plan, safety check, touch-or-detour decision, hover) and
-// navigator_touch.cpp (contact events and the touch life cycle).
+// Private state of glassnav::Navigator: the composition of its parts and the decision code that joins
+// them. The parts live in their own files and are tested alone:
+//   FlightState (flight_state.hpp)          goal, mode, the trajectory being flown, replan requests
+//   TouchDecisionPolicy (touch_policy.hpp)  Paper / Smart / NoContact: touch or detour
+//   TouchExecutor (touch_executor.hpp)      approach → touch → confirm / invalidate / abort → return
+//   ObstaclePlanner (obstacle_planner.hpp)  plans against an obstacle set named by each query
+//   CommittedSafety (committed_safety.hpp)  the committed-safe rule
+// The Impl's files: navigator.cpp (public API, step loop), navigator_surfaces.cpp (maps and the surface
+// lists the checks use), navigator_decide.cpp (standard plan, safety check, hover, step out),
+// navigator_choice.cpp (touch or detour), navigator_plan.cpp (commit, brake, stops, monitor),
+// navigator_look.cpp (look before moving), navigator_touch.cpp (contact events, the touch life cycle).
 
+#include "glassnav/navigation/flight_state.hpp"
 #include "glassnav/navigation/navigator.hpp"
+#include "glassnav/navigation/obstacle_planner.hpp"
 #include "glassnav/navigation/stop.hpp"
 #include "glassnav/navigation/surface_obstacles.hpp"
-#include "glassnav/planning/motion_planner.hpp"
+#include "glassnav/navigation/touch_executor.hpp"
+#include "glassnav/navigation/touch_policy.hpp"
 #include "glassnav/planning/safety_check.hpp"
 
 #include <deque>
 #include <limits>
 #include <map>
+#include <memory>
 #include <set>
 #include <vector>
 
 namespace glassnav {
 
 struct Navigator::Impl {
-  Impl(PinholeIntrinsics intrinsics, NavigatorConfig config);
+  Impl(PinholeIntrinsics intrinsics, NavigatorConfig config, NavigatorParts parts);
 
   NavigatorConfig config;
   PinholeIntrinsics intrinsics;
-  VolumetricMap vmap;
+  std::shared_ptr<VolumetricMap> vmap_owner;  // the caller's (NavigatorParts::map) or the navigator's own
+  VolumetricMap& vmap;
   GlassSurfaceMap smap;
-  GlassDetector detector;
+  std::shared_ptr<GlassDetector> detector;  // the caller's (NavigatorParts::detector) or its own
   ContactGeometry contact;
-  TouchActionPlanner touch_planner;
-  SurfaceObstacles obstacles;  // vmap + the surfaces treated as obstacles for the plan at hand
-  // Plans on `obstacles` (bounds-margin retries, moving starts and ends), the same planner as the
-  // contact-based baseline's (config.motionPlanner()).
-  MotionPlanner planner;
-  NavigatorStats stats;
+  std::unique_ptr<TouchDecisionPolicy> policy;
+  TouchExecutor touch;
+  // Plans against vmap + the surfaces each query names (config.motionPlanner(): the same facade as the
+  // contact-based baseline's).
+  ObstaclePlanner planning;
   CommittedSafety safety;  // the committed-safe rule over vmap, fed with the swept positions
+  FlightState flight;
+  NavigatorStats stats;
+  NavigatorCommand last_command;
 
   // The verified backup of the trajectory being flown: braking from `commit_time` (trajectory time).
   struct Backup {
-    long version = -1;  // trajectory_version it belongs to
+    long version = -1;  // FlightState::version() it belongs to
     double commit_time = 0.0;
     MinSnapTrajectory brake;
   };
@@ -49,23 +64,6 @@ struct Navigator::Impl {
   };
   mutable std::map<int, Framed> framed;
 
-  // Goal and mode.
-  std::optional<Eigen::Vector3d> goal;
-  bool goal_changed = false;
-  bool goal_cleared = false;
-  NavigatorMode mode = NavigatorMode::Idle;
-  std::shared_ptr<const MinSnapTrajectory> trajectory;
-  double start_time = 0.0;
-  long trajectory_version = 0;
-  std::string reason;
-  NavigatorCommand last_command;
-
-  // The touch action in progress (Approaching, Touching, Returning).
-  std::optional<TouchAction> touch;
-  std::optional<Eigen::Vector3d> touch_crossing;  // crossing point the action was prepared with
-  bool touch_confirmed = false;                   // Returning after a contact
-  bool return_pending = false;                    // Returning: braking first, the return itself follows
-
   // Contact events waiting for the next step.
   struct PendingEvent {
     ContactEventType type = ContactEventType::Contact;
@@ -74,57 +72,95 @@ struct Navigator::Impl {
   };
   std::vector<PendingEvent> pending;
   std::set<int> faulted_modules;
-  bool request_replan = false;
-  std::string request_reason;
 
   // Surfaces treated as obstacles for the current goal, and every one found unreachable so far.
   std::map<int, Eigen::Vector3d> unreachable;  // id → its centroid when found unreachable [m]
   std::set<int> unreachable_ever;
-  std::set<int> detoured;
+  ObstacleSet detoured;
 
-  // Change tracking for the collision and safety checks of the trajectory being flown.
-  long map_version = 0;
+  // Change tracking for the collision and safety checks of the trajectory being flown. The map's own
+  // revision counts its changes, whoever writes into it (VolumetricMap::revision).
   long surface_version = 0;
   long planned_map_version = -1;  // versions when the current trajectory was set
   long planned_surface_version = -1;
   long checked_surface_version = -1;  // surfaces the safety check of the current trajectory has seen
   double last_check_time = -std::numeric_limits<double>::infinity();
   double next_retry_time = 0.0;
-  bool stepping_out = false;                // flying the short step out of the map's clearance (stepOut)
-  bool on_detour = false;                   // flying a Smart detour chosen instead of a touch
   std::vector<int> confirmed_observations;  // per id: observations when last written to the glass layer
+  Eigen::Vector3d unsafe_where = Eigen::Vector3d::Zero();  // first failing sample of the last commit
+  std::vector<Eigen::Vector3d> scanned_at;  // where the vehicle turned a full circle to look round
+  std::deque<Eigen::Vector3d> came_from;    // the last body positions (swept, so verified)
 
-  // --- helpers (navigator.cpp) ---
+  long mapVersion() const { return vmap.revision(); }
+  bool faulted() const { return !faulted_modules.empty(); }
+  NavigatorMode mode() const { return flight.mode(); }
+
+  // --- maps and surface lists (navigator_surfaces.cpp) ---
   /// Depth into the volumetric map, then confirmed glass extended to frames mapped only now.
   void insertDepth(const DepthImageView& depth, const Eigen::Isometry3d& T_world_camera);
   /// Single-frame detections into the surface map, then grown confirmed surfaces into the glass layer.
   void integrateDetections(const std::vector<GlassSurface>& detections);
-  bool faulted() const { return !faulted_modules.empty(); }
   /// Potential or unresolved and seen often enough to act on.
   bool actionable(const GlassSurface& s) const;
   /// Surfaces the standard trajectory treats as obstacles under the policy and sensor state.
-  std::set<int> obstacleIds() const;
+  ObstacleSet obstacleIds() const;
   /// Every actionable surface plus `ids`.
-  std::set<int> withAllActionable(std::set<int> ids) const;
-  void configureObstacles(const std::set<int>& ids);
-  /// Actionable surfaces not in `exclude`, without their clouds (the safety check needs polygons only),
-  /// their polygons reaching their frames (framedPolygon).
-  std::vector<GlassSurface> safetyList(const std::set<int>& exclude) const;
+  ObstacleSet withAllActionable(ObstacleSet ids) const;
+  /// `ids` without the surfaces the vehicle at `position` is within the planner's clearance of (it
+  /// braked late in front of them and must be able to leave).
+  ObstacleSet withoutSurfacesAt(ObstacleSet ids, const Eigen::Vector3d& position) const;
+  /// Actionable surfaces not in `exclude`, without their point clouds (the safety check needs polygons
+  /// only), their polygons reaching their frames (framedPolygon).
+  std::vector<GlassSurface> safetyList(const ObstacleSet& exclude) const;
   /// What the committed-safe rule keeps clear of: every actionable and every confirmed surface, framed,
   /// except those the vehicle at `position` is already within the vehicle radius of (it may only leave).
   std::vector<GlassSurface> ruleSurfaces(const Eigen::Vector3d& position) const;
   const Polygon2& framedPolygon(const GlassSurface& s) const;
+  /// Writes grown confirmed surfaces into the glass layer again.
+  void refreshConfirmedGlass();
+  /// Puts a confirmed surface into the glass layer, extended to its frame; returns the voxels added.
+  long insertConfirmed(const GlassSurface& s);
+  /// The in-plane extension of a confirmed surface up to its frame (confirmed_glass_extension).
+  long extendToFrame(const GlassSurface& s);
+
+  // --- trajectories (navigator_plan.cpp) ---
   /// The surface exempt from the rule for the trajectory of `mode`: the touch target while approaching
   /// or touching it, else -1.
   int exemptId(NavigatorMode mode) const;
-  /// The committed-safe rule at a decision: sets `candidate` (turned first to face its direction of
-  /// travel when it starts at rest), or a slower version of it, when its backup is verified; returns
-  /// false and sets nothing otherwise (`problem` says why).
-  bool commit(double t, const VehicleState& state, MinSnapTrajectory candidate, NavigatorMode new_mode,
-              const std::string& why, std::optional<double> final_yaw, std::string& problem);
-  Eigen::Vector3d unsafe_where = Eigen::Vector3d::Zero();  // first failing sample of the last commit
-  std::vector<Eigen::Vector3d> scanned_at;  // where the vehicle turned a full circle to look round
-  std::deque<Eigen::Vector3d> came_from;    // the last body positions, 5 cm apart (swept, so verified)
+  /// The state with velocity and acceleration clipped to v_m and a_m (tracking error may exceed them).
+  VehicleState plannable(const VehicleState& state) const { return planning.plannable(state); }
+  void setTrajectory(MinSnapTrajectory trajectory, double t0, NavigatorMode new_mode, const std::string& why);
+  /// ObstaclePlanner::planTo, timed as planning.
+  ReplanResult planTo(const ObstacleSet& obstacles, const VehicleState& start, const Eigen::Vector3d& target,
+                      const GoalOptions& options = {});
+  /// The committed-safe rule at a decision: sets `candidate` (planned against `avoided`; turned first to
+  /// face its direction of travel when it starts at rest), or a slower version of it, when its backup is
+  /// verified; returns false and sets nothing otherwise (`problem` says why).
+  bool commit(double t, const VehicleState& state, MinSnapTrajectory candidate, const ObstacleSet& avoided,
+              NavigatorMode new_mode, const std::string& why, std::optional<double> final_yaw,
+              std::string& problem);
+  /// `candidate` re-solved through its own waypoints with durations × `scale` from `state`.
+  std::optional<MinSnapTrajectory> slowDown(const MinSnapTrajectory& candidate, const ObstacleSet& avoided,
+                                            const VehicleState& state, double scale,
+                                            std::optional<double> final_yaw);
+  /// A stop verified by the rule: braking from `state`, else the stored backup of the trajectory being
+  /// flown (re-checked with what is known now). False when neither is verified.
+  bool verifiedStop(double t, const VehicleState& state, MinSnapTrajectory& out, std::string& how);
+  /// Brakes to rest (checked against `ids` as obstacles) as a Following trajectory: its end decides again.
+  void brake(double t, const VehicleState& state, const ObstacleSet& ids, const std::string& why);
+  /// firstSurfaceApproach of `trajectory` to the actionable surfaces not in `exclude`, within the
+  /// vehicle radius: a pane's edge passed too closely.
+  std::optional<SurfaceApproach> firstGraze(const MinSnapTrajectory& trajectory, const ObstacleSet& exclude,
+                                            double t_begin) const;
+  /// Collision check against new depth and safety check against new surfaces of the trajectory being
+  /// flown; returns why it must be replanned, or an empty string.
+  std::string monitor(double t, bool approaching);
+  /// monitor's collision and safety checks once the map or the surfaces changed since the plan.
+  std::string monitorChanges(double t, bool approaching);
+  /// The approach of `action` against `obstacles`, arriving as the touch needs.
+  ReplanResult planApproach(const TouchAction& action, const ObstacleSet& obstacles, const VehicleState& state);
+
+  // --- look before moving (navigator_look.cpp) ---
   /// At rest with no verified plan because of space not yet observed at `where` (below or above the
   /// camera's view, or beside the body): backs off horizontally along verified space, facing `where`,
   /// far enough for the camera to see it (look before moving). When verified space does not reach that
@@ -134,29 +170,8 @@ struct Navigator::Impl {
   /// the way up or down to it as well.
   bool lookBack(double t, const VehicleState& state, const Eigen::Vector3d& where,
                 const std::optional<Eigen::Vector3d>& target, const std::string& why);
-  /// `candidate` re-solved through its own waypoints with durations × `scale` from `state`.
-  std::optional<MinSnapTrajectory> slowDown(const MinSnapTrajectory& candidate, const VehicleState& state,
-                                            double scale, std::optional<double> final_yaw);
-  /// A stop verified by the rule: braking from `state`, else the stored backup of the trajectory being
-  /// flown (re-checked with what is known now). False when neither is verified.
-  bool verifiedStop(double t, const VehicleState& state, MinSnapTrajectory& out, std::string& how);
-  /// The state with velocity and acceleration clipped to v_m and a_m (tracking error may exceed them).
-  VehicleState plannable(const VehicleState& state) const;
-  void setTrajectory(MinSnapTrajectory trajectory, double t0, NavigatorMode new_mode, const std::string& why);
-  bool ended(double t) const;
-  /// Writes grown confirmed surfaces into the glass layer again.
-  void refreshConfirmedGlass();
-  // Puts a confirmed surface into the glass layer, extended to its frame; returns the voxels added.
-  long insertConfirmed(const GlassSurface& s);
-  // The in-plane extension of a confirmed surface up to its frame
-  // (NavigatorConfig::confirmed_glass_extension).
-  long extendToFrame(const GlassSurface& s);
 
-  /// MotionPlanner::planTo on `obstacles`, timed as planning.
-  ReplanResult planTo(const VehicleState& start, const Eigen::Vector3d& target,
-                      const GoalOptions& options = {});
-
-  // --- decisions (navigator_decide.cpp) ---
+  // --- decisions (navigator_decide.cpp, navigator_choice.cpp) ---
   /// Plans a standard trajectory, runs the safety check and decides: follow, touch, detour or hover.
   void decide(double t, const VehicleState& state, const std::string& why);
   void enterHover(double t, const VehicleState& state, const std::string& why);
@@ -164,40 +179,51 @@ struct Navigator::Impl {
   bool reconsiderUnreachable();
   /// At rest within the volumetric map's clearance but physically clear (braked late in front of an
   /// obstacle seen late): flies straight to the nearest point outside it; false if there is none.
-  bool stepOut(double t, const VehicleState& state, const std::set<int>& blocked, const std::string& why);
-  /// firstSurfaceApproach of `trajectory` to the actionable surfaces not in `exclude`, within the
-  /// vehicle radius: a pane's edge passed too closely.
-  std::optional<SurfaceApproach> firstGraze(const MinSnapTrajectory& trajectory, const std::set<int>& exclude,
-                                            double t_begin) const;
-  /// Brakes to rest (checked against `ids` as obstacles) as a Following trajectory: its end decides again.
-  void brake(double t, const VehicleState& state, const std::set<int>& ids, const std::string& why);
-  /// Collision check against new depth and safety check against new surfaces of the trajectory being
-  /// flown; returns why it must be replanned, or an empty string.
-  std::string monitor(double t, bool approaching);
+  bool stepOut(double t, const VehicleState& state, const ObstacleSet& blocked, const std::string& why);
+  void markUnreachable(int id);
 
   // --- touch life cycle (navigator_touch.cpp) ---
   void processEvents(double t, const VehicleState& state);
   void startTouch(double t, const VehicleState& state);
   void finishTouchWithoutContact(double t, const VehicleState& state);
   void finishReturn(double t, const VehicleState& state);
-  /// Returning to the ready pose of the touch: straight back from rest, after braking when moving.
-  /// After a contact (`after_contact`) the executor has stopped at the contact pose
-  /// (NavigatorCommand::contact_stop_distance): the return starts there at rest, never toward the pane.
-  void startReturn(double t, const VehicleState& state, const std::string& why, bool after_contact = false);
+  /// Returning to the ready pose of the touch (TouchExecutor::startReturn).
+  void startReturn(double t, const VehicleState& state, const std::string& why);
   void record(TouchOutcome outcome, const Eigen::Vector3d& point, double t);
+
+  // --- the step loop (navigator.cpp) ---
+  /// The mode's transition at `t`: follow, approach, touch, return or hover.
+  void advance(double t, const VehicleState& state, const std::optional<std::string>& request);
 
  private:
   enum class Choice { Touch, Detour, Brake, Unreachable };
-  ReplanResult planStandard(const VehicleState& state, std::set<int>& blocked);
+  /// What one pass of decide() found.
+  enum class Pass { Done, Again };
+  Pass decidePass(double t, const VehicleState& measured, const VehicleState& state, const std::string& why,
+                  ObstacleSet& grazed, std::string& notes);
+  /// No standard plan: lift detour choices, brake, step out or hover.
+  Pass noStandardPlan(double t, const VehicleState& measured, const VehicleState& state, const std::string& why,
+                      const ReplanResult& standard, const ObstacleSet& blocked, std::string& notes);
+  ReplanResult planStandard(const VehicleState& state, ObstacleSet& blocked);
   Choice considerTouch(double t, const VehicleState& state, const GlassSurface& surface,
-                       const GlassCrossing& crossing, const std::set<int>& blocked, std::string& why);
-  bool touchSegmentClear(const TouchAction& action, const std::set<int>& blocked);
-  ReplanResult planApproach(const TouchAction& action, const VehicleState& state);
-  /// Smart: plans the detour and the touch costs; returns the detour when it wins.
+                       const GlassCrossing& crossing, const ObstacleSet& blocked, std::string& why);
+  /// Whether the prepared `action` can be flown: an empty string and its `approach` when it can, else
+  /// why not; `braked` when too fast to approach (it braked already).
+  std::string tryAim(double t, const VehicleState& state, const GlassSurface& surface, const TouchAction& action,
+                     const ObstacleSet& blocked, const ObstacleSet& approach_set, ReplanResult& approach,
+                     bool& braked);
+  bool touchSegmentClear(const TouchAction& action, const ObstacleSet& blocked);
+  /// Commits the approach of `action` (Touch; its slower versions checked against `checked`), or brakes
+  /// / looks back when it has no verified backup.
+  Choice commitApproach(double t, const VehicleState& state, const GlassSurface& surface,
+                        const TouchAction& action, const std::optional<Eigen::Vector3d>& aim,
+                        const ReplanResult& approach, const ObstacleSet& approach_set, const ObstacleSet& checked);
+  /// Smart: plans the detour and the touch costs; returns the detour when the policy chooses it.
   std::optional<ReplanResult> smartDetour(double t, const VehicleState& state, const GlassSurface& surface,
                                           const TouchAction& action, const ReplanResult& approach,
-                                          const std::set<int>& blocked, std::set<int>& detour_set);
-  void markUnreachable(int id);
+                                          const ObstacleSet& blocked, ObstacleSet& detour_set);
+  /// The detour from `state` with `detour_set` (grown by every blocking surface it would cross).
+  std::optional<ReplanResult> planDetour(const VehicleState& state, ObstacleSet& detour_set);
 };
 
 }  // namespace glassnav

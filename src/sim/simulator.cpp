@@ -15,6 +15,7 @@ struct Simulator::Impl {
   NavigatorConfig navigatorConfig() const {
     NavigatorConfig n = config.navigator;
     n.policy = config.method == SimMethod::Proposed ? config.policy : TouchPolicy::NoContact;
+    n.planning.touch.target = defaultTouchTarget(n.policy);  // each method aims as it defines
     n.volumetric.bounds = {scene.bounds.min(), scene.bounds.max()};
     n.detector.depth_scale = config.camera.depth_scale;
     n.detector.max_depth = config.camera.max_range;

@@ -404,3 +404,30 @@ TEST_CASE("VolumetricMap: a confirmed pane seen in part is extended in its plane
   CHECK(map.extendGlassToFrame(seen, 1.2) == 0);  // idempotent
   CHECK_THROWS_WITH(map.extendGlassToFrame(seen, -1.0), Catch::Contains("reach"));
 }
+
+TEST_CASE("VolumetricMap: revision grows with every change of occupancy, and only then") {
+  VolumetricMap map;
+  const PinholeIntrinsics k = smallCamera();
+  const auto pose = cameraPose(Eigen::Vector3d::Zero(), 0.0);
+  CHECK(map.revision() == 0);
+  const std::vector<std::uint16_t> depth = renderDepth({kWall}, k, pose);
+  const InsertStats first = map.insertDepth(depth, 1000.0, k, pose);
+  REQUIRE(first.changed_voxels > 0);
+  const long r1 = map.revision();
+  CHECK(r1 > 0);
+  // The same frame again: the revision moves exactly when voxels flipped.
+  const InsertStats again = map.insertDepth(depth, 1000.0, k, pose);
+  CHECK((map.revision() == r1) == (again.changed_voxels == 0));
+  const long r1b = map.revision();
+  // A frame seeing nothing (no valid depth) changes nothing.
+  map.insertDepth(std::vector<std::uint16_t>(depth.size(), 0), 1000.0, k, pose);
+  CHECK(map.revision() == r1b);
+  // Glass points: new voxels count, known ones do not.
+  CHECK(map.insertGlassPoints({{1.0, 0.0, 0.0}}) == 1);
+  const long r2 = map.revision();
+  CHECK(r2 > r1b);
+  CHECK(map.insertGlassPoints({{1.0, 0.0, 0.0}}) == 0);
+  CHECK(map.revision() == r2);
+  CHECK(map.insertConfirmedGlass(pane(1.5, 0.3)) > 0);
+  CHECK(map.revision() > r2);
+}

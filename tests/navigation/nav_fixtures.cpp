@@ -39,6 +39,7 @@ PinholeIntrinsics testIntrinsics() {
 NavigatorConfig testConfig(const AxisAlignedBox& bounds, TouchPolicy policy) {
   NavigatorConfig c;
   c.policy = policy;
+  c.planning.touch.target = defaultTouchTarget(policy);
   c.volumetric.bounds = bounds;
   c.volumetric.max_range = 12.0;
   // These flights test the decisions with detections alone: without depth every voxel stays unknown and

@@ -179,12 +179,16 @@ TEST_CASE("names of policies, modes and outcomes") {
   CHECK(std::string(toString(NavigatorMode::Hovering)) == "hovering");
   CHECK(std::string(toString(NavigatorMode::Approaching)) == "approaching");
   CHECK(std::string(toString(TouchOutcome::Aborted)) == "aborted");
-  // The policy sets the touch target.
+  // Each policy's own aim; the navigator keeps the configured one (it is not overwritten).
+  CHECK(defaultTouchTarget(TouchPolicy::Paper) == TouchTarget::Centroid);
+  CHECK(defaultTouchTarget(TouchPolicy::Smart) == TouchTarget::Crossing);
+  CHECK(defaultTouchTarget(TouchPolicy::NoContact) == TouchTarget::Centroid);
   NavigatorConfig c;
-  c.policy = TouchPolicy::Smart;
-  CHECK(Navigator(testIntrinsics(), c).config().planning.touch.target == TouchTarget::Crossing);
   c.policy = TouchPolicy::Paper;
   c.planning.touch.target = TouchTarget::Crossing;
+  CHECK(Navigator(testIntrinsics(), c).config().planning.touch.target == TouchTarget::Crossing);
+  c.policy = TouchPolicy::Smart;
+  c.planning.touch.target = TouchTarget::Centroid;
   CHECK(Navigator(testIntrinsics(), c).config().planning.touch.target == TouchTarget::Centroid);
 }
 

@@ -32,6 +32,7 @@ PinholeIntrinsics smallCamera() {
 Navigator hall(TouchPolicy policy) {
   NavigatorConfig c;
   c.policy = policy;
+  c.planning.touch.target = defaultTouchTarget(policy);
   c.volumetric.bounds = {Eigen::Vector3d(-1, -3, 0), Eigen::Vector3d(13, 3, 2.4)};
   Navigator nav(smallCamera(), c);
   std::vector<Eigen::Vector3d> wall;

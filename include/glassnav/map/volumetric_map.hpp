@@ -134,6 +134,12 @@ class VolumetricMap : public CollisionChecker {
   /// layer is not stored separately in .bt, so it comes back as ordinary occupied voxels.
   static VolumetricMap load(const std::string& path, VolumetricMapConfig config = {});
 
+  /// Grows by at least one with every call that changed what isFree() can answer: an insertion whose
+  /// InsertStats::changed_voxels > 0, glass-layer voxels added (insertGlassPoints, insertConfirmedGlass,
+  /// extendGlassToFrame), a load. Free/unknown changes alone (no occupancy flip) do not count. Users
+  /// that cache checks against the map (the Navigator, also over a map the caller writes into) compare
+  /// revisions instead of tracking every writer [-].
+  long revision() const;
   /// The depth octree (without the glass layer).
   const octomap::OcTree& octree() const;
   /// Voxels that are occupied in the octree or the glass layer, at full resolution [-].

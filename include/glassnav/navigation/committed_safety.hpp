@@ -55,6 +55,22 @@ struct CommittedSafetyConfig {
   /// The vehicle looks round (a full turn on the spot) at most once within this distance of a place
   /// where it already did [m].
   double look_around_spacing = 0.3;
+  /// Looking back (the Navigator's look before moving): a point counts as in the camera's view within
+  /// this fraction of the half vertical field of view, a margin for the voxel it stands for [-].
+  double view_fraction = 0.8;
+  /// Backing off to look: candidate points every look_back_step along each direction [m], ...
+  double look_back_step = 0.15;
+  /// ... at least this far back [m] (a move shorter than that shows the camera nothing new), ...
+  double look_back_min = 0.3;
+  /// ... and at most this far [m]: enough to see a 1.5 m climb whole with the 71° field of view.
+  double look_back_max = 3.0;
+  /// The trail of body positions kept for backing along the way the vehicle came (swept, so observed):
+  /// one every trail_spacing [m], ...
+  double trail_spacing = 0.05;
+  /// ... at most this many (10 m at the defaults) [-], ...
+  int trail_length = 200;
+  /// ... and a trail point nearer than this is not worth moving to [m].
+  double trail_min_move = 0.1;
   /// Throws glassnav::Error naming the field and value of the first invalid field.
   void validate() const;
 };

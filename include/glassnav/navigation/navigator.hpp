@@ -15,7 +15,9 @@
 #include "glassnav/map/volumetric_map.hpp"
 #include "glassnav/geometry/pose_buffer.hpp"
 #include "glassnav/navigation/committed_safety.hpp"
+#include "glassnav/navigation/flight_state.hpp"
 #include "glassnav/navigation/timing.hpp"
+#include "glassnav/navigation/touch_policy.hpp"
 #include "glassnav/perception/glass_detector.hpp"
 #include "glassnav/planning/motion_planner.hpp"
 #include "glassnav/planning/replanner.hpp"
@@ -28,29 +30,6 @@
 #include <vector>
 
 namespace glassnav {
-
-/// How the navigator treats potential glass in its way.
-enum class TouchPolicy {
-  Paper,     ///< touch the first intersected surface at its centroid (subsec:navigation)
-  Smart,     ///< touch at the crossing point; fly a detour instead when touching cannot pay off
-  NoContact  ///< never touch: every potential surface is an obstacle (the non-contact baseline)
-};
-/// "paper", "smart", "no-contact".
-const char* toString(TouchPolicy policy);
-/// Parses the names of toString(TouchPolicy); throws glassnav::Error otherwise.
-TouchPolicy touchPolicyFromString(const std::string& text);
-
-/// What the navigator is doing.
-enum class NavigatorMode {
-  Idle,         ///< no goal
-  Following,    ///< flying a standard trajectory that passed the safety check
-  Approaching,  ///< flying to the ready pose of a touch action
-  Touching,     ///< touch segment at v_touch toward the surface, until contact or its end
-  Returning,    ///< back to the ready pose after a contact or an aborted touch
-  Hovering,     ///< no feasible path: holding a safe position (subsec:exp_two_glass)
-  Reached       ///< at the goal
-};
-const char* toString(NavigatorMode mode);
 
 /// Outcome of a touch action.
 enum class TouchOutcome {
@@ -117,15 +96,19 @@ struct NavigatorConfig {
   /// approach is replanned when its target surface's ready pose moved by more (new detections), and an
   /// unreachable verdict is dropped once the surface's centroid moved by more [m].
   double ready_tolerance = 0.3;
+  /// An approach that starts at its ready pose at rest (back from an aborted touch) backs off this far
+  /// along n and comes again, so that the touch still starts at v_touch: the ramp needs room [m].
+  double re_approach_distance = 0.3;
   /// The executor's duty at the first contact of a touch (NavigatorCommand::contact_stop_distance): stop
   /// within this distance of the pose at the contact and hold. The flex modules reach 0.10 m past the
   /// 0.25 m safety sphere (ContactGeometryConfig tips at 0.35 m); stopping within half of that keeps the
   /// body off the pane with the modules bent, not broken [m].
   double contact_stop_distance = 0.05;
-  /// Dynamics, replanner, safety check, touch action (tab:params). The touch target is set by
-  /// `policy` (Paper: Centroid, Smart: Crossing); planning.touch.target is overridden. Defaults are
-  /// the planning module's except time_allocation.max_scaling_iterations = 4
-  /// (navigatorPlanningDefaults(): it bounds the time-scaling search, see docs/NAVIGATION.md).
+  /// Dynamics, replanner, safety check, touch action (tab:params). planning.touch.target is where
+  /// touches aim (Centroid as the paper; Crossing: the safety check's crossing point, falling back to the
+  /// centroid where that touch cannot be flown); defaultTouchTarget(policy) is each policy's own, which
+  /// the simulator's methods use (Smart: Crossing). Defaults are the planning module's
+  /// (navigatorPlanningDefaults(), see docs/NAVIGATION.md).
   PlanningConfig planning = navigatorPlanningDefaults();
   /// The committed-safe rule (CommittedSafety): latency, slower plans, look before moving. Its commit
   /// horizon is collision_check_interval + safety.latency; its body sphere is planning.vehicle_radius.
@@ -158,19 +141,6 @@ struct NavigatorCommand {
   /// the vehicle moving; 0 when not touching [m].
   double contact_stop_distance = 0.0;
   std::string reason;  ///< why the last replan or mode change happened (for logs)
-};
-
-/// One Smart-policy decision between touching a surface and flying a detour around it (all durations
-/// are planned trajectory times [s]; +∞ where no plan was found).
-struct SmartDecision {
-  int surface_id = -1;  ///< GlassSurface::id of the first surface in the way
-  double time = 0.0;    ///< navigator time of the decision [s]
-  double detour = 0.0;  ///< detour with the surface and every blocking one on it treated as obstacles [s]
-  double touch_if_open = 0.0;   ///< approach + full touch (δ_s+δ_e)/v_touch + on from the end position [s]
-  double touch_if_glass = 0.0;  ///< approach + touch to contact + return + detour from the ready pose [s]
-  double p_glass = 1.0;         ///< P(glass) used for the expectation (1 unless weight_by_confidence) [-]
-  double expected_touch = 0.0;  ///< cost compared with `detour` [s]
-  bool chose_detour = false;    ///< true: flew the detour
 };
 
 /// Counters and history for reports.
@@ -214,11 +184,24 @@ struct NavigatorStats {
   NavigatorTiming timing;                      ///< where the navigator's time went [s]
 };
 
+/// Parts a caller's stack brings instead of the navigator's own (null: the navigator builds its own).
+struct NavigatorParts {
+  /// The volumetric map to plan in and to write depth, confirmed glass and contact points into; the
+  /// caller may write into it too between steps (the navigator sees every change through
+  /// VolumetricMap::revision()). Its own config applies: NavigatorConfig::volumetric is replaced by it.
+  std::shared_ptr<VolumetricMap> map;
+  /// The per-frame detector addFrame() uses. Its config applies: NavigatorConfig::detector is replaced by it.
+  std::shared_ptr<GlassDetector> detector;
+};
+
 /// The navigator of fig:system. Not thread-safe: call from one loop.
 class Navigator {
  public:
   /// Validates `config` (glassnav::Error).
   Navigator(PinholeIntrinsics intrinsics, NavigatorConfig config = {});
+  /// With the caller's map and/or detector (NavigatorParts); validates `config` (glassnav::Error), and
+  /// that a given detector's intrinsics match `intrinsics`.
+  Navigator(PinholeIntrinsics intrinsics, NavigatorConfig config, NavigatorParts parts);
   ~Navigator();
   Navigator(Navigator&&) noexcept;
   Navigator& operator=(Navigator&&) noexcept;
@@ -255,6 +238,8 @@ class Navigator {
   std::optional<Eigen::Vector3d> goal() const;
   const GlassSurfaceMap& surfaces() const;
   const VolumetricMap& volumetricMap() const;
+  /// The map to write into (e.g. obstacles from another sensor); the navigator sees the writes through
+  /// VolumetricMap::revision().
   VolumetricMap& volumetricMap();
   const GlassDetector& detector() const;
   const NavigatorStats& stats() const;

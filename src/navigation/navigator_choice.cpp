@@ -1,0 +1,209 @@
+// The choice for the first potential surface in the way (subsec:navigation): touch it (aimed as
+// planning.touch.target says), or, when the policy weighs detours (Smart), fly round it instead; a
+// surface whose touch cannot be flown is unreachable, an obstacle for the rest of the goal.
+#include "glassnav/error.hpp"
+#include "navigator_impl.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace glassnav {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double durationOf(const ReplanResult& r) {
+  return r.ok() ? r.trajectory.duration() : kInf;
+}
+
+std::string describe(const ReplanResult& r) {
+  return r.message.empty() ? std::string(toString(r.status))
+                           : std::string(toString(r.status)) + " (" + r.message + ")";
+}
+
+}  // namespace
+
+bool Navigator::Impl::touchSegmentClear(const TouchAction& action, const ObstacleSet& blocked) {
+  // Where the touch passes the surface itself (within the clearance of its plane) only the safety
+  // check's polygon matters; before and behind it the vehicle must be free, or an opening would lead
+  // it into whatever lies beyond.
+  const SurfaceObstacles& free = planning.checker(blocked);
+  const Plane plane = Plane::fromPointNormal(action.target, action.normal);
+  const double length = (action.end_position - action.ready_position).norm();
+  const double step = config.planning.search.check_step;
+  const int n = std::max(1, static_cast<int>(std::ceil(length / step)));
+  for (int i = 0; i <= n; ++i) {
+    const Eigen::Vector3d p =
+        action.ready_position + (action.end_position - action.ready_position) * (static_cast<double>(i) / n);
+    if (std::abs(plane.signedDistance(p)) < free.clearance()) continue;
+    if (!free.isFree(p)) return false;
+  }
+  return true;
+}
+
+std::string Navigator::Impl::tryAim(double t, const VehicleState& state, const GlassSurface& surface,
+                                    const TouchAction& action, const ObstacleSet& blocked,
+                                    const ObstacleSet& approach_set, ReplanResult& approach, bool& braked) {
+  if (!planning.bounds().contains(action.ready_position)) return "its ready pose is outside the bounds";
+  if (!planning.checker(approach_set).isFree(action.ready_position)) return "its ready pose is in an obstacle";
+  if (!touchSegmentClear(action, blocked)) return "its touch segment runs into an obstacle";
+  approach = planApproach(action, approach_set, state);
+  const bool dynamics = approach.status == PlanStatus::Infeasible || approach.status == PlanStatus::InCollision;
+  if (!approach.ok() && dynamics && state.velocity.norm() > config.rest_speed) {
+    // Too fast to reach the ready pose from here (a surface seen late): that says nothing about the
+    // surface. Brake, and decide again at rest.
+    brake(t, state, approach_set,
+          detail::concat("the approach to surface ", surface.id, " is not feasible at ", state.velocity.norm(),
+                         " m/s (", describe(approach), "): braking first"));
+    braked = true;
+    return {};
+  }
+  if (!approach.ok()) return "its approach failed: " + describe(approach);
+  return {};
+}
+
+Navigator::Impl::Choice Navigator::Impl::considerTouch(double t, const VehicleState& state,
+                                                       const GlassSurface& surface,
+                                                       const GlassCrossing& crossing, const ObstacleSet& blocked,
+                                                       std::string& why) {
+  // Aimed at the crossing point, a touch that cannot be flown (its segment meets the frame or what lies
+  // behind) may still be flown at the centroid, as the paper does.
+  std::vector<std::optional<Eigen::Vector3d>> aims;
+  if (config.planning.touch.target == TouchTarget::Crossing) aims.push_back(crossing.point);
+  aims.push_back(std::nullopt);
+  // Approach against every actionable surface (the target included): it must not pass another
+  // potential pane on the way, and it ends δ_s in front of the target. A vehicle already within the
+  // clearance of a surface (it braked late in front of it) must still be able to leave it.
+  const ObstacleSet approach_set = withoutSurfacesAt(withAllActionable(blocked), state.position);
+  TouchAction action;
+  ReplanResult approach;
+  std::string problem;
+  std::optional<Eigen::Vector3d> used_aim;
+  for (const auto& aim : aims) {
+    bool braked = false;
+    try {
+      action = touch.planner().prepare(surface, state.position, aim);
+    } catch (const Error& e) {
+      markUnreachable(surface.id);
+      why = detail::concat("surface ", surface.id, " cannot be touched (", e.what(), "): an obstacle");
+      return Choice::Unreachable;
+    }
+    const std::string found = tryAim(t, state, surface, action, blocked, approach_set, approach, braked);
+    if (braked) {
+      why = flight.reason();
+      return Choice::Brake;
+    }
+    if (found.empty()) {
+      problem.clear();
+      used_aim = aim;
+      break;
+    }
+    problem = problem.empty() ? found : problem + "; at the centroid: " + found;
+  }
+  if (!problem.empty()) {
+    markUnreachable(surface.id);
+    why = detail::concat("surface ", surface.id, " unreachable (", problem, "): an obstacle");
+    return Choice::Unreachable;
+  }
+  // The slower versions of the approach (commit) are checked against the set it was weighed with: for a
+  // policy that weighs detours, the detour set of that comparison.
+  ObstacleSet checked = approach_set;
+  if (policy->weighsDetours()) {
+    ObstacleSet detour_set;
+    if (auto detour = smartDetour(t, state, surface, action, approach, blocked, detour_set)) {
+      detoured.insert(detour_set.begin(), detour_set.end());
+      ++stats.detours_instead_of_touch;
+      const SmartDecision& d = stats.smart_decisions.back();
+      const std::string what = detail::concat("detour around surface ", surface.id, " (", d.detour, " s <= ",
+                                              config.detour_advantage, " x touch ", d.expected_touch, " s)");
+      std::string unsafe;
+      if (!commit(t, state, detour->trajectory, detour_set, NavigatorMode::Following, what, std::nullopt, unsafe)) {
+        brake(t, state, detour_set, what + "; no verified backup (" + unsafe + "): stopping");
+        why = flight.reason();
+        return Choice::Brake;
+      }
+      flight.setLeg(FlightState::Leg::Detour);
+      why = flight.reason();
+      return Choice::Detour;
+    }
+    checked = detour_set;
+  }
+  const Choice c = commitApproach(t, state, surface, action, used_aim, approach, approach_set, checked);
+  why = flight.reason();
+  return c;
+}
+
+Navigator::Impl::Choice Navigator::Impl::commitApproach(double t, const VehicleState& state,
+                                                        const GlassSurface& surface, const TouchAction& action,
+                                                        const std::optional<Eigen::Vector3d>& aim,
+                                                        const ReplanResult& approach,
+                                                        const ObstacleSet& approach_set,
+                                                        const ObstacleSet& checked) {
+  touch.approach(action, aim);
+  std::string unsafe;
+  if (commit(t, state, approach.trajectory, checked, NavigatorMode::Approaching,
+             detail::concat("approach surface ", surface.id, " to touch it"), action.yaw, unsafe))
+    return Choice::Touch;
+  touch.reset();
+  const std::string what =
+      detail::concat("the approach to surface ", surface.id, " has no verified backup (", unsafe, ")");
+  if (!lookBack(t, state, unsafe_where, action.ready_position, what)) brake(t, state, approach_set, what + ": stopping");
+  return Choice::Brake;
+}
+
+std::optional<ReplanResult> Navigator::Impl::planDetour(const VehicleState& state, ObstacleSet& detour_set) {
+  for (int k = 0; k < config.max_decision_iterations; ++k) {
+    ReplanResult r = planTo(detour_set, state, *flight.goal());
+    if (!r.ok()) return std::nullopt;
+    const auto c = findFirstGlassCrossing(r.trajectory, safetyList(detour_set), config.planning);
+    const auto g = c ? std::nullopt : firstGraze(r.trajectory, detour_set, 0.0);
+    if (!c && !g) return r;
+    detour_set.insert(c ? c->surface_id : g->surface_id);
+  }
+  return std::nullopt;
+}
+
+std::optional<ReplanResult> Navigator::Impl::smartDetour(double t, const VehicleState& state,
+                                                         const GlassSurface& surface, const TouchAction& action,
+                                                         const ReplanResult& approach, const ObstacleSet& blocked,
+                                                         ObstacleSet& detour_set) {
+  const TouchActionConfig& tc = config.planning.touch;
+  SmartDecision d;
+  d.surface_id = surface.id;
+  d.time = t;
+  const double t_approach = approach.trajectory.duration();
+  const double t_touch = touch.planner().planTouch(action).duration();
+
+  // Touching and flying on even if the surface turns out to be open: from the end position on.
+  VehicleState end;
+  end.position = action.end_position;
+  end.velocity = tc.arrive_at_rest ? Eigen::Vector3d::Zero() : action.touch_velocity;
+  end.yaw = action.yaw;
+  d.touch_if_open = t_approach + t_touch + durationOf(planTo(blocked, end, *flight.goal()));
+
+  // The detour: this surface and every blocking one the detour would cross are obstacles.
+  detour_set = blocked;
+  detour_set.insert(surface.id);
+  std::optional<ReplanResult> detour = planDetour(state, detour_set);
+  d.detour = detour ? detour->trajectory.duration() : kInf;
+
+  // If it is glass: touch to contact, back to the ready pose, then the detour from there.
+  const double to_contact = std::max(0.0, tc.start_distance - contact.reach()) / tc.touch_velocity;
+  VehicleState stopped;
+  stopped.position = action.target + std::min(contact.reach(), tc.start_distance) * action.normal;
+  stopped.yaw = action.yaw;
+  const TrajectoryResult back = touch.planner().planReturn(action, stopped);
+  VehicleState ready;
+  ready.position = action.ready_position;
+  ready.yaw = action.yaw;
+  const double from_ready = durationOf(planTo(detour_set, ready, *flight.goal()));
+  d.touch_if_glass = t_approach + to_contact + (back.ok() ? back.trajectory.duration() : 0.0) + from_ready;
+
+  policy->choose(d, surface.confidence);
+  stats.smart_decisions.push_back(d);
+  if (!d.chose_detour) return std::nullopt;
+  return detour;
+}
+
+}  // namespace glassnav

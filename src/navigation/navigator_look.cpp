@@ -1,0 +1,118 @@
+// Look before moving (docs/NAVIGATION.md, "Flight safety"): at rest with no verified plan because the
+// space the plan needs has not been observed, back off until the camera sees it, or turn round on the
+// spot once per place, or back along the way the vehicle came.
+#include "glassnav/error.hpp"
+#include "navigator_impl.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace glassnav {
+
+namespace {
+
+// How much farther away horizontally than `from` the camera must be to see `p` [m] (≤ 0: in view), for
+// a point in view within `view` [rad] of the horizontal and a voxel of `resolution` [m].
+double backNeeded(const Eigen::Vector3d& p, const Eigen::Vector3d& from, double view, double resolution) {
+  const Eigen::Vector3d d = p - from;
+  return (std::abs(d.z()) + 0.5 * resolution) / std::tan(view) - std::hypot(d.x(), d.y());
+}
+
+// A straight move from `state` to `to` facing `face` [rad] (turning on the spot first), unchecked.
+std::optional<MinSnapTrajectory> straightMove(const VehicleState& state, const Eigen::Vector3d& to, double face,
+                                              const PlanningConfig& planning) {
+  TrajectoryResult tr =
+      generateTrajectory({state.position, to}, {}, {}, planning.limits, planning.time_allocation);
+  if (!tr.ok()) return std::nullopt;
+  tr.trajectory.setYaw(YawProfile::constant(face, tr.trajectory.duration()));
+  if (std::abs(wrapAngle(face - state.yaw)) <= 1e-3) return std::move(tr.trajectory);
+  return turnFirst(tr.trajectory, state.yaw, planning.limits, planning.yaw_sample_interval);
+}
+
+// Where backing off ends: the move there, how far, the point and the heading, and how much farther back
+// the camera would still need to be (≤ 0: in view).
+struct Vantage {
+  std::optional<MinSnapTrajectory> move;
+  double moved = 0.0;
+  double gap = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d to = Eigen::Vector3d::Zero();
+  double heading = 0.0;
+};
+
+}  // namespace
+
+bool Navigator::Impl::lookBack(double t, const VehicleState& state, const Eigen::Vector3d& where,
+                               const std::optional<Eigen::Vector3d>& target, const std::string& why) {
+  const CommittedSafetyConfig& sc = config.safety;
+  if (!sc.enabled || state.velocity.norm() >= config.rest_speed) return false;
+  const double view = sc.view_fraction * std::atan(0.5 * intrinsics.height / intrinsics.fy);
+  const double res = vmap.config().resolution;
+  // A climb or descent to a target out of view is seen whole from far enough back: otherwise each
+  // look-back shows only the next voxels of the column, and the vehicle creeps up it.
+  Eigen::Vector3d look = where;
+  if (target && backNeeded(*target, state.position, view, res) > backNeeded(where, state.position, view, res))
+    look = *target;
+  const double back = std::clamp(backNeeded(look, state.position, view, res), sc.look_back_min, sc.look_back_max);
+  const double away_heading = [&] {
+    const Eigen::Vector3d d = state.position - look;
+    return std::hypot(d.x(), d.y()) > 1e-3 ? std::atan2(d.y(), d.x()) : state.yaw + M_PI;
+  }();
+  const std::vector<GlassSurface> surfaces = ruleSurfaces(state.position);
+  // Straight away from it first (usually the way it came, swept), then turning off that line: the
+  // nearest verified vantage point from which it is in view, else the verified one that sees most.
+  Vantage best;
+  best.to = state.position;
+  best.heading = state.yaw;
+  for (const double turn : {0.0, M_PI / 4, -M_PI / 4, M_PI / 2, -M_PI / 2, 3 * M_PI / 4, -3 * M_PI / 4}) {
+    const Eigen::Vector3d away(std::cos(away_heading + turn), std::sin(away_heading + turn), 0.0);
+    for (double s = sc.look_back_step; s <= back + 1e-9; s += sc.look_back_step) {
+      const Eigen::Vector3d to = state.position + s * away;
+      const double gap = backNeeded(look, to, view, res);
+      if (gap >= best.gap) continue;
+      if (!safety.isSafe(to, surfaces)) break;  // farther along this line crosses it
+      const Eigen::Vector3d d = look - to;
+      const double face = std::hypot(d.x(), d.y()) > 1e-3 ? std::atan2(d.y(), d.x()) : state.yaw;
+      std::optional<MinSnapTrajectory> m = straightMove(state, to, face, config.planning);
+      if (!m) continue;
+      if (!safety.check(*m, 0.0, m->duration(), surfaces).safe) break;
+      best = {std::move(m), s, gap, to, face};
+      if (gap <= 0) break;  // in view from here: the nearest such point on this line
+    }
+    if (best.gap <= 0) break;
+  }
+  // Not as far back as the camera needs, because nothing round the body has been seen (at take-off, or
+  // after a climb): look round first, once per place. A turn on the spot sweeps no new space.
+  const bool scanned = std::any_of(scanned_at.begin(), scanned_at.end(), [&](const Eigen::Vector3d& p) {
+    return (p - state.position).norm() < sc.look_around_spacing;
+  });
+  if (best.gap > 0 && !scanned) {
+    scanned_at.push_back(state.position);
+    ++stats.look_arounds;
+    setTrajectory(turnOnSpot(state.position, state.yaw, 2.0 * M_PI, config.planning.limits,
+                             config.planning.yaw_sample_interval),
+                  t, NavigatorMode::Following,
+                  why + "; turning a full circle on the spot to observe the space round the body");
+    backup = {flight.version(), flight.trajectory()->duration(), holdTrajectory(state.position, state.yaw)};
+    return true;
+  }
+  if (!best.move) {
+    // Nowhere to move beside it (e.g. sunk a little below the take-off space, with the unseen floor
+    // under the body): back along the way it came, which the body swept, toward where it could move.
+    for (auto it = came_from.rbegin(); it != came_from.rend() && !best.move; ++it) {
+      if ((*it - state.position).norm() < sc.trail_min_move) continue;
+      std::optional<MinSnapTrajectory> m = straightMove(state, *it, state.yaw, config.planning);
+      if (!m || !safety.check(*m, 0.0, m->duration(), surfaces).safe) continue;
+      best = {std::move(m), (*it - state.position).norm(), best.gap, *it, state.yaw};
+    }
+  }
+  if (!best.move) return false;
+  ++stats.look_backs;
+  setTrajectory(std::move(*best.move), t, NavigatorMode::Following,
+                detail::concat(why, "; backing off ", best.moved, " m to look at the unobserved space at (",
+                               look.transpose(), ")"));
+  backup = {flight.version(), flight.trajectory()->duration(), holdTrajectory(best.to, best.heading)};
+  return true;
+}
+
+}  // namespace glassnav
