@@ -63,23 +63,17 @@ std::string Navigator::Impl::tryAim(double t, const VehicleState& state, const G
   return {};
 }
 
-Navigator::Impl::Choice Navigator::Impl::considerTouch(double t, const VehicleState& state,
-                                                       const GlassSurface& surface,
-                                                       const GlassCrossing& crossing, const ObstacleSet& blocked,
-                                                       std::string& why) {
+Navigator::Impl::Choice Navigator::Impl::chooseAim(double t, const VehicleState& state, const GlassSurface& surface,
+                                                   const GlassCrossing& crossing, const ObstacleSet& blocked,
+                                                   const ObstacleSet& approach_set, TouchAction& action,
+                                                   ReplanResult& approach, std::optional<Eigen::Vector3d>& used_aim,
+                                                   std::string& why) {
   // Aimed at the crossing point, a touch that cannot be flown (its segment meets the frame or what lies
   // behind) may still be flown at the centroid, as the paper does.
   std::vector<std::optional<Eigen::Vector3d>> aims;
   if (config.planning.touch.target == TouchTarget::Crossing) aims.push_back(crossing.point);
   aims.push_back(std::nullopt);
-  // Approach against every actionable surface (the target included): it must not pass another
-  // potential pane on the way, and it ends δ_s in front of the target. A vehicle already within the
-  // clearance of a surface (it braked late in front of it) must still be able to leave it.
-  const ObstacleSet approach_set = withoutSurfacesAt(withAllActionable(blocked), state.position);
-  TouchAction action;
-  ReplanResult approach;
   std::string problem;
-  std::optional<Eigen::Vector3d> used_aim;
   for (const auto& aim : aims) {
     bool braked = false;
     try {
@@ -95,17 +89,29 @@ Navigator::Impl::Choice Navigator::Impl::considerTouch(double t, const VehicleSt
       return Choice::Brake;
     }
     if (found.empty()) {
-      problem.clear();
       used_aim = aim;
-      break;
+      return Choice::Touch;
     }
     problem = problem.empty() ? found : problem + "; at the centroid: " + found;
   }
-  if (!problem.empty()) {
-    markUnreachable(surface.id);
-    why = detail::concat("surface ", surface.id, " unreachable (", problem, "): an obstacle");
-    return Choice::Unreachable;
-  }
+  markUnreachable(surface.id);
+  why = detail::concat("surface ", surface.id, " unreachable (", problem, "): an obstacle");
+  return Choice::Unreachable;
+}
+
+Navigator::Impl::Choice Navigator::Impl::considerTouch(double t, const VehicleState& state,
+                                                       const GlassSurface& surface,
+                                                       const GlassCrossing& crossing, const ObstacleSet& blocked,
+                                                       std::string& why) {
+  // Approach against every actionable surface (the target included): it must not pass another
+  // potential pane on the way, and it ends δ_s in front of the target. A vehicle already within the
+  // clearance of a surface (it braked late in front of it) must still be able to leave it.
+  const ObstacleSet approach_set = withoutSurfacesAt(withAllActionable(blocked), state.position);
+  TouchAction action;
+  ReplanResult approach;
+  std::optional<Eigen::Vector3d> used_aim;
+  const Choice aimed = chooseAim(t, state, surface, crossing, blocked, approach_set, action, approach, used_aim, why);
+  if (aimed != Choice::Touch) return aimed;
   // The slower versions of the approach (commit) are checked against the set it was weighed with: for a
   // policy that weighs detours, the detour set of that comparison.
   ObstacleSet checked = approach_set;

@@ -170,6 +170,19 @@ struct Navigator::Impl {
   /// the way up or down to it as well.
   bool lookBack(double t, const VehicleState& state, const Eigen::Vector3d& where,
                 const std::optional<Eigen::Vector3d>& target, const std::string& why);
+  /// Where backing off ends: the move there, how far, the point and the heading, and how much farther
+  /// back the camera would still need to be (≤ 0: in view).
+  struct Vantage {
+    std::optional<MinSnapTrajectory> move;
+    double moved = 0.0;
+    double gap = std::numeric_limits<double>::infinity();
+    Eigen::Vector3d to = Eigen::Vector3d::Zero();
+    double heading = 0.0;
+  };
+  /// The best verified point up to `back` [m] from `state` to look at `look` from, searching lines
+  /// round `away_heading` [rad]; `view` [rad] is the in-view elevation, `res` the voxel size [m].
+  Vantage findVantage(const VehicleState& state, const Eigen::Vector3d& look, double back, double away_heading,
+                      double view, double res, const std::vector<GlassSurface>& surfaces);
 
   // --- decisions (navigator_decide.cpp, navigator_choice.cpp) ---
   /// Plans a standard trajectory, runs the safety check and decides: follow, touch, detour or hover.
@@ -207,6 +220,11 @@ struct Navigator::Impl {
   ReplanResult planStandard(const VehicleState& state, ObstacleSet& blocked);
   Choice considerTouch(double t, const VehicleState& state, const GlassSurface& surface,
                        const GlassCrossing& crossing, const ObstacleSet& blocked, std::string& why);
+  /// The first aim (planning.touch.target: the crossing, then the centroid) whose touch can be flown:
+  /// Touch with `action`, `approach` and `aim` set; else Unreachable or Brake with `why`.
+  Choice chooseAim(double t, const VehicleState& state, const GlassSurface& surface, const GlassCrossing& crossing,
+                   const ObstacleSet& blocked, const ObstacleSet& approach_set, TouchAction& action,
+                   ReplanResult& approach, std::optional<Eigen::Vector3d>& aim, std::string& why);
   /// Whether the prepared `action` can be flown: an empty string and its `approach` when it can, else
   /// why not; `braked` when too fast to approach (it braked already).
   std::string tryAim(double t, const VehicleState& state, const GlassSurface& surface, const TouchAction& action,

@@ -30,17 +30,36 @@ std::optional<MinSnapTrajectory> straightMove(const VehicleState& state, const E
   return turnFirst(tr.trajectory, state.yaw, planning.limits, planning.yaw_sample_interval);
 }
 
-// Where backing off ends: the move there, how far, the point and the heading, and how much farther back
-// the camera would still need to be (≤ 0: in view).
-struct Vantage {
-  std::optional<MinSnapTrajectory> move;
-  double moved = 0.0;
-  double gap = std::numeric_limits<double>::infinity();
-  Eigen::Vector3d to = Eigen::Vector3d::Zero();
-  double heading = 0.0;
-};
-
 }  // namespace
+
+Navigator::Impl::Vantage Navigator::Impl::findVantage(const VehicleState& state, const Eigen::Vector3d& look,
+                                                      double back, double away_heading, double view, double res,
+                                                      const std::vector<GlassSurface>& surfaces) {
+  // Straight away from it first (usually the way it came, swept), then turning off that line: the
+  // nearest verified vantage point from which it is in view, else the verified one that sees most.
+  const double step = config.safety.look_back_step;
+  Vantage best;
+  best.to = state.position;
+  best.heading = state.yaw;
+  for (const double turn : {0.0, M_PI / 4, -M_PI / 4, M_PI / 2, -M_PI / 2, 3 * M_PI / 4, -3 * M_PI / 4}) {
+    const Eigen::Vector3d away(std::cos(away_heading + turn), std::sin(away_heading + turn), 0.0);
+    for (double s = step; s <= back + 1e-9; s += step) {
+      const Eigen::Vector3d to = state.position + s * away;
+      const double gap = backNeeded(look, to, view, res);
+      if (gap >= best.gap) continue;
+      if (!safety.isSafe(to, surfaces)) break;  // farther along this line crosses it
+      const Eigen::Vector3d d = look - to;
+      const double face = std::hypot(d.x(), d.y()) > 1e-3 ? std::atan2(d.y(), d.x()) : state.yaw;
+      std::optional<MinSnapTrajectory> m = straightMove(state, to, face, config.planning);
+      if (!m) continue;
+      if (!safety.check(*m, 0.0, m->duration(), surfaces).safe) break;
+      best = {std::move(m), s, gap, to, face};
+      if (gap <= 0) break;  // in view from here: the nearest such point on this line
+    }
+    if (best.gap <= 0) break;
+  }
+  return best;
+}
 
 bool Navigator::Impl::lookBack(double t, const VehicleState& state, const Eigen::Vector3d& where,
                                const std::optional<Eigen::Vector3d>& target, const std::string& why) {
@@ -59,28 +78,7 @@ bool Navigator::Impl::lookBack(double t, const VehicleState& state, const Eigen:
     return std::hypot(d.x(), d.y()) > 1e-3 ? std::atan2(d.y(), d.x()) : state.yaw + M_PI;
   }();
   const std::vector<GlassSurface> surfaces = ruleSurfaces(state.position);
-  // Straight away from it first (usually the way it came, swept), then turning off that line: the
-  // nearest verified vantage point from which it is in view, else the verified one that sees most.
-  Vantage best;
-  best.to = state.position;
-  best.heading = state.yaw;
-  for (const double turn : {0.0, M_PI / 4, -M_PI / 4, M_PI / 2, -M_PI / 2, 3 * M_PI / 4, -3 * M_PI / 4}) {
-    const Eigen::Vector3d away(std::cos(away_heading + turn), std::sin(away_heading + turn), 0.0);
-    for (double s = sc.look_back_step; s <= back + 1e-9; s += sc.look_back_step) {
-      const Eigen::Vector3d to = state.position + s * away;
-      const double gap = backNeeded(look, to, view, res);
-      if (gap >= best.gap) continue;
-      if (!safety.isSafe(to, surfaces)) break;  // farther along this line crosses it
-      const Eigen::Vector3d d = look - to;
-      const double face = std::hypot(d.x(), d.y()) > 1e-3 ? std::atan2(d.y(), d.x()) : state.yaw;
-      std::optional<MinSnapTrajectory> m = straightMove(state, to, face, config.planning);
-      if (!m) continue;
-      if (!safety.check(*m, 0.0, m->duration(), surfaces).safe) break;
-      best = {std::move(m), s, gap, to, face};
-      if (gap <= 0) break;  // in view from here: the nearest such point on this line
-    }
-    if (best.gap <= 0) break;
-  }
+  Vantage best = findVantage(state, look, back, away_heading, view, res, surfaces);
   // Not as far back as the camera needs, because nothing round the body has been seen (at take-off, or
   // after a climb): look round first, once per place. A turn on the spot sweeps no new space.
   const bool scanned = std::any_of(scanned_at.begin(), scanned_at.end(), [&](const Eigen::Vector3d& p) {
