@@ -210,10 +210,7 @@ void GlassSurfaceMap::update(std::size_t k, const GlassSurface& detection) {
   g.normal = frame.normal;
   g.polygon = std::move(poly);
   g.cloud = samplePolygonCloud(g.frame, g.polygon, config_.resolution);
-  const Plane plane = g.plane();
-  g.support.clear();
-  g.support.reserve(detection.support.size());
-  for (const auto& p : detection.support) g.support.push_back(plane.project(p));
+  g.support_points = detection.support_points;
   ++g.observations;
   g.confidence = std::max(g.confidence, detection.confidence);
   extra.partial = extra.partial && detection.truncated;
@@ -234,7 +231,6 @@ void GlassSurfaceMap::confirm(int id, const Eigen::Vector3d& contact_point) {
   g.centroid += shift;
   g.frame.origin += shift;
   for (auto& p : g.cloud) p += shift;
-  for (auto& p : g.support) p += shift;
   g.state = SurfaceState::Confirmed;
   extra_[static_cast<std::size_t>(id)].contact = contact_point;
   resolveDuplicates(static_cast<std::size_t>(id));

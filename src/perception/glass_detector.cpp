@@ -257,9 +257,7 @@ FrameDetections GlassDetector::detectScaled(const cv::Mat& depth, double depth_s
     s.frame = frame;
     s.polygon = std::move(polygon);
     s.cloud = samplePolygonCloud(s.frame, s.polygon, config_.cloud_resolution);
-    s.support.reserve(fit.inliers.size());
-    for (int k : fit.inliers)
-      s.support.push_back(T_world_camera * plane_c.project(ring.points[static_cast<size_t>(k)]));
+    s.support_points = static_cast<int>(fit.inliers.size());
     s.observations = 1;
     s.confidence = inst.confidence;
     s.truncated = touchesBorder(inst.mask, box, config_.border_margin);

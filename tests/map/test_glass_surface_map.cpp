@@ -43,10 +43,13 @@ TEST_CASE("surface map: config defaults are the paper's and are validated") {
 
 TEST_CASE("surface map: a repeated observation updates, ids are stable") {
   GlassSurfaceMap map;
-  const auto d = detection(kPoint, kNormal, rectangle(-0.5, -0.6, 0.5, 0.6));
+  auto d = detection(kPoint, kNormal, rectangle(-0.5, -0.6, 0.5, 0.6));
+  d.support_points = 120;
   const auto r0 = map.integrate(d);
   CHECK(r0.kind == AssociationKind::Created);
   CHECK(r0.id == 0);
+  CHECK(map.surface(0).support_points == 120);
+  d.support_points = 80;  // the count is the last update's plane fit, not a sum
   const auto r1 = map.integrate(d);
   CHECK(r1.kind == AssociationKind::Updated);
   CHECK(r1.id == 0);
@@ -55,6 +58,7 @@ TEST_CASE("surface map: a repeated observation updates, ids are stable") {
   const auto& s = map.surface(0);
   CHECK(s.id == 0);
   CHECK(s.observations == 2);
+  CHECK(s.support_points == 80);
   CHECK(s.area() == Approx(1.2));
   CHECK((s.centroid - kPoint).norm() < 1e-9);
   CHECK(s.state == SurfaceState::Potential);

@@ -17,7 +17,6 @@ GlassSurface makePane(const std::vector<Eigen::Vector3d>& corners, double confid
   s.polygon = counterClockwise(s.frame.to2d(corners));
   s.centroid = s.frame.to3d(areaCentroid(s.polygon));
   s.cloud = samplePolygonCloud(s.frame, s.polygon, 0.1);
-  s.support = s.polygonWorld();
   s.confidence = confidence;
   return s;
 }

@@ -51,7 +51,9 @@ TEST_CASE("detector: fronto-parallel pane gives centroid, normal and outline of 
     CHECK(std::abs(s.plane().signedDistance(p)) < 1e-9);
     CHECK(distanceToPolygon(s.polygon, s.frame.to2d(p)) < 1e-9);
   }
-  CHECK(s.support.size() >= 30);
+  // The plane fit's inliers: a count of ring points, at most max_boundary_points.
+  CHECK(s.support_points >= 30);
+  CHECK(s.support_points <= det.config().max_boundary_points);
   CHECK(det.stats().frames == 1);
   CHECK(det.stats().accepted == 1);
 }

@@ -33,7 +33,7 @@ struct GlassSurface {
   PlaneFrame frame;                                    ///< 2D frame on the surface's plane
   Polygon2 polygon;                                    ///< P_i in `frame`, counter-clockwise [m]
   std::vector<Eigen::Vector3d> cloud;                  ///< C_i, sampled inside the polygon [m]
-  std::vector<Eigen::Vector3d> support;                ///< plane-fit inliers (Q̄_i) of the last update [m]
+  int support_points = 0;                              ///< plane-fit inliers (|Q̄_i|) of the last update [-]
   int observations = 1;                                ///< detections fused into this surface [-]
   double confidence = 0.0;                             ///< best segmentation confidence seen [-]
   bool truncated = false;                              ///< detection only: mask touched the image border
