@@ -33,8 +33,6 @@ void GlassDetectorConfig::validate() const {
           "GlassDetectorConfig.inlier_threshold_quadratic", inlier_threshold_quadratic, "must be >= 0 1/m");
   require(std::isfinite(cloud_resolution) && cloud_resolution > 0, "GlassDetectorConfig.cloud_resolution",
           cloud_resolution, "must be > 0 m");
-  require(std::isfinite(depth_scale) && depth_scale > 0, "GlassDetectorConfig.depth_scale", depth_scale,
-          "must be > 0 1/m");
   require(std::isfinite(min_depth) && min_depth >= 0, "GlassDetectorConfig.min_depth", min_depth,
           "must be >= 0 m");
   require(std::isfinite(max_depth) && max_depth > min_depth, "GlassDetectorConfig.max_depth", max_depth,
@@ -89,16 +87,29 @@ GlassDetector::GlassDetector(PinholeIntrinsics intrinsics, GlassDetectorConfig c
   config_.validate();
 }
 
-FrameDetections GlassDetector::detect(const cv::Mat& depth, const Eigen::Isometry3d& T_world_camera,
+FrameDetections GlassDetector::detect(const cv::Mat& depth_m, const Eigen::Isometry3d& T_world_camera,
                                       const std::vector<GlassInstance>& instances) {
-  return detectScaled(depth, config_.depth_scale, T_world_camera, instances);
+  if (depth_m.type() == CV_16UC1)
+    fail("GlassDetector: CV_16UC1 depth needs its depth_scale (pass the frame, or the scale with it)");
+  return detectScaled(depth_m, 1.0, T_world_camera, instances);
+}
+
+FrameDetections GlassDetector::detect(const cv::Mat& depth, double depth_scale,
+                                      const Eigen::Isometry3d& T_world_camera,
+                                      const std::vector<GlassInstance>& instances) {
+  if (!(std::isfinite(depth_scale) && depth_scale > 0))
+    fail("GlassDetector: depth_scale must be finite and > 0 units/m (got ", depth_scale, ")");
+  if (!depth.empty() && depth.type() != CV_16UC1)
+    fail("GlassDetector: depth with a depth_scale must be CV_16UC1 (got OpenCV type ", depth.type(),
+         "; CV_32FC1 metres take no scale)");
+  return detectScaled(depth, depth_scale, T_world_camera, instances);
 }
 
 FrameDetections GlassDetector::detect(const RgbdFrame& frame, const std::vector<GlassInstance>& instances) {
   if (!frame.T_world_camera)
     fail("GlassDetector: frame at t=", frame.timestamp, " (", frame.rgb_file, ") has no camera pose");
   if (!(std::isfinite(frame.depth_scale) && frame.depth_scale > 0))
-    fail("GlassDetector: frame depth_scale must be > 0 (got ", frame.depth_scale, ")");
+    fail("GlassDetector: frame depth_scale must be finite and > 0 units/m (got ", frame.depth_scale, ")");
   return detectScaled(frame.depth, frame.depth_scale, *frame.T_world_camera, instances);
 }
 

@@ -16,7 +16,6 @@ struct Simulator::Impl {
     NavigatorConfig n = config.navigator;
     n.policy = config.method == SimMethod::Proposed ? config.policy : TouchPolicy::NoContact;
     n.volumetric.bounds = {scene.bounds.min(), scene.bounds.max()};
-    n.detector.depth_scale = config.camera.depth_scale;
     n.detector.max_depth = config.camera.max_range;
     n.detector.min_depth = config.camera.min_range;
     return n;

@@ -145,7 +145,7 @@ TEST_CASE("faults: NaN, inf, negative and zero depth are invalid pixels, never p
     for (int v = 0; v < d.rows; ++v)
       for (int u = 0; u < d.cols; ++u)
         if (rng() % 5 < 2) d.at<std::uint16_t>(v, u) = rng() % 2 ? 0 : 65535;
-    const auto out = det.detect(d, *good.T_world_camera, inst);
+    const auto out = det.detect(d, good.depth_scale, *good.T_world_camera, inst);
     REQUIRE(out.surfaces.size() == 1);
     CHECK((out.surfaces[0].centroid - pane.center).norm() < 0.02);
     checkConsistent(det, out, 1);
@@ -274,7 +274,7 @@ TEST_CASE("faults: pose jumps move the detection with the pose; a bad rotation i
   Eigen::Isometry3d jump = Eigen::Isometry3d::Identity();
   jump.translate(Eigen::Vector3d(0.5, 2.0, -0.3));
   jump.rotate(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
-  const auto moved = det.detect(f.depth, jump * T, inst);
+  const auto moved = det.detect(f.depth, f.depth_scale, jump * T, inst);
   REQUIRE(moved.surfaces.size() == 1);
   CHECK((moved.surfaces[0].centroid - jump * base.surfaces[0].centroid).norm() < 1e-6);
   CHECK(unsignedAngle(moved.surfaces[0].normal, jump.linear() * base.surfaces[0].normal) < 1e-6);
@@ -282,17 +282,18 @@ TEST_CASE("faults: pose jumps move the detection with the pose; a bad rotation i
   // Scaled or sheared rotations are not poses.
   Eigen::Isometry3d scaled = T;
   scaled.linear() *= 1.01;
-  CHECK_THROWS_WITH(det.detect(f.depth, scaled, inst),
+  CHECK_THROWS_WITH(det.detect(f.depth, f.depth_scale, scaled, inst),
                     Catch::StartsWith("GlassDetector: T_world_camera rotation is not orthonormal"));
   Eigen::Isometry3d inf_pose = T;
   inf_pose.translation().z() = INFINITY;
-  CHECK_THROWS_AS(det.detect(f.depth, inf_pose, inst), Error);
+  CHECK_THROWS_AS(det.detect(f.depth, f.depth_scale, inf_pose, inst), Error);
   CHECK(det.stats().frames == 2);
 #ifdef GLASSNAV_TEST_WITH_MAP
   // A sequence with two jumped frames: the true surface keeps every other observation and its place.
   GlassSurfaceMap map;
   for (int frame = 0; frame < 20; ++frame)
-    map.integrate(det.detect(f.depth, frame == 7 || frame == 13 ? jump * T : T, inst).surfaces);
+    map.integrate(
+        det.detect(f.depth, f.depth_scale, frame == 7 || frame == 13 ? jump * T : T, inst).surfaces);
   REQUIRE(map.size() == 2);
   CHECK(map.surface(0).observations == 18);
   CHECK((map.surface(0).centroid - pane.center).norm() < 0.02);
@@ -329,7 +330,7 @@ TEST_CASE("faults: seeded garbage frames (random depth, random masks) never cras
       inst.push_back(std::move(g));
     }
     instances += inst.size();
-    const auto out = det.detect(depth, test::lookAtPose({0, 0, 1.2}, {3, 0, 1.2}), inst);
+    const auto out = det.detect(depth, 5000.0, test::lookAtPose({0, 0, 1.2}, {3, 0, 1.2}), inst);
     INFO("frame " << frame);
     checkConsistent(det, out, inst.size());
   }

@@ -246,7 +246,7 @@ TEST_CASE("detector: bad input raises glassnav::Error naming the problem") {
 
   Eigen::Isometry3d nan_pose = *f.T_world_camera;
   nan_pose.translation().x() = std::nan("");
-  CHECK_THROWS_WITH(det.detect(f.depth, nan_pose, inst),
+  CHECK_THROWS_WITH(det.detect(f.depth, f.depth_scale, nan_pose, inst),
                     "GlassDetector: T_world_camera is not finite (NaN or inf in the pose)");
   RgbdFrame no_pose = f;
   no_pose.T_world_camera.reset();
@@ -257,7 +257,7 @@ TEST_CASE("detector: bad input raises glassnav::Error naming the problem") {
   CHECK_THROWS_WITH(det.detect(f, small), Catch::StartsWith("GlassDetector: mask of instance 1 is 320x240"));
   cv::Mat half;
   cv::Mat(f.depth, cv::Rect(0, 0, 320, 240)).copyTo(half);
-  CHECK_THROWS_WITH(det.detect(half, *f.T_world_camera, inst),
+  CHECK_THROWS_WITH(det.detect(half, f.depth_scale, *f.T_world_camera, inst),
                     "GlassDetector: depth image is 320x240 but the camera is 640x480");
   cv::Mat rgb_depth(480, 640, CV_8UC3);
   CHECK_THROWS_WITH(det.detect(rgb_depth, *f.T_world_camera, inst),
@@ -287,11 +287,59 @@ TEST_CASE("detector: metric CV_32F depth gives the same result as scaled CV_16U"
   MaskSegmenter seg;
   const auto inst = seg.segment(f);
   GlassDetector det{PinholeIntrinsics{}};
-  const auto a = det.detect(f.depth, *f.T_world_camera, inst);
+  const auto a = det.detect(f.depth, f.depth_scale, *f.T_world_camera, inst);
   const auto b = det.detect(f.depthMetres(), *f.T_world_camera, inst);
   REQUIRE(a.surfaces.size() == 1);
   REQUIRE(b.surfaces.size() == 1);
   CHECK((a.surfaces[0].centroid - b.surfaces[0].centroid).norm() < 1e-6);
+  CHECK(a.surfaces[0].support_points == b.surfaces[0].support_points);
+}
+
+TEST_CASE("detector: 16-bit depth carries its own scale; a bad scale is an Error naming it") {
+  SynthPane pane;  // at x = 3, 3 m in front of the camera
+  const Eigen::Isometry3d T = test::lookAtPose({0, 0, 1.2}, pane.center);
+  test::SynthOptions o;
+  o.depth_scale = 1000.0;  // RealSense
+  const RgbdFrame realsense = test::renderSynthetic({pane}, T, o);
+  o.depth_scale = 5000.0;  // TUM
+  const RgbdFrame tum = test::renderSynthetic({pane}, T, o);
+  REQUIRE(realsense.depth.at<std::uint16_t>(240, 320) * 5 == tum.depth.at<std::uint16_t>(240, 320));
+  MaskSegmenter seg;
+  const auto inst = seg.segment(tum);
+  GlassDetector det{PinholeIntrinsics{}};
+  // Each frame's own scale: the pane at its true depth from both.
+  for (const RgbdFrame* f : {&realsense, &tum}) {
+    INFO("depth_scale " << f->depth_scale);
+    const auto out = det.detect(*f, inst);
+    REQUIRE(out.surfaces.size() == 1);
+    CHECK((out.surfaces[0].centroid - pane.center).norm() < 0.01);
+    // The same image as a cv::Mat with its scale.
+    const auto mat = det.detect(f->depth, f->depth_scale, T, inst);
+    REQUIRE(mat.surfaces.size() == 1);
+    CHECK((mat.surfaces[0].centroid - out.surfaces[0].centroid).norm() < 1e-9);
+  }
+  // The 1000-unit image read with scale 5000 puts everything 5 times nearer: the pane at 0.6 m.
+  const auto wrong = det.detect(realsense.depth, 5000.0, T, inst);
+  REQUIRE(wrong.surfaces.size() == 1);
+  const Eigen::Vector3d eye = T.translation();
+  CHECK((wrong.surfaces[0].centroid - (eye + 0.2 * (pane.center - eye))).norm() < 0.01);
+
+  CHECK_THROWS_WITH(det.detect(tum.depth, 0.0, T, inst),
+                    "GlassDetector: depth_scale must be finite and > 0 units/m (got 0)");
+  CHECK_THROWS_WITH(det.detect(tum.depth, -1000.0, T, inst),
+                    "GlassDetector: depth_scale must be finite and > 0 units/m (got -1000)");
+  CHECK_THROWS_WITH(det.detect(tum.depth, std::nan(""), T, inst),
+                    Catch::StartsWith("GlassDetector: depth_scale must be finite and > 0 units/m (got "));
+  RgbdFrame bad = tum;
+  bad.depth_scale = 0.0;
+  CHECK_THROWS_WITH(det.detect(bad, inst),
+                    "GlassDetector: frame depth_scale must be finite and > 0 units/m (got 0)");
+  // 16-bit depth never goes without its scale, and metres take none.
+  CHECK_THROWS_WITH(det.detect(tum.depth, T, inst),
+                    Catch::StartsWith("GlassDetector: CV_16UC1 depth needs its depth_scale"));
+  CHECK_THROWS_WITH(det.detect(tum.depthMetres(), 5000.0, T, inst),
+                    Catch::StartsWith("GlassDetector: depth with a depth_scale must be CV_16UC1"));
+  CHECK(det.stats().frames == 5);
 }
 
 TEST_CASE("detector: a proposal whose interior depth lies on its ring's plane is a solid surface") {

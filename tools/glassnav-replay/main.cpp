@@ -52,7 +52,6 @@ int run(const Args& a) {
   GlassDetectorConfig dc;
   dc.confidence_threshold = a.confidence;
   dc.cloud_resolution = a.resolution;
-  dc.depth_scale = reader.camera().depth_scale;
   GlassDetector detector(K, dc);
   GlassSurfaceMapConfig mc;
   mc.resolution = a.resolution;

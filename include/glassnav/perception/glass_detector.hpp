@@ -45,7 +45,8 @@ struct GlassDetectorConfig {
   double inlier_threshold_quadratic = 0.004;           ///< growth of the inlier threshold with z̄² [1/m]
   OutlineSource outline = OutlineSource::MaskOutline;  ///< frame-width compensation, see OutlineSource
   double cloud_resolution = 0.1;                       ///< spacing of C_i (the map resolution) [m]
-  double depth_scale = 5000.0;  ///< units per metre of CV_16UC1 depth passed as cv::Mat [1/m]
+  // No depth_scale here: 16-bit depth carries its own (RgbdFrame::depth_scale, or the argument of
+  // detect(depth, depth_scale, ...)), so one scale owner serves every path.
   double min_depth = 0.1;       ///< depth below this is invalid [m]
   double max_depth = 8.0;       ///< depth above this is invalid [m]
   double max_view_angle = 1.4;  ///< an outline ray further than this from π_i's normal is grazing [rad]
@@ -109,13 +110,19 @@ class GlassDetector {
   /// Validates intrinsics and config (glassnav::Error).
   explicit GlassDetector(PinholeIntrinsics intrinsics, GlassDetectorConfig config = {});
 
-  /// Detects the glass surfaces of `instances` in `depth` (CV_16UC1 in 1/config.depth_scale m, or CV_32FC1
-  /// in m; 0 invalid) seen from `T_world_camera`. Throws glassnav::Error for a non-finite pose, a depth
-  /// image of the wrong type or size, or a mask whose size differs from the depth image.
-  FrameDetections detect(const cv::Mat& depth, const Eigen::Isometry3d& T_world_camera,
+  /// Detects the glass surfaces of `instances` in `depth_m` (CV_32FC1 in m; 0, NaN and out-of-range
+  /// values invalid) seen from `T_world_camera`. Throws glassnav::Error for a non-finite pose, a depth
+  /// image of another type (16-bit depth needs its scale: the overloads below) or size, or a mask whose
+  /// size differs from the depth image.
+  FrameDetections detect(const cv::Mat& depth_m, const Eigen::Isometry3d& T_world_camera,
                          const std::vector<GlassInstance>& instances);
-  /// The same for a frame: its depth, its own depth_scale and its pose (required: glassnav::Error if
-  /// missing).
+  /// The same for 16-bit depth `depth` (CV_16UC1 in 1/depth_scale m, 0 invalid) with its scale
+  /// `depth_scale` [1/m] (1000 RealSense, 5000 TUM); glassnav::Error naming the value unless it is
+  /// finite and > 0, or when `depth` is not CV_16UC1.
+  FrameDetections detect(const cv::Mat& depth, double depth_scale, const Eigen::Isometry3d& T_world_camera,
+                         const std::vector<GlassInstance>& instances);
+  /// The same for a frame: its depth (CV_16UC1 with its own depth_scale [1/m], or CV_32FC1 in m) and its
+  /// pose (required: glassnav::Error if missing; and for a depth_scale that is not finite and > 0).
   FrameDetections detect(const RgbdFrame& frame, const std::vector<GlassInstance>& instances);
 
   const PinholeIntrinsics& intrinsics() const { return intrinsics_; }
@@ -123,6 +130,7 @@ class GlassDetector {
   const GlassDetectorStats& stats() const { return stats_; }
 
  private:
+  /// `depth_scale` [1/m] applies to CV_16UC1 depth only (checked by the callers).
   FrameDetections detectScaled(const cv::Mat& depth, double depth_scale,
                                const Eigen::Isometry3d& T_world_camera,
                                const std::vector<GlassInstance>& instances);

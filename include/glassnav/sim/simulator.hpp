@@ -83,7 +83,8 @@ struct SimulatorConfig {
   SimFlexSensorConfig flex;          ///< simulated flex modules (its seed is replaced by `seed`)
   FlexDetectorConfig flex_detector;  ///< the real detector the samples go through
   /// The navigator's configuration; the simulator sets policy from method/policy, volumetric.bounds from
-  /// the scene and the detector's depth scale and range from the camera.
+  /// the scene and the detector's depth range (min_depth, max_depth [m]) from the camera's min_range and
+  /// max_range. The depth scale travels with each frame (RgbdFrame::depth_scale = camera.depth_scale).
   NavigatorConfig navigator = simulatorNavigatorDefaults();
   /// The baseline's own fields; its planning and volumetric settings are taken from `navigator`, so
   /// every method plans with the same map and planner.
