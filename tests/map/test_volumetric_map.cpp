@@ -142,6 +142,9 @@ TEST_CASE("VolumetricMap: isSegmentFree visits every voxel, so a free chord is f
     const Eigen::Vector3d a(u(rng), u(rng), 1.0 + 0.3 * u(rng));
     const Eigen::Vector3d b(u(rng), u(rng), 1.0 + 0.3 * u(rng));
     const bool segment = map.isSegmentFree(a, b, 0.05);
+    // Exact, not sampled: the step does not change the answer.
+    CHECK(map.isSegmentFree(a, b, 100.0) == segment);
+    CHECK(map.isSegmentFree(a, b, 1e-4) == segment);
     // Dense samples (0.5 mm) stand in for every point.
     const int n = static_cast<int>(std::ceil((b - a).norm() / 5e-4)) + 1;
     bool all = true;
@@ -153,7 +156,12 @@ TEST_CASE("VolumetricMap: isSegmentFree visits every voxel, so a free chord is f
   CHECK(free > 20);
   CHECK(blocked > 20);
   CHECK_FALSE(map.isSegmentFree({0, 0, 1}, {std::nan(""), 0, 1}, 0.05));
-  CHECK_THROWS_WITH(map.isSegmentFree({0, 0, 1}, {1, 0, 1}, 0.0), Catch::Contains("step must be > 0"));
+  // Unused, but checked as for every CollisionChecker (a caller's step suits any checker).
+  CHECK_THROWS_WITH(map.isSegmentFree({0, 0, 1}, {1, 0, 1}, 0.0),
+                    "VolumetricMap::isSegmentFree: step must be > 0 m (got 0)");
+  CHECK_THROWS_WITH(map.isSegmentFree({0, 0, 1}, {1, 0, 1}, -1.0),
+                    "VolumetricMap::isSegmentFree: step must be > 0 m (got -1)");
+  CHECK_THROWS_AS(map.isSegmentFree({0, 0, 1}, {1, 0, 1}, std::nan("")), Error);
 }
 
 TEST_CASE("VolumetricMap: confirmed glass survives later depth frames whose rays pass through it") {

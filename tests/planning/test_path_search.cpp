@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <limits>
 #include <random>
 
 using namespace glassnav;
@@ -26,6 +27,20 @@ PathSearchConfig fastConfig() {
 }
 
 }  // namespace
+
+TEST_CASE("CollisionChecker::isSegmentFree samples at most `step` apart; a bad step is an Error naming it") {
+  // A 1 cm slab at x = 0.6 and a 1 mm vehicle: samples 0.25 m apart step over it, 1 cm apart do not.
+  BoxWorld world({Eigen::Vector3d(-1, -1, -1), Eigen::Vector3d(2, 1, 1)}, 0.001);
+  world.addBox({0.6, -1, -1}, {0.61, 1, 1});
+  const Eigen::Vector3d a(0, 0, 0), b(1, 0, 0);
+  CHECK(world.isSegmentFree(a, b, 0.3));  // ceil(1 / 0.3) = 4 pieces: x = 0, 0.25, 0.5, 0.75, 1
+  CHECK_FALSE(world.isSegmentFree(a, b, 0.01));
+  CHECK_THROWS_WITH(world.isSegmentFree(a, b, 0.0),
+                    "CollisionChecker::isSegmentFree: step must be > 0 m (got 0)");
+  CHECK_THROWS_WITH(world.isSegmentFree(a, b, -0.05),
+                    "CollisionChecker::isSegmentFree: step must be > 0 m (got -0.05)");
+  CHECK_THROWS_AS(world.isSegmentFree(a, b, std::numeric_limits<double>::infinity()), Error);
+}
 
 TEST_CASE("PathSearch: finds the way round a wall, every step free") {
   const BoxWorld world = wallWorld();

@@ -72,7 +72,12 @@ class CollisionChecker {
   virtual bool isFree(const Eigen::Vector3d& p) const = 0;
   /// The region the planner may use [m] (unbounded where the checker knows no limit).
   virtual AxisAlignedBox bounds() const = 0;
-  /// True when samples every `step` [m] from `a` to `b` (both included) are all free.
+  /// True when the vehicle is free along the segment from `a` to `b` [m]. `step` [m] is the spacing of
+  /// the points a sampling implementation checks: this default checks `a`, `b` and points at most `step`
+  /// apart between them (not the segment between samples). An implementation that checks the segment
+  /// exactly (VolumetricMap: every voxel isFree() would look at) does not sample and ignores the value.
+  /// Every implementation throws glassnav::Error naming `step` unless it is finite and > 0, so that a
+  /// caller's step suits any checker (wrappers such as SurfaceObstacles sample with it over their base).
   virtual bool isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double step) const;
 };
 

@@ -123,7 +123,9 @@ class VolumetricMap : public CollisionChecker {
   /// sides (planner lattice points lie on faces; a trajectory through them lands either side).
   bool isFree(const Eigen::Vector3d& p) const override;
   /// Exact for this map: visits every voxel that isFree() would look at for a point of the segment, so a
-  /// chord found free is free at every point; `step` is not needed (validated only) [m].
+  /// chord found free is free at every point. `step` [m] is not used (no sampling: any valid step gives
+  /// the same answer); it is checked finite and > 0 as CollisionChecker::isSegmentFree requires of every
+  /// checker (glassnav::Error naming the value).
   bool isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double step) const override;
   AxisAlignedBox bounds() const override { return config_.bounds; }
 
