@@ -86,8 +86,9 @@ struct SimulatorConfig {
   /// the scene and the detector's depth range (min_depth, max_depth [m]) from the camera's min_range and
   /// max_range. The depth scale travels with each frame (RgbdFrame::depth_scale = camera.depth_scale).
   NavigatorConfig navigator = simulatorNavigatorDefaults();
-  /// The baseline's own fields; its planning and volumetric settings are taken from `navigator`, so
-  /// every method plans with the same map and planner.
+  /// The baseline's own fields; planning, volumetric, goal_tolerance, rest_speed, bounds_margin,
+  /// collision_check_interval and collision_horizon are taken from `navigator` (the values set here are
+  /// replaced), so every method plans with the same map and planner.
   ContactBasedConfig contact_based;
 
   /// Throws glassnav::Error naming the field and value of the first invalid field.
