@@ -55,7 +55,9 @@ struct DepthImageView {
   int width = 0;                          ///< [px]
   int height = 0;                         ///< [px]
   long row_stride = 0;                    ///< elements per row; 0: width
-  double depth_scale = 1000.0;            ///< 16-bit units per metre (1000 RealSense, 5000 TUM)
+  /// 16-bit units per metre (1000 RealSense, 5000 TUM); no default: a 16-bit view must say (fromU16),
+  /// insertDepth rejects 0 [units/m].
+  double depth_scale = 0.0;
 
   static DepthImageView fromU16(const std::uint16_t* data, int width, int height, double depth_scale);
   static DepthImageView fromFloat(const float* data, int width, int height);
