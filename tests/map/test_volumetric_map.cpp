@@ -439,3 +439,17 @@ TEST_CASE("VolumetricMap: revision grows with every change of occupancy, and onl
   CHECK(map.insertConfirmedGlass(pane(1.5, 0.3)) > 0);
   CHECK(map.revision() > r2);
 }
+
+TEST_CASE("VolumetricMap: a 16-bit view must carry its depth scale") {
+  VolumetricMap map;
+  const PinholeIntrinsics k = smallCamera();
+  const auto pose = cameraPose(Eigen::Vector3d::Zero(), 0.0);
+  const std::vector<std::uint16_t> depth = renderDepth({kWall}, k, pose);
+  DepthImageView v;
+  v.data16 = depth.data();
+  v.width = k.width;
+  v.height = k.height;  // no depth_scale given
+  CHECK_THROWS_WITH(map.insertDepth(v, k, pose), Catch::Contains("depth_scale") && Catch::Contains("got 0"));
+  v.depth_scale = 1000.0;
+  CHECK(map.insertDepth(v, k, pose).hit_voxels > 0);
+}
