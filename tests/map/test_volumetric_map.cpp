@@ -142,6 +142,9 @@ TEST_CASE("VolumetricMap: isSegmentFree visits every voxel, so a free chord is f
     const Eigen::Vector3d a(u(rng), u(rng), 1.0 + 0.3 * u(rng));
     const Eigen::Vector3d b(u(rng), u(rng), 1.0 + 0.3 * u(rng));
     const bool segment = map.isSegmentFree(a, b, 0.05);
+    // Exact, not sampled: the step does not change the answer.
+    CHECK(map.isSegmentFree(a, b, 100.0) == segment);
+    CHECK(map.isSegmentFree(a, b, 1e-4) == segment);
     // Dense samples (0.5 mm) stand in for every point.
     const int n = static_cast<int>(std::ceil((b - a).norm() / 5e-4)) + 1;
     bool all = true;
@@ -153,7 +156,12 @@ TEST_CASE("VolumetricMap: isSegmentFree visits every voxel, so a free chord is f
   CHECK(free > 20);
   CHECK(blocked > 20);
   CHECK_FALSE(map.isSegmentFree({0, 0, 1}, {std::nan(""), 0, 1}, 0.05));
-  CHECK_THROWS_WITH(map.isSegmentFree({0, 0, 1}, {1, 0, 1}, 0.0), Catch::Contains("step must be > 0"));
+  // Unused, but checked as for every CollisionChecker (a caller's step suits any checker).
+  CHECK_THROWS_WITH(map.isSegmentFree({0, 0, 1}, {1, 0, 1}, 0.0),
+                    "VolumetricMap::isSegmentFree: step must be > 0 m (got 0)");
+  CHECK_THROWS_WITH(map.isSegmentFree({0, 0, 1}, {1, 0, 1}, -1.0),
+                    "VolumetricMap::isSegmentFree: step must be > 0 m (got -1)");
+  CHECK_THROWS_AS(map.isSegmentFree({0, 0, 1}, {1, 0, 1}, std::nan("")), Error);
 }
 
 TEST_CASE("VolumetricMap: confirmed glass survives later depth frames whose rays pass through it") {
@@ -403,4 +411,45 @@ TEST_CASE("VolumetricMap: a confirmed pane seen in part is extended in its plane
   CHECK_FALSE(map.isGlass({5.0, 1.0, 0.0}));   // no frame on +y: no glass there
   CHECK(map.extendGlassToFrame(seen, 1.2) == 0);  // idempotent
   CHECK_THROWS_WITH(map.extendGlassToFrame(seen, -1.0), Catch::Contains("reach"));
+}
+
+TEST_CASE("VolumetricMap: revision grows with every change of occupancy, and only then") {
+  VolumetricMap map;
+  const PinholeIntrinsics k = smallCamera();
+  const auto pose = cameraPose(Eigen::Vector3d::Zero(), 0.0);
+  CHECK(map.revision() == 0);
+  const std::vector<std::uint16_t> depth = renderDepth({kWall}, k, pose);
+  const InsertStats first = map.insertDepth(depth, 1000.0, k, pose);
+  REQUIRE(first.changed_voxels > 0);
+  const long r1 = map.revision();
+  CHECK(r1 > 0);
+  // The same frame again: the revision moves exactly when voxels flipped.
+  const InsertStats again = map.insertDepth(depth, 1000.0, k, pose);
+  CHECK((map.revision() == r1) == (again.changed_voxels == 0));
+  const long r1b = map.revision();
+  // A frame seeing nothing (no valid depth) changes nothing.
+  map.insertDepth(std::vector<std::uint16_t>(depth.size(), 0), 1000.0, k, pose);
+  CHECK(map.revision() == r1b);
+  // Glass points: new voxels count, known ones do not.
+  CHECK(map.insertGlassPoints({{1.0, 0.0, 0.0}}) == 1);
+  const long r2 = map.revision();
+  CHECK(r2 > r1b);
+  CHECK(map.insertGlassPoints({{1.0, 0.0, 0.0}}) == 0);
+  CHECK(map.revision() == r2);
+  CHECK(map.insertConfirmedGlass(pane(1.5, 0.3)) > 0);
+  CHECK(map.revision() > r2);
+}
+
+TEST_CASE("VolumetricMap: a 16-bit view must carry its depth scale") {
+  VolumetricMap map;
+  const PinholeIntrinsics k = smallCamera();
+  const auto pose = cameraPose(Eigen::Vector3d::Zero(), 0.0);
+  const std::vector<std::uint16_t> depth = renderDepth({kWall}, k, pose);
+  DepthImageView v;
+  v.data16 = depth.data();
+  v.width = k.width;
+  v.height = k.height;  // no depth_scale given
+  CHECK_THROWS_WITH(map.insertDepth(v, k, pose), Catch::Contains("depth_scale") && Catch::Contains("got 0"));
+  v.depth_scale = 1000.0;
+  CHECK(map.insertDepth(v, k, pose).hit_voxels > 0);
 }

@@ -17,7 +17,6 @@ GlassSurface makePane(const std::vector<Eigen::Vector3d>& corners, double confid
   s.polygon = counterClockwise(s.frame.to2d(corners));
   s.centroid = s.frame.to3d(areaCentroid(s.polygon));
   s.cloud = samplePolygonCloud(s.frame, s.polygon, 0.1);
-  s.support = s.polygonWorld();
   s.confidence = confidence;
   return s;
 }
@@ -39,6 +38,7 @@ PinholeIntrinsics testIntrinsics() {
 NavigatorConfig testConfig(const AxisAlignedBox& bounds, TouchPolicy policy) {
   NavigatorConfig c;
   c.policy = policy;
+  c.planning.touch.target = defaultTouchTarget(policy);
   c.volumetric.bounds = bounds;
   c.volumetric.max_range = 12.0;
   // These flights test the decisions with detections alone: without depth every voxel stays unknown and

@@ -58,7 +58,6 @@ int run(const Args& a) {
   const NavigatorConfig parts = NavigatorConfig{}.withGeometry(geometry);
   GlassDetectorConfig dc = parts.detector;
   dc.confidence_threshold = a.confidence;
-  dc.depth_scale = reader.camera().depth_scale;
   GlassDetector detector(K, dc);
   GlassSurfaceMap map(parts.surfaces);
   VolumetricMap volume(parts.volumetric);

@@ -55,7 +55,9 @@ struct DepthImageView {
   int width = 0;                          ///< [px]
   int height = 0;                         ///< [px]
   long row_stride = 0;                    ///< elements per row; 0: width
-  double depth_scale = 1000.0;            ///< 16-bit units per metre (1000 RealSense, 5000 TUM)
+  /// 16-bit units per metre (1000 RealSense, 5000 TUM); no default: a 16-bit view must say (fromU16),
+  /// insertDepth rejects 0 [units/m].
+  double depth_scale = 0.0;
 
   static DepthImageView fromU16(const std::uint16_t* data, int width, int height, double depth_scale);
   static DepthImageView fromFloat(const float* data, int width, int height);
@@ -123,7 +125,9 @@ class VolumetricMap : public CollisionChecker {
   /// sides (planner lattice points lie on faces; a trajectory through them lands either side).
   bool isFree(const Eigen::Vector3d& p) const override;
   /// Exact for this map: visits every voxel that isFree() would look at for a point of the segment, so a
-  /// chord found free is free at every point; `step` is not needed (validated only) [m].
+  /// chord found free is free at every point. `step` [m] is not used (no sampling: any valid step gives
+  /// the same answer); it is checked finite and > 0 as CollisionChecker::isSegmentFree requires of every
+  /// checker (glassnav::Error naming the value).
   bool isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double step) const override;
   AxisAlignedBox bounds() const override { return config_.bounds; }
 
@@ -134,6 +138,12 @@ class VolumetricMap : public CollisionChecker {
   /// layer is not stored separately in .bt, so it comes back as ordinary occupied voxels.
   static VolumetricMap load(const std::string& path, VolumetricMapConfig config = {});
 
+  /// Grows by at least one with every call that changed what isFree() can answer: an insertion whose
+  /// InsertStats::changed_voxels > 0, glass-layer voxels added (insertGlassPoints, insertConfirmedGlass,
+  /// extendGlassToFrame), a load. Free/unknown changes alone (no occupancy flip) do not count. Users
+  /// that cache checks against the map (the Navigator, also over a map the caller writes into) compare
+  /// revisions instead of tracking every writer [-].
+  long revision() const;
   /// The depth octree (without the glass layer).
   const octomap::OcTree& octree() const;
   /// Voxels that are occupied in the octree or the glass layer, at full resolution [-].

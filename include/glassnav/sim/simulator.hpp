@@ -91,13 +91,15 @@ struct SimulatorConfig {
   SimFlexSensorConfig flex;          ///< simulated flex modules (its seed is replaced by `seed`)
   FlexDetectorConfig flex_detector;  ///< the real detector the samples go through
   /// The navigator's configuration; the simulator sets policy from method/policy, volumetric.bounds from
-  /// the scene and the detector's depth scale and range from the camera.
+  /// the scene and the detector's depth range (min_depth, max_depth [m]) from the camera's min_range and
+  /// max_range. The depth scale travels with each frame (RgbdFrame::depth_scale = camera.depth_scale).
   NavigatorConfig navigator = simulatorNavigatorDefaults();
-  /// The baseline's own fields (bumper, mark, back-off, retry); its FlightConfig block (goal tolerance,
-  /// rest speed, bounds margin, collision checks, planning, volumetric) is replaced by `navigator`'s
-  /// (contactBased()), so every method plans with the same map and planner. Its bumper is larger than
-  /// the navigator's body sphere (ContactBasedConfig::validate), so larger than safety_radius too: it
-  /// stops the vehicle before the truth counts a collision.
+  /// The baseline's own fields (bumper, mark, back-off, retry); its FlightConfig block (goal_tolerance,
+  /// rest_speed, bounds_margin, collision_check_interval, collision_horizon, planning, motion_tuning,
+  /// volumetric) is taken from `navigator` (contactBased(); the values set here are replaced), so every
+  /// method plans with the same map and planner. Its bumper is larger than the navigator's body sphere
+  /// (ContactBasedConfig::validate), so larger than safety_radius too: it stops the vehicle before the
+  /// truth counts a collision.
   ContactBasedConfig contact_based;
 
   /// The baseline's configuration: contact_based's own fields with `flight`'s FlightConfig block (the
