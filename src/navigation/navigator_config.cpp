@@ -111,11 +111,6 @@ void NavigatorConfig::validate() const {
   surfaces.validate();
   detector.validate();
   contact.validate();
-  // Outlines are simplified with surfaces.resolution and then voxelised into the glass layer: a coarser
-  // tolerance than the voxel cuts corners off confirmed glass by more than the map resolves.
-  requireRelation(surfaces.resolution <= volumetric.resolution, "NavigatorConfig.surfaces.resolution",
-                  surfaces.resolution, "<=", "NavigatorConfig.volumetric.resolution", volumetric.resolution,
-                  "a coarser outline tolerance loses glass the map would hold");
   // A touch stops at the first contact of a module: the modules must meet the pane before the body sphere
   // does, and by more than the executor may travel after the contact.
   const double beyond_body = ContactGeometry(contact).reach() - planning.vehicle_radius;

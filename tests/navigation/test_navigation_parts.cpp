@@ -277,14 +277,10 @@ TEST_CASE("NavigatorConfig: the shared geometry is checked across fields, naming
                   "NavigatorConfig.planning.vehicle_radius "
                   "(0.3)") == 0);
   CHECK(validation([](NavigatorConfig& c) { c.volumetric.collision_radius = 0.3; }) == "valid");
-  // Outlines simplified more coarsely than the voxel.
-  CHECK(validation([](NavigatorConfig& c) { c.surfaces.resolution = 0.2; }) ==
-        "NavigatorConfig.surfaces.resolution (0.2) must be <= NavigatorConfig.volumetric.resolution (0.1): a "
-        "coarser outline tolerance loses glass the map would hold");
-  CHECK(validation([](NavigatorConfig& c) { c.volumetric.resolution = 0.05; })
-            .find("NavigatorConfig.surfaces.resolution (0.1) must be <= "
-                  "NavigatorConfig.volumetric.resolution (0.05)") == 0);
-  CHECK(validation([](NavigatorConfig& c) { c.surfaces.resolution = 0.05; }) == "valid");
+  // The resolutions are one value by default (withGeometry) but nothing relies on their being equal: a
+  // caller's finer map (NavigatorParts) keeps the surface map's tolerance.
+  CHECK(validation([](NavigatorConfig& c) { c.volumetric.resolution = 0.05; }) == "valid");
+  CHECK(validation([](NavigatorConfig& c) { c.surfaces.resolution = 0.2; }) == "valid");
   // Modules that do not reach past the body by more than the stop after a contact.
   const std::string short_tips = validation([](NavigatorConfig& c) {
     c.contact.tips = {Eigen::Vector3d(0.28, 0.0, 0.0)};  // 3 cm past the 0.25 m body

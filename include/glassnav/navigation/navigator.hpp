@@ -108,7 +108,8 @@ struct NavigatorConfig : FlightConfig {
   /// horizon is collision_check_interval + safety.latency; its body sphere is planning.vehicle_radius.
   CommittedSafetyConfig safety;
   /// τ_n, τ_c, τ_i; `resolution` (the simplification tolerance of outlines, the spacing of C_k) is the
-  /// map resolution (VehicleGeometry::resolution), at most volumetric.resolution.
+  /// map resolution (VehicleGeometry::resolution) by default; a caller's map of another voxel size
+  /// (NavigatorParts) may keep it, nothing in the navigator relies on the two being equal.
   GlassSurfaceMapConfig surfaces;
   /// τ_s, ring, RANSAC. `cloud_resolution` is written by withGeometry() but has no effect on the
   /// navigator: GlassSurfaceMap resamples every surface's cloud at surfaces.resolution.
@@ -121,9 +122,8 @@ struct NavigatorConfig : FlightConfig {
   /// simulator and glassnav-replay set the geometry. Throws glassnav::Error for an invalid geometry.
   NavigatorConfig withGeometry(const VehicleGeometry& geometry) const;
   /// Throws glassnav::Error naming the field and value of the first invalid field, then of the first
-  /// inconsistent pair (both fields and values): volumetric.collision_radius >= planning.vehicle_radius,
-  /// surfaces.resolution <= volumetric.resolution, the contact modules reaching beyond the body sphere by
-  /// more than contact_stop_distance.
+  /// inconsistent pair (both fields and values): volumetric.collision_radius >= planning.vehicle_radius
+  /// and the contact modules reaching beyond the body sphere by more than contact_stop_distance.
   void validate() const;
 };
 
