@@ -1,6 +1,8 @@
-# glassnav::core — Eigen only: planes, RANSAC, 2D polygons, glass surface type.
-glassnav_add_library(core
-  SOURCES plane.cpp ransac.cpp polygon.cpp glass_surface.cpp collision_checker.cpp
+# glassnav::core — Eigen only, header-only (INTERFACE, nothing compiled): glassnav/error.hpp and, under
+# include/glassnav/geometry/, planes, RANSAC, 2D polygons, the glass surface type, the collision checker,
+# the camera model and the pose buffer (definitions in geometry/detail/*_impl.hpp), so that an autopilot
+# stack can use them from include/ without linking any glassnav library.
+glassnav_add_library(core HEADER_ONLY
   PUBLIC Eigen3::Eigen
   FIND "Eigen3 3.3 NO_MODULE")
 

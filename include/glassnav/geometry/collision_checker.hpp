@@ -93,3 +93,5 @@ class BoxWorld : public CollisionChecker {
 };
 
 }  // namespace glassnav
+
+#include "glassnav/geometry/detail/collision_checker_impl.hpp"

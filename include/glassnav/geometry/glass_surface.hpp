@@ -53,3 +53,5 @@ std::vector<Eigen::Vector3d> samplePolygonCloud(const PlaneFrame& frame, const P
                                                 double resolution);
 
 }  // namespace glassnav
+
+#include "glassnav/geometry/detail/glass_surface_impl.hpp"

@@ -56,3 +56,5 @@ struct PlaneFrame {
 };
 
 }  // namespace glassnav
+
+#include "glassnav/geometry/detail/plane_impl.hpp"

@@ -56,3 +56,5 @@ Polygon2 clipConvex(const Polygon2& subject, const Polygon2& clip);
 bool isConvex(const Polygon2& polygon);
 
 }  // namespace glassnav
+
+#include "glassnav/geometry/detail/polygon_impl.hpp"

@@ -48,3 +48,5 @@ PlaneFit fitPlaneLeastSquares(const std::vector<Eigen::Vector3d>& points, double
 PlaneFit fitPlaneRansac(const std::vector<Eigen::Vector3d>& points, const RansacConfig& config = {});
 
 }  // namespace glassnav
+
+#include "glassnav/geometry/detail/ransac_impl.hpp"

@@ -1,3 +1,6 @@
+#pragma once
+// Definitions of ransac.hpp, included at its end (header-only: glassnav::core).
+
 #include "glassnav/geometry/ransac.hpp"
 
 #include "glassnav/error.hpp"
@@ -9,7 +12,7 @@
 
 namespace glassnav {
 
-void RansacConfig::validate() const {
+inline void RansacConfig::validate() const {
   require(std::isfinite(inlier_threshold) && inlier_threshold > 0, "RansacConfig.inlier_threshold",
           inlier_threshold, "must be > 0 m");
   require(max_iterations >= 1, "RansacConfig.max_iterations", max_iterations, "must be >= 1");
@@ -18,7 +21,7 @@ void RansacConfig::validate() const {
           degenerate_extent, "must be >= 0 m");
 }
 
-const char* toString(PlaneFitStatus status) {
+inline const char* toString(PlaneFitStatus status) {
   switch (status) {
     case PlaneFitStatus::Ok:
       return "ok";
@@ -32,16 +35,17 @@ const char* toString(PlaneFitStatus status) {
   return "unknown";
 }
 
-namespace {
+namespace detail {
 
-bool allFinite(const std::vector<Eigen::Vector3d>& points) {
+inline bool allFinite(const std::vector<Eigen::Vector3d>& points) {
   for (const auto& p : points)
     if (!p.allFinite()) return false;
   return true;
 }
 
 // Least squares on a subset; the eigenvalues of the covariance tell a plane from a line.
-PlaneFit fitSubset(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& idx, double extent) {
+inline PlaneFit fitSubset(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& idx,
+                          double extent) {
   PlaneFit fit;
   if (idx.size() < 3) return fit;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
@@ -68,28 +72,28 @@ PlaneFit fitSubset(const std::vector<Eigen::Vector3d>& points, const std::vector
   return fit;
 }
 
-}  // namespace
+}  // namespace detail
 
-PlaneFit fitPlaneLeastSquares(const std::vector<Eigen::Vector3d>& points, double degenerate_extent) {
+inline PlaneFit fitPlaneLeastSquares(const std::vector<Eigen::Vector3d>& points, double degenerate_extent) {
   PlaneFit fit;
   if (points.size() < 3) return fit;
-  if (!allFinite(points)) {
+  if (!detail::allFinite(points)) {
     fit.status = PlaneFitStatus::NonFinite;
     return fit;
   }
   std::vector<int> idx(points.size());
   for (size_t i = 0; i < points.size(); ++i) idx[i] = static_cast<int>(i);
-  fit = fitSubset(points, idx, degenerate_extent);
+  fit = detail::fitSubset(points, idx, degenerate_extent);
   if (fit.ok()) fit.inlier_ratio = 1.0;
   return fit;
 }
 
-PlaneFit fitPlaneRansac(const std::vector<Eigen::Vector3d>& points, const RansacConfig& config) {
+inline PlaneFit fitPlaneRansac(const std::vector<Eigen::Vector3d>& points, const RansacConfig& config) {
   config.validate();
   PlaneFit fit;
   const int n = static_cast<int>(points.size());
   if (n < 3) return fit;
-  if (!allFinite(points)) {
+  if (!detail::allFinite(points)) {
     fit.status = PlaneFitStatus::NonFinite;
     return fit;
   }
@@ -131,7 +135,7 @@ PlaneFit fitPlaneRansac(const std::vector<Eigen::Vector3d>& points, const Ransac
   std::vector<int> inliers;
   for (int i = 0; i < n; ++i)
     if (std::abs(best.signedDistance(points[i])) <= config.inlier_threshold) inliers.push_back(i);
-  PlaneFit refined = fitSubset(points, inliers, config.degenerate_extent);
+  PlaneFit refined = detail::fitSubset(points, inliers, config.degenerate_extent);
   if (!refined.ok()) {
     refined.iterations = it;
     return refined;
@@ -141,7 +145,7 @@ PlaneFit fitPlaneRansac(const std::vector<Eigen::Vector3d>& points, const Ransac
   for (int i = 0; i < n; ++i)
     if (std::abs(refined.plane.signedDistance(points[i])) <= config.inlier_threshold) again.push_back(i);
   if (again != inliers && again.size() >= 3) {
-    PlaneFit second = fitSubset(points, again, config.degenerate_extent);
+    PlaneFit second = detail::fitSubset(points, again, config.degenerate_extent);
     if (second.ok()) refined = second;
   }
   refined.iterations = it;

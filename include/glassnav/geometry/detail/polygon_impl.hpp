@@ -1,3 +1,6 @@
+#pragma once
+// Definitions of polygon.hpp, included at its end (header-only: glassnav::core).
+
 #include "glassnav/geometry/polygon.hpp"
 
 #include <algorithm>
@@ -6,20 +9,20 @@
 
 namespace glassnav {
 
-namespace {
-double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+namespace detail {
+inline double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
 }
 
-double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+inline double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   const Eigen::Vector2d ab = b - a;
   const double len2 = ab.squaredNorm();
   const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
   return (a + t * ab - p).norm();
 }
-}  // namespace
+}  // namespace detail
 
-Polygon2 convexHull(std::vector<Eigen::Vector2d> points) {
+inline Polygon2 convexHull(std::vector<Eigen::Vector2d> points) {
   points.erase(std::remove_if(points.begin(), points.end(), [](const auto& p) { return !p.allFinite(); }),
                points.end());
   std::sort(points.begin(), points.end(),
@@ -29,18 +32,18 @@ Polygon2 convexHull(std::vector<Eigen::Vector2d> points) {
   Polygon2 hull(2 * points.size());
   size_t k = 0;
   for (const auto& p : points) {  // lower chain
-    while (k >= 2 && cross(hull[k - 2], hull[k - 1], p) <= 0) --k;
+    while (k >= 2 && detail::cross(hull[k - 2], hull[k - 1], p) <= 0) --k;
     hull[k++] = p;
   }
   for (size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {  // upper chain
-    while (k >= lower && cross(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
+    while (k >= lower && detail::cross(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
     hull[k++] = points[i];
   }
   hull.resize(k - 1);
   return hull;
 }
 
-double signedArea(const Polygon2& polygon) {
+inline double signedArea(const Polygon2& polygon) {
   const size_t n = polygon.size();
   if (n < 3) return 0.0;
   double a = 0;
@@ -52,15 +55,15 @@ double signedArea(const Polygon2& polygon) {
   return 0.5 * a;
 }
 
-double area(const Polygon2& polygon) {
+inline double area(const Polygon2& polygon) {
   return std::abs(signedArea(polygon));
 }
 
-bool isDegenerate(const Polygon2& polygon, double eps) {
+inline bool isDegenerate(const Polygon2& polygon, double eps) {
   return polygon.size() < 3 || area(polygon) <= eps;
 }
 
-Eigen::Vector2d areaCentroid(const Polygon2& polygon) {
+inline Eigen::Vector2d areaCentroid(const Polygon2& polygon) {
   if (polygon.empty()) return Eigen::Vector2d::Zero();
   const double a = signedArea(polygon);
   // Relative to the first vertex, so far-away polygons keep their precision.
@@ -81,19 +84,19 @@ Eigen::Vector2d areaCentroid(const Polygon2& polygon) {
   return o + c / (6.0 * a);
 }
 
-Polygon2 counterClockwise(Polygon2 polygon) {
+inline Polygon2 counterClockwise(Polygon2 polygon) {
   if (signedArea(polygon) < 0) std::reverse(polygon.begin(), polygon.end());
   return polygon;
 }
 
-bool contains(const Polygon2& polygon, const Eigen::Vector2d& p) {
+inline bool contains(const Polygon2& polygon, const Eigen::Vector2d& p) {
   if (isDegenerate(polygon)) return false;
   const size_t n = polygon.size();
   bool inside = false;
   for (size_t i = 0, j = n - 1; i < n; j = i++) {
     const auto& a = polygon[i];
     const auto& b = polygon[j];
-    if (segmentDistance(p, a, b) <= 1e-12) return true;
+    if (detail::segmentDistance(p, a, b) <= 1e-12) return true;
     if ((a.y() > p.y()) != (b.y() > p.y()) &&
         p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
       inside = !inside;
@@ -101,20 +104,21 @@ bool contains(const Polygon2& polygon, const Eigen::Vector2d& p) {
   return inside;
 }
 
-double distanceToBoundary(const Polygon2& polygon, const Eigen::Vector2d& p) {
+inline double distanceToBoundary(const Polygon2& polygon, const Eigen::Vector2d& p) {
   if (polygon.empty()) return std::numeric_limits<double>::infinity();
   if (polygon.size() == 1) return (polygon.front() - p).norm();
   double d = std::numeric_limits<double>::infinity();
   const size_t n = polygon.size();
-  for (size_t i = 0; i < n; ++i) d = std::min(d, segmentDistance(p, polygon[i], polygon[(i + 1) % n]));
+  for (size_t i = 0; i < n; ++i)
+    d = std::min(d, detail::segmentDistance(p, polygon[i], polygon[(i + 1) % n]));
   return d;
 }
 
-double distanceToPolygon(const Polygon2& polygon, const Eigen::Vector2d& p) {
+inline double distanceToPolygon(const Polygon2& polygon, const Eigen::Vector2d& p) {
   return contains(polygon, p) ? 0.0 : distanceToBoundary(polygon, p);
 }
 
-Polygon2 simplify(const Polygon2& polygon, double tolerance) {
+inline Polygon2 simplify(const Polygon2& polygon, double tolerance) {
   if (polygon.size() <= 3 || !(tolerance > 0)) return polygon;
   // Pass 1: merge vertices closer than the tolerance. Of the two ends of a short edge, the one nearer its
   // neighbours' chord goes: dropping the later one blindly can cut a real corner off behind a vertex that
@@ -122,7 +126,7 @@ Polygon2 simplify(const Polygon2& polygon, double tolerance) {
   Polygon2 merged = polygon;
   const auto chordDistance = [&merged](size_t i) {
     const size_t n = merged.size();
-    return segmentDistance(merged[i], merged[(i + n - 1) % n], merged[(i + 1) % n]);
+    return detail::segmentDistance(merged[i], merged[(i + n - 1) % n], merged[(i + 1) % n]);
   };
   while (merged.size() > 3) {
     const size_t n = merged.size();
@@ -137,7 +141,8 @@ Polygon2 simplify(const Polygon2& polygon, double tolerance) {
     }
     if (shortest_length >= tolerance) break;
     const size_t next = (shortest + 1) % n;
-    merged.erase(merged.begin() + static_cast<long>(chordDistance(shortest) <= chordDistance(next) ? shortest : next));
+    merged.erase(merged.begin() +
+                 static_cast<long>(chordDistance(shortest) <= chordDistance(next) ? shortest : next));
   }
   // Pass 2: repeatedly drop the vertex nearest to its neighbours' chord while it is within tolerance.
   for (bool changed = true; changed && merged.size() > 3;) {
@@ -146,7 +151,7 @@ Polygon2 simplify(const Polygon2& polygon, double tolerance) {
     double best_d = tolerance;
     const size_t n = merged.size();
     for (size_t i = 0; i < n; ++i) {
-      const double d = segmentDistance(merged[i], merged[(i + n - 1) % n], merged[(i + 1) % n]);
+      const double d = detail::segmentDistance(merged[i], merged[(i + n - 1) % n], merged[(i + 1) % n]);
       if (d < best_d) {
         best_d = d;
         best = i;
@@ -158,7 +163,7 @@ Polygon2 simplify(const Polygon2& polygon, double tolerance) {
   return isDegenerate(merged) ? polygon : merged;
 }
 
-Polygon2 clipConvex(const Polygon2& subject, const Polygon2& clip) {
+inline Polygon2 clipConvex(const Polygon2& subject, const Polygon2& clip) {
   if (isDegenerate(subject) || isDegenerate(clip)) return {};
   const Polygon2 c = counterClockwise(clip);
   Polygon2 out = counterClockwise(subject);
@@ -172,8 +177,8 @@ Polygon2 clipConvex(const Polygon2& subject, const Polygon2& clip) {
     for (size_t i = 0; i < n; ++i) {
       const Eigen::Vector2d& p = in[i];
       const Eigen::Vector2d& q = in[(i + 1) % n];
-      const double dp = cross(a, b, p);
-      const double dq = cross(a, b, q);
+      const double dp = detail::cross(a, b, p);
+      const double dq = detail::cross(a, b, q);
       if (dp >= 0) out.push_back(p);
       if ((dp >= 0) != (dq >= 0)) out.push_back(p + (q - p) * (dp / (dp - dq)));
     }
@@ -181,12 +186,12 @@ Polygon2 clipConvex(const Polygon2& subject, const Polygon2& clip) {
   return out.size() >= 3 ? out : Polygon2{};
 }
 
-bool isConvex(const Polygon2& polygon) {
+inline bool isConvex(const Polygon2& polygon) {
   const size_t n = polygon.size();
   if (n < 3) return false;
   const double s = signedArea(polygon) >= 0 ? 1.0 : -1.0;
   for (size_t i = 0; i < n; ++i)
-    if (s * cross(polygon[i], polygon[(i + 1) % n], polygon[(i + 2) % n]) < -1e-12) return false;
+    if (s * detail::cross(polygon[i], polygon[(i + 1) % n], polygon[(i + 2) % n]) < -1e-12) return false;
   return true;
 }
 

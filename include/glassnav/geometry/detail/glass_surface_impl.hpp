@@ -1,3 +1,6 @@
+#pragma once
+// Definitions of glass_surface.hpp, included at its end (header-only: glassnav::core).
+
 #include "glassnav/geometry/glass_surface.hpp"
 
 #include "glassnav/error.hpp"
@@ -7,7 +10,7 @@
 
 namespace glassnav {
 
-const char* toString(SurfaceState state) {
+inline const char* toString(SurfaceState state) {
   switch (state) {
     case SurfaceState::Potential:
       return "potential";
@@ -21,23 +24,23 @@ const char* toString(SurfaceState state) {
   return "unknown";
 }
 
-SurfaceState surfaceStateFromString(const std::string& text) {
+inline SurfaceState surfaceStateFromString(const std::string& text) {
   for (auto s : {SurfaceState::Potential, SurfaceState::Confirmed, SurfaceState::Invalidated,
                  SurfaceState::Unresolved})
     if (text == toString(s)) return s;
   fail("unknown surface state '", text, "' (expected potential, confirmed, invalidated or unresolved)");
 }
 
-double GlassSurface::area() const {
+inline double GlassSurface::area() const {
   return glassnav::area(polygon);
 }
 
-Eigen::Vector3d GlassSurface::normalToward(const Eigen::Vector3d& viewpoint) const {
+inline Eigen::Vector3d GlassSurface::normalToward(const Eigen::Vector3d& viewpoint) const {
   return normal.dot(viewpoint - centroid) >= 0 ? normal : Eigen::Vector3d(-normal);
 }
 
-std::vector<Eigen::Vector3d> samplePolygonCloud(const PlaneFrame& frame, const Polygon2& polygon,
-                                                double resolution) {
+inline std::vector<Eigen::Vector3d> samplePolygonCloud(const PlaneFrame& frame, const Polygon2& polygon,
+                                                       double resolution) {
   if (!(resolution > 0) || !std::isfinite(resolution))
     fail("samplePolygonCloud: resolution must be > 0 m (got ", resolution, ")");
   std::vector<Eigen::Vector3d> cloud = frame.to3d(polygon);

@@ -1,3 +1,6 @@
+#pragma once
+// Definitions of plane.hpp, included at its end (header-only: glassnav::core).
+
 #include "glassnav/geometry/plane.hpp"
 
 #include "glassnav/error.hpp"
@@ -7,7 +10,7 @@
 
 namespace glassnav {
 
-Plane Plane::fromPointNormal(const Eigen::Vector3d& point, const Eigen::Vector3d& normal) {
+inline Plane Plane::fromPointNormal(const Eigen::Vector3d& point, const Eigen::Vector3d& normal) {
   const double norm = normal.norm();
   if (!(norm > 1e-12) || !std::isfinite(norm))
     fail("Plane: normal must be finite and non-zero (norm ", norm, ")");
@@ -15,13 +18,13 @@ Plane Plane::fromPointNormal(const Eigen::Vector3d& point, const Eigen::Vector3d
   return Plane{n, -n.dot(point)};
 }
 
-double unsignedAngle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+inline double unsignedAngle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   const double denom = a.norm() * b.norm();
   if (!(denom > 0)) return M_PI / 2;
   return std::acos(std::clamp(std::abs(a.dot(b)) / denom, 0.0, 1.0));
 }
 
-PlaneFrame PlaneFrame::fromPlane(const Plane& plane, const Eigen::Vector3d& origin_hint) {
+inline PlaneFrame PlaneFrame::fromPlane(const Plane& plane, const Eigen::Vector3d& origin_hint) {
   PlaneFrame f;
   f.normal = plane.normal.normalized();
   f.origin = plane.project(origin_hint);
@@ -33,14 +36,14 @@ PlaneFrame PlaneFrame::fromPlane(const Plane& plane, const Eigen::Vector3d& orig
   return f;
 }
 
-std::vector<Eigen::Vector2d> PlaneFrame::to2d(const std::vector<Eigen::Vector3d>& points) const {
+inline std::vector<Eigen::Vector2d> PlaneFrame::to2d(const std::vector<Eigen::Vector3d>& points) const {
   std::vector<Eigen::Vector2d> out;
   out.reserve(points.size());
   for (const auto& p : points) out.push_back(to2d(p));
   return out;
 }
 
-std::vector<Eigen::Vector3d> PlaneFrame::to3d(const std::vector<Eigen::Vector2d>& points) const {
+inline std::vector<Eigen::Vector3d> PlaneFrame::to3d(const std::vector<Eigen::Vector2d>& points) const {
   std::vector<Eigen::Vector3d> out;
   out.reserve(points.size());
   for (const auto& q : points) out.push_back(to3d(q));

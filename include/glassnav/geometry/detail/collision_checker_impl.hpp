@@ -1,3 +1,6 @@
+#pragma once
+// Definitions of collision_checker.hpp, included at its end (header-only: glassnav::core).
+
 #include "glassnav/geometry/collision_checker.hpp"
 
 #include "glassnav/error.hpp"
@@ -7,7 +10,8 @@
 
 namespace glassnav {
 
-bool CollisionChecker::isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double step) const {
+inline bool CollisionChecker::isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                            double step) const {
   if (!std::isfinite(step) || !(step > 0))
     fail("CollisionChecker::isSegmentFree: step must be > 0 m (got ", step, ")");
   const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
@@ -16,19 +20,20 @@ bool CollisionChecker::isSegmentFree(const Eigen::Vector3d& a, const Eigen::Vect
   return true;
 }
 
-BoxWorld::BoxWorld(AxisAlignedBox bounds, double radius) : bounds_(std::move(bounds)), radius_(radius) {
+inline BoxWorld::BoxWorld(AxisAlignedBox bounds, double radius)
+    : bounds_(std::move(bounds)), radius_(radius) {
   if (!std::isfinite(radius) || radius < 0)
     fail("BoxWorld: radius must be finite and >= 0 m (got ", radius, ")");
   if (bounds_.empty()) fail("BoxWorld: bounds are empty");
 }
 
-void BoxWorld::addBox(const Eigen::Vector3d& min, const Eigen::Vector3d& max) {
+inline void BoxWorld::addBox(const Eigen::Vector3d& min, const Eigen::Vector3d& max) {
   if (!min.allFinite() || !max.allFinite() || !(min.array() <= max.array()).all())
     fail("BoxWorld::addBox: box must be finite with min <= max");
   boxes_.push_back({min, max});
 }
 
-bool BoxWorld::isFree(const Eigen::Vector3d& p) const {
+inline bool BoxWorld::isFree(const Eigen::Vector3d& p) const {
   if (!bounds_.contains(p)) return false;
   for (const auto& b : boxes_) {
     const Eigen::Vector3d nearest = p.cwiseMax(b.min).cwiseMin(b.max);
