@@ -94,3 +94,6 @@ const Eigen::Matrix<double, 8, 8>& unitHermiteInverse();
 }  // namespace detail
 
 }  // namespace glassnav
+
+#include "glassnav/planning/detail/min_snap_impl.hpp"
+#include "glassnav/planning/detail/yaw_impl.hpp"

@@ -108,3 +108,5 @@ struct PlanningConfig {
 };
 
 }  // namespace glassnav
+
+#include "glassnav/planning/detail/planning_config_impl.hpp"

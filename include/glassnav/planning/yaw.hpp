@@ -52,3 +52,7 @@ YawProfile planYaw(const MinSnapTrajectory& trajectory, double start_yaw, double
                    std::optional<double> final_yaw, const PlanningConfig& config);
 
 }  // namespace glassnav
+
+// planYaw's definition needs the complete MinSnapTrajectory: the definitions of this header come at the end
+// of min_snap.hpp, which includes this header at its top and is included here.
+#include "glassnav/planning/min_snap.hpp"

@@ -1,3 +1,7 @@
+#pragma once
+// Definitions of yaw.hpp, included at the end of min_snap.hpp (header-only: glassnav::min_snap): planYaw
+// needs the complete MinSnapTrajectory, and yaw.hpp ends by including min_snap.hpp.
+
 #include "glassnav/planning/yaw.hpp"
 
 #include "glassnav/error.hpp"
@@ -8,13 +12,13 @@
 
 namespace glassnav {
 
-double wrapAngle(double angle) {
+inline double wrapAngle(double angle) {
   double a = std::remainder(angle, 2.0 * M_PI);
   if (a <= -M_PI) a += 2.0 * M_PI;
   return a;
 }
 
-YawProfile::YawProfile(double interval, std::vector<double> yaw_unwrapped)
+inline YawProfile::YawProfile(double interval, std::vector<double> yaw_unwrapped)
     : interval_(interval), samples_(std::move(yaw_unwrapped)) {
   if (!std::isfinite(interval) || !(interval > 0))
     fail("YawProfile: interval must be finite and > 0 s (got ", interval, ")");
@@ -23,13 +27,13 @@ YawProfile::YawProfile(double interval, std::vector<double> yaw_unwrapped)
     if (!std::isfinite(samples_[i])) fail("YawProfile: sample ", i, " is not finite");
 }
 
-YawProfile YawProfile::constant(double yaw, double duration) {
+inline YawProfile YawProfile::constant(double yaw, double duration) {
   if (!std::isfinite(duration) || duration < 0)
     fail("YawProfile::constant: duration must be >= 0 s (got ", duration, ")");
   return duration > 0 ? YawProfile(duration, {yaw, yaw}) : YawProfile(1.0, {yaw});
 }
 
-double YawProfile::yaw(double t) const {
+inline double YawProfile::yaw(double t) const {
   if (samples_.empty()) return 0.0;
   if (samples_.size() == 1 || !(t > 0)) return wrapAngle(samples_.front());
   const double s = t / interval_;
@@ -38,20 +42,20 @@ double YawProfile::yaw(double t) const {
   return wrapAngle(samples_[k] + f * (samples_[k + 1] - samples_[k]));
 }
 
-double YawProfile::yawRate(double t) const {
+inline double YawProfile::yawRate(double t) const {
   if (samples_.size() < 2 || t < 0 || t > duration()) return 0.0;
   const size_t k = std::min(static_cast<size_t>(t / interval_), samples_.size() - 2);
   return (samples_[k + 1] - samples_[k]) / interval_;
 }
 
-double YawProfile::maxRate() const {
+inline double YawProfile::maxRate() const {
   double m = 0.0;
   for (size_t k = 0; k + 1 < samples_.size(); ++k)
     m = std::max(m, std::abs(samples_[k + 1] - samples_[k]) / interval_);
   return m;
 }
 
-double YawProfile::maxAcceleration() const {
+inline double YawProfile::maxAcceleration() const {
   double m = 0.0;
   for (size_t k = 0; k + 2 < samples_.size(); ++k)
     m = std::max(m,
@@ -59,18 +63,18 @@ double YawProfile::maxAcceleration() const {
   return m;
 }
 
-namespace {
+namespace detail {
 
 // Time-optimal rotation time through |e| from rest to rest [s].
-double turnTime(double e, double rate, double accel) {
+inline double turnTime(double e, double rate, double accel) {
   e = std::abs(e);
   return e <= rate * rate / accel ? 2.0 * std::sqrt(e / accel) : e / rate + rate / accel;
 }
 
-}  // namespace
+}  // namespace detail
 
-YawProfile planYaw(const MinSnapTrajectory& trajectory, double start_yaw, double start_rate,
-                   std::optional<double> final_yaw, const PlanningConfig& config) {
+inline YawProfile planYaw(const MinSnapTrajectory& trajectory, double start_yaw, double start_rate,
+                          std::optional<double> final_yaw, const PlanningConfig& config) {
   config.validate();
   if (!std::isfinite(start_yaw) || !std::isfinite(start_rate))
     fail("planYaw: start yaw and rate must be finite");
@@ -96,7 +100,8 @@ YawProfile planYaw(const MinSnapTrajectory& trajectory, double start_yaw, double
     double desired = heading;
     if (final_yaw) {
       const double remaining = total - t;
-      if (k >= n || remaining <= turnTime(wrapAngle(*final_yaw - y), w_max, a_max) + std::abs(rate) / a_max)
+      if (k >= n ||
+          remaining <= detail::turnTime(wrapAngle(*final_yaw - y), w_max, a_max) + std::abs(rate) / a_max)
         desired = *final_yaw;
     }
     const double e = wrapAngle(desired - y);

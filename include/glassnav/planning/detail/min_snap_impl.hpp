@@ -1,7 +1,10 @@
+#pragma once
+// Definitions of min_snap.hpp, included at its end (header-only: glassnav::min_snap).
+
 #include "glassnav/planning/min_snap.hpp"
 
-#include "banded_cholesky.hpp"
 #include "glassnav/error.hpp"
+#include "glassnav/planning/detail/banded_cholesky.hpp"
 
 #include <Eigen/LU>
 
@@ -11,12 +14,12 @@
 
 namespace glassnav {
 
-namespace {
+namespace detail {
 
-constexpr int kOrder = 8;  // coefficients per axis and segment (degree 7)
+inline constexpr int kOrder = 8;  // coefficients per axis and segment (degree 7)
 
 // n!/(n−k)!, tabulated for the degrees used here (n, k < 8).
-const std::array<std::array<double, 8>, 8> kFalling = [] {
+inline constexpr std::array<std::array<double, 8>, 8> kFalling = [] {
   std::array<std::array<double, 8>, 8> t{};
   for (int n = 0; n < 8; ++n)
     for (int k = 0; k < 8; ++k) {
@@ -27,26 +30,22 @@ const std::array<std::array<double, 8>, 8> kFalling = [] {
   return t;
 }();
 
-double fallingFactorial(int n, int k) {
+inline double fallingFactorial(int n, int k) {
   return kFalling[n][k];
 }
 
 // Row of the map from unit-interval coefficients to the order-th derivative at τ.
-Eigen::Matrix<double, 1, 8> derivativeRow(int order, double tau) {
+inline Eigen::Matrix<double, 1, 8> derivativeRow(int order, double tau) {
   Eigen::Matrix<double, 1, 8> r = Eigen::Matrix<double, 1, 8>::Zero();
   for (int n = order; n < kOrder; ++n) r(n) = fallingFactorial(n, order) * std::pow(tau, n - order);
   return r;
 }
 
-bool finite(const Eigen::Vector3d& v) {
+inline bool finite(const Eigen::Vector3d& v) {
   return v.allFinite();
 }
 
-}  // namespace
-
-namespace detail {
-
-const Eigen::Matrix<double, 8, 8>& unitHermiteInverse() {
+inline const Eigen::Matrix<double, 8, 8>& unitHermiteInverse() {
   static const Eigen::Matrix<double, 8, 8> inv = [] {
     Eigen::Matrix<double, 8, 8> a;
     for (int k = 0; k < 4; ++k) {
@@ -58,7 +57,7 @@ const Eigen::Matrix<double, 8, 8>& unitHermiteInverse() {
   return inv;
 }
 
-const Eigen::Matrix<double, 8, 8>& unitHermiteSnapCost() {
+inline const Eigen::Matrix<double, 8, 8>& unitHermiteSnapCost() {
   static const Eigen::Matrix<double, 8, 8> h = [] {
     Eigen::Matrix<double, 8, 8> q = Eigen::Matrix<double, 8, 8>::Zero();
     for (int i = 4; i < kOrder; ++i)
@@ -73,7 +72,7 @@ const Eigen::Matrix<double, 8, 8>& unitHermiteSnapCost() {
 
 }  // namespace detail
 
-MinSnapTrajectory::MinSnapTrajectory(std::vector<PolynomialSegment> segments)
+inline MinSnapTrajectory::MinSnapTrajectory(std::vector<PolynomialSegment> segments)
     : segments_(std::move(segments)) {
   starts_.reserve(segments_.size());
   for (size_t i = 0; i < segments_.size(); ++i) {
@@ -87,13 +86,14 @@ MinSnapTrajectory::MinSnapTrajectory(std::vector<PolynomialSegment> segments)
   }
 }
 
-namespace {
+namespace detail {
 
 using SnapSystem = detail::BandedCholesky;
 using SnapRhs = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 
-void checkSolveInput(const std::vector<Eigen::Vector3d>& waypoints, const std::vector<double>& durations,
-                     const EndpointDerivatives& start, const EndpointDerivatives& end) {
+inline void checkSolveInput(const std::vector<Eigen::Vector3d>& waypoints,
+                            const std::vector<double>& durations, const EndpointDerivatives& start,
+                            const EndpointDerivatives& end) {
   if (waypoints.size() < 2)
     fail("MinSnapTrajectory::solve: need at least 2 waypoints (got ", waypoints.size(), ")");
   if (durations.size() + 1 != waypoints.size())
@@ -153,8 +153,8 @@ struct SegmentScale {
 
 // Adds segment i's cost: the terms between unknowns to the lower band, those with a given value to
 // the right-hand side. Any segment; interior ones take the faster path below.
-void addSegment(const SnapProblem& p, int i, const Eigen::Matrix<double, 8, 8>& h, SnapSystem& system,
-                SnapRhs& rhs) {
+inline void addSegment(const SnapProblem& p, int i, const Eigen::Matrix<double, 8, 8>& h, SnapSystem& system,
+                       SnapRhs& rhs) {
   std::array<int, 8> g;
   std::array<Eigen::Vector3d, 8> fixed;
   for (int l = 0; l < 8; ++l) {
@@ -174,8 +174,8 @@ void addSegment(const SnapProblem& p, int i, const Eigen::Matrix<double, 8, 8>& 
 
 // A segment between two interior waypoints: the positions (local 0 and 4) are given, the other six
 // are the unknowns base … base + 5 in local order. The same sums as addSegment, in the same order.
-void addInteriorSegment(const SnapProblem& p, int i, const Eigen::Matrix<double, 8, 8>& h, SnapSystem& system,
-                        SnapRhs& rhs) {
+inline void addInteriorSegment(const SnapProblem& p, int i, const Eigen::Matrix<double, 8, 8>& h,
+                               SnapSystem& system, SnapRhs& rhs) {
   static constexpr std::array<int, 6> kFree{1, 2, 3, 5, 6, 7};
   const int base = p.index(i, 1);
   const Eigen::Vector3d& p0 = p.waypoints[i];
@@ -191,8 +191,8 @@ void addInteriorSegment(const SnapProblem& p, int i, const Eigen::Matrix<double,
 }
 
 // End derivatives of segment i, scaled by S: rows p, T·v, T²·a, T³·j at its start, then at its end.
-Eigen::Matrix<double, 8, 3> scaledEnds(const SnapProblem& p, int i, const SegmentScale& s,
-                                       const SnapRhs& rhs) {
+inline Eigen::Matrix<double, 8, 3> scaledEnds(const SnapProblem& p, int i, const SegmentScale& s,
+                                              const SnapRhs& rhs) {
   Eigen::Matrix<double, 8, 3> x;
   const bool interior = i > 0 && i + 1 < p.m;
   for (int l = 0; l < 8; ++l) {
@@ -213,7 +213,7 @@ Eigen::Matrix<double, 8, 3> scaledEnds(const SnapProblem& p, int i, const Segmen
 // Coefficients of segment i from its solved end derivatives: in τ = t / T they are H⁻¹ x, whose
 // first four are x over k! exactly (so p(0) is the waypoint to the last bit rather than up to the
 // round-off of the inverse); only the last four need the product. Then c_k = (·) / T^k.
-PolynomialSegment segmentFrom(const SnapProblem& p, int i, const SegmentScale& s, const SnapRhs& rhs) {
+inline PolynomialSegment segmentFrom(const SnapProblem& p, int i, const SegmentScale& s, const SnapRhs& rhs) {
   const Eigen::Matrix<double, 8, 3> x = scaledEnds(p, i, s, rhs);
   const Eigen::Matrix<double, 4, 3> high = detail::unitHermiteInverse().bottomRows<4>() * x;
   PolynomialSegment out;
@@ -227,26 +227,27 @@ PolynomialSegment segmentFrom(const SnapProblem& p, int i, const SegmentScale& s
   return out;
 }
 
-}  // namespace
+}  // namespace detail
 
-MinSnapTrajectory MinSnapTrajectory::solve(const std::vector<Eigen::Vector3d>& waypoints,
-                                           const std::vector<double>& durations,
-                                           const EndpointDerivatives& start, const EndpointDerivatives& end) {
-  checkSolveInput(waypoints, durations, start, end);
+inline MinSnapTrajectory MinSnapTrajectory::solve(const std::vector<Eigen::Vector3d>& waypoints,
+                                                  const std::vector<double>& durations,
+                                                  const EndpointDerivatives& start,
+                                                  const EndpointDerivatives& end) {
+  detail::checkSolveInput(waypoints, durations, start, end);
   const int m = static_cast<int>(durations.size());
-  const SnapProblem problem{waypoints, durations, start, end, m};
+  const detail::SnapProblem problem{waypoints, durations, start, end, m};
   const int n = 3 * (m - 1) + 2;
-  SnapSystem system(n);
-  SnapRhs rhs = SnapRhs::Zero(n, 3);
-  std::vector<SegmentScale> scales;
+  detail::SnapSystem system(n);
+  detail::SnapRhs rhs = detail::SnapRhs::Zero(n, 3);
+  std::vector<detail::SegmentScale> scales;
   scales.reserve(m);
   for (int i = 0; i < m; ++i) {
     scales.emplace_back(durations[i]);
     const Eigen::Matrix<double, 8, 8> h = scales.back().cost();
     if (i > 0 && i + 1 < m)
-      addInteriorSegment(problem, i, h, system, rhs);
+      detail::addInteriorSegment(problem, i, h, system, rhs);
     else
-      addSegment(problem, i, h, system, rhs);
+      detail::addSegment(problem, i, h, system, rhs);
   }
   if (!system.factor())
     fail("MinSnapTrajectory::solve: the snap system is not positive definite (durations too extreme?)");
@@ -254,12 +255,13 @@ MinSnapTrajectory MinSnapTrajectory::solve(const std::vector<Eigen::Vector3d>& w
 
   std::vector<PolynomialSegment> segments;
   segments.reserve(m);
-  for (int i = 0; i < m; ++i) segments.push_back(segmentFrom(problem, i, scales[i], rhs));
+  for (int i = 0; i < m; ++i) segments.push_back(detail::segmentFrom(problem, i, scales[i], rhs));
   return MinSnapTrajectory(std::move(segments));
 }
 
-MinSnapTrajectory MinSnapTrajectory::constantVelocity(const Eigen::Vector3d& from,
-                                                      const Eigen::Vector3d& velocity, double duration) {
+inline MinSnapTrajectory MinSnapTrajectory::constantVelocity(const Eigen::Vector3d& from,
+                                                             const Eigen::Vector3d& velocity,
+                                                             double duration) {
   PolynomialSegment s;
   s.duration = duration;
   s.coefficients.col(0) = from;
@@ -267,7 +269,7 @@ MinSnapTrajectory MinSnapTrajectory::constantVelocity(const Eigen::Vector3d& fro
   return MinSnapTrajectory({s});
 }
 
-std::pair<size_t, double> MinSnapTrajectory::locate(double t) const {
+inline std::pair<size_t, double> MinSnapTrajectory::locate(double t) const {
   if (segments_.empty()) fail("MinSnapTrajectory: the trajectory is empty");
   if (!(t > 0)) return {0, 0.0};
   if (t >= total_duration_) return {segments_.size() - 1, segments_.back().duration};
@@ -276,23 +278,24 @@ std::pair<size_t, double> MinSnapTrajectory::locate(double t) const {
   return {i, std::min(t - starts_[i], segments_[i].duration)};
 }
 
-Eigen::Vector3d MinSnapTrajectory::derivative(double t, int order) const {
-  if (order < 0 || order >= kOrder)
+inline Eigen::Vector3d MinSnapTrajectory::derivative(double t, int order) const {
+  if (order < 0 || order >= detail::kOrder)
     fail("MinSnapTrajectory::derivative: order must be in [0, 7] (got ", order, ")");
   const auto [i, tl] = locate(t);
   const auto& c = segments_[i].coefficients;
   Eigen::Vector3d r = Eigen::Vector3d::Zero();
-  for (int k = kOrder - 1; k >= order; --k) r = r * tl + fallingFactorial(k, order) * c.col(k);
+  for (int k = detail::kOrder - 1; k >= order; --k)
+    r = r * tl + detail::fallingFactorial(k, order) * c.col(k);
   return r;
 }
 
-double MinSnapTrajectory::snapCost() const {
+inline double MinSnapTrajectory::snapCost() const {
   // ∫₀ᵀ snap² = Σ_{k,l ≥ 4} k!/(k−4)! · l!/(l−4)! · c_k·c_l · T^(k+l−7) / (k+l−7).
   static const std::array<std::array<double, 4>, 4> w = [] {
     std::array<std::array<double, 4>, 4> m{};
     for (int k = 0; k < 4; ++k)
       for (int l = 0; l < 4; ++l)
-        m[k][l] = fallingFactorial(k + 4, 4) * fallingFactorial(l + 4, 4) / (k + l + 1);
+        m[k][l] = detail::fallingFactorial(k + 4, 4) * detail::fallingFactorial(l + 4, 4) / (k + l + 1);
     return m;
   }();
   double cost = 0.0;
@@ -307,7 +310,7 @@ double MinSnapTrajectory::snapCost() const {
   return cost;
 }
 
-double MinSnapTrajectory::length() const {
+inline double MinSnapTrajectory::length() const {
   static constexpr std::array<double, 8> x{-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
                                            -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
                                            0.7966664774136267,  0.9602898564975363};
@@ -326,7 +329,7 @@ double MinSnapTrajectory::length() const {
   return total;
 }
 
-double MinSnapTrajectory::maxNorm(int order, double interval) const {
+inline double MinSnapTrajectory::maxNorm(int order, double interval) const {
   if (!(interval > 0)) fail("MinSnapTrajectory: sampling interval must be > 0 s (got ", interval, ")");
   double best = 0.0;
   std::vector<double> values;
@@ -335,9 +338,9 @@ double MinSnapTrajectory::maxNorm(int order, double interval) const {
     const int n = std::max(2, static_cast<int>(std::ceil(t / interval)));
     // Derivative coefficients once per segment, then Horner per sample.
     Eigen::Matrix<double, 3, 8> d = Eigen::Matrix<double, 3, 8>::Zero();
-    for (int k = order; k < kOrder; ++k)
-      d.col(k - order) = fallingFactorial(k, order) * segments_[i].coefficients.col(k);
-    const int degree = kOrder - 1 - order;
+    for (int k = order; k < detail::kOrder; ++k)
+      d.col(k - order) = detail::fallingFactorial(k, order) * segments_[i].coefficients.col(k);
+    const int degree = detail::kOrder - 1 - order;
     auto norm2 = [&](double tl) {
       Eigen::Vector3d r = d.col(degree);
       for (int k = degree - 1; k >= 0; --k) r = r * tl + d.col(k);
@@ -367,10 +370,10 @@ double MinSnapTrajectory::maxNorm(int order, double interval) const {
   return std::sqrt(best);
 }
 
-double MinSnapTrajectory::maxVelocity(double interval) const {
+inline double MinSnapTrajectory::maxVelocity(double interval) const {
   return maxNorm(1, interval);
 }
-double MinSnapTrajectory::maxAcceleration(double interval) const {
+inline double MinSnapTrajectory::maxAcceleration(double interval) const {
   return maxNorm(2, interval);
 }
 

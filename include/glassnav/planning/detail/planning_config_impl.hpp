@@ -1,3 +1,6 @@
+#pragma once
+// Definitions of planning_config.hpp, included at its end (header-only: glassnav::min_snap).
+
 #include "glassnav/planning/planning_config.hpp"
 
 #include "glassnav/error.hpp"
@@ -6,13 +9,13 @@
 
 namespace glassnav {
 
-namespace {
-bool positive(double v) {
+namespace detail {
+inline bool positive(double v) {
   return std::isfinite(v) && v > 0;
 }
-}  // namespace
+}  // namespace detail
 
-const char* toString(PlanStatus status) {
+inline const char* toString(PlanStatus status) {
   switch (status) {
     case PlanStatus::Ok:
       return "ok";
@@ -32,39 +35,42 @@ const char* toString(PlanStatus status) {
   return "unknown";
 }
 
-void DynamicLimits::validate() const {
-  require(positive(max_velocity), "DynamicLimits.max_velocity", max_velocity, "must be finite and > 0 m/s");
-  require(positive(max_acceleration), "DynamicLimits.max_acceleration", max_acceleration,
+inline void DynamicLimits::validate() const {
+  require(detail::positive(max_velocity), "DynamicLimits.max_velocity", max_velocity,
+          "must be finite and > 0 m/s");
+  require(detail::positive(max_acceleration), "DynamicLimits.max_acceleration", max_acceleration,
           "must be finite and > 0 m/s^2");
-  require(positive(max_yaw_rate), "DynamicLimits.max_yaw_rate", max_yaw_rate, "must be finite and > 0 rad/s");
-  require(positive(max_yaw_acceleration), "DynamicLimits.max_yaw_acceleration", max_yaw_acceleration,
+  require(detail::positive(max_yaw_rate), "DynamicLimits.max_yaw_rate", max_yaw_rate,
+          "must be finite and > 0 rad/s");
+  require(detail::positive(max_yaw_acceleration), "DynamicLimits.max_yaw_acceleration", max_yaw_acceleration,
           "must be finite and > 0 rad/s^2");
 }
 
-void TimeAllocationConfig::validate() const {
-  require(positive(max_segment_length), "TimeAllocationConfig.max_segment_length", max_segment_length,
+inline void TimeAllocationConfig::validate() const {
+  require(detail::positive(max_segment_length), "TimeAllocationConfig.max_segment_length", max_segment_length,
           "must be finite and > 0 m");
-  require(positive(time_weight), "TimeAllocationConfig.time_weight", time_weight,
+  require(detail::positive(time_weight), "TimeAllocationConfig.time_weight", time_weight,
           "must be finite and > 0 m^2/s^8");
   require(std::isfinite(trapezoid_acceleration_fraction) && trapezoid_acceleration_fraction > 0 &&
               trapezoid_acceleration_fraction <= 1,
           "TimeAllocationConfig.trapezoid_acceleration_fraction", trapezoid_acceleration_fraction,
           "must be in (0, 1]");
   require(max_evaluations >= 1, "TimeAllocationConfig.max_evaluations", max_evaluations, "must be >= 1");
-  require(positive(relative_tolerance), "TimeAllocationConfig.relative_tolerance", relative_tolerance,
+  require(detail::positive(relative_tolerance), "TimeAllocationConfig.relative_tolerance", relative_tolerance,
           "must be finite and > 0");
   require(refine_samples_per_segment >= 2, "TimeAllocationConfig.refine_samples_per_segment",
           refine_samples_per_segment, "must be >= 2");
-  require(positive(check_interval), "TimeAllocationConfig.check_interval", check_interval,
+  require(detail::positive(check_interval), "TimeAllocationConfig.check_interval", check_interval,
           "must be finite and > 0 s");
-  require(positive(min_segment_duration), "TimeAllocationConfig.min_segment_duration", min_segment_duration,
-          "must be finite and > 0 s");
+  require(detail::positive(min_segment_duration), "TimeAllocationConfig.min_segment_duration",
+          min_segment_duration, "must be finite and > 0 s");
   require(max_scaling_iterations >= 1, "TimeAllocationConfig.max_scaling_iterations", max_scaling_iterations,
           "must be >= 1");
 }
 
-void PathSearchConfig::validate() const {
-  require(positive(resolution), "PathSearchConfig.resolution", resolution, "must be finite and > 0 m");
+inline void PathSearchConfig::validate() const {
+  require(detail::positive(resolution), "PathSearchConfig.resolution", resolution,
+          "must be finite and > 0 m");
   require(coarse_factor >= 1 && coarse_factor <= 16, "PathSearchConfig.coarse_factor", coarse_factor,
           "must be in [1, 16]");
   require(std::isfinite(heuristic_weight) && heuristic_weight >= 1.0, "PathSearchConfig.heuristic_weight",
@@ -75,11 +81,12 @@ void PathSearchConfig::validate() const {
           "must be in [8, 2^31 - 1]");
   require(std::isfinite(region_margin) && region_margin >= 0, "PathSearchConfig.region_margin", region_margin,
           "must be finite and >= 0 m");
-  require(positive(check_step), "PathSearchConfig.check_step", check_step, "must be finite and > 0 m");
+  require(detail::positive(check_step), "PathSearchConfig.check_step", check_step,
+          "must be finite and > 0 m");
   require(max_insertions >= 0, "PathSearchConfig.max_insertions", max_insertions, "must be >= 0");
 }
 
-Eigen::Isometry3d TouchActionConfig::defaultBodyCamera() {
+inline Eigen::Isometry3d TouchActionConfig::defaultBodyCamera() {
   Eigen::Matrix3d r;
   // Columns: the camera's x (right), y (down), z (optical axis) in body coordinates.
   r.col(0) = -Eigen::Vector3d::UnitY();
@@ -91,12 +98,12 @@ Eigen::Isometry3d TouchActionConfig::defaultBodyCamera() {
   return t;
 }
 
-void TouchActionConfig::validate() const {
-  require(positive(start_distance), "TouchActionConfig.start_distance", start_distance,
+inline void TouchActionConfig::validate() const {
+  require(detail::positive(start_distance), "TouchActionConfig.start_distance", start_distance,
           "(delta_s) must be finite and > 0 m");
-  require(positive(end_distance), "TouchActionConfig.end_distance", end_distance,
+  require(detail::positive(end_distance), "TouchActionConfig.end_distance", end_distance,
           "(delta_e) must be finite and > 0 m");
-  require(positive(touch_velocity), "TouchActionConfig.touch_velocity", touch_velocity,
+  require(detail::positive(touch_velocity), "TouchActionConfig.touch_velocity", touch_velocity,
           "(v_touch) must be finite and > 0 m/s");
   require(std::isfinite(crossing_margin) && crossing_margin >= 0, "TouchActionConfig.crossing_margin",
           crossing_margin, "must be finite and >= 0 m");
@@ -106,16 +113,16 @@ void TouchActionConfig::validate() const {
           "TouchActionConfig.T_body_camera", "(matrix)", "must be a finite rigid transform");
 }
 
-void PlanningConfig::validate() const {
+inline void PlanningConfig::validate() const {
   limits.validate();
   time_allocation.validate();
   search.validate();
   touch.validate();
   require(std::isfinite(vehicle_radius) && vehicle_radius >= 0, "PlanningConfig.vehicle_radius",
           vehicle_radius, "must be finite and >= 0 m");
-  require(positive(safety_sample_interval), "PlanningConfig.safety_sample_interval", safety_sample_interval,
-          "must be finite and > 0 s");
-  require(positive(yaw_sample_interval), "PlanningConfig.yaw_sample_interval", yaw_sample_interval,
+  require(detail::positive(safety_sample_interval), "PlanningConfig.safety_sample_interval",
+          safety_sample_interval, "must be finite and > 0 s");
+  require(detail::positive(yaw_sample_interval), "PlanningConfig.yaw_sample_interval", yaw_sample_interval,
           "must be finite and > 0 s");
   require(std::isfinite(heading_min_speed) && heading_min_speed >= 0, "PlanningConfig.heading_min_speed",
           heading_min_speed, "must be finite and >= 0 m/s");
