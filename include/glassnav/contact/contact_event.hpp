@@ -38,3 +38,5 @@ std::string_view toString(ContactEventType type);
 std::string_view toString(FaultReason reason);
 
 }  // namespace glassnav
+
+#include "glassnav/contact/detail/contact_event_impl.hpp"

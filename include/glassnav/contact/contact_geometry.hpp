@@ -44,3 +44,5 @@ class ContactGeometry {
 };
 
 }  // namespace glassnav
+
+#include "glassnav/contact/detail/contact_geometry_impl.hpp"

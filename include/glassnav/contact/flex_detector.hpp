@@ -126,3 +126,5 @@ Polarity parsePolarity(std::string_view name);
 std::string_view toString(Polarity polarity);
 
 }  // namespace glassnav
+
+#include "glassnav/contact/detail/flex_detector_impl.hpp"

@@ -76,3 +76,5 @@ class LineParser {
 };
 
 }  // namespace glassnav
+
+#include "glassnav/contact/detail/line_protocol_impl.hpp"

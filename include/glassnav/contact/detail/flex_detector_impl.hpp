@@ -1,3 +1,6 @@
+#pragma once
+// Definitions of flex_detector.hpp, included at its end (header-only: glassnav::contact_core).
+
 #include "glassnav/contact/flex_detector.hpp"
 
 #include "glassnav/error.hpp"
@@ -8,35 +11,7 @@
 
 namespace glassnav {
 
-std::string_view toString(ContactEventType type) {
-  switch (type) {
-    case ContactEventType::Contact:
-      return "contact";
-    case ContactEventType::Release:
-      return "release";
-    case ContactEventType::Fault:
-      return "fault";
-    case ContactEventType::Recovered:
-      return "recovered";
-  }
-  return "unknown";
-}
-
-std::string_view toString(FaultReason reason) {
-  switch (reason) {
-    case FaultReason::None:
-      return "none";
-    case FaultReason::Stall:
-      return "stall";
-    case FaultReason::Rail:
-      return "rail";
-    case FaultReason::LinkLost:
-      return "link-lost";
-  }
-  return "unknown";
-}
-
-std::string_view toString(Polarity polarity) {
+inline std::string_view toString(Polarity polarity) {
   switch (polarity) {
     case Polarity::Either:
       return "either";
@@ -48,14 +23,14 @@ std::string_view toString(Polarity polarity) {
   return "unknown";
 }
 
-Polarity parsePolarity(std::string_view name) {
+inline Polarity parsePolarity(std::string_view name) {
   if (name == "either") return Polarity::Either;
   if (name == "rising") return Polarity::Rising;
   if (name == "falling") return Polarity::Falling;
   fail("polarity must be either, rising or falling (got '", std::string(name), "')");
 }
 
-void FlexDetectorConfig::validate() const {
+inline void FlexDetectorConfig::validate() const {
   const auto finite = [](double v) { return std::isfinite(v); };
   require(finite(calibration_duration) && calibration_duration >= 0.0,
           "FlexDetectorConfig.calibration_duration", calibration_duration, "must be >= 0 s");
@@ -76,23 +51,23 @@ void FlexDetectorConfig::validate() const {
           "must be >= 0 s");
 }
 
-FlexContactDetector::FlexContactDetector(int modules, FlexDetectorConfig config) : config_(config) {
+inline FlexContactDetector::FlexContactDetector(int modules, FlexDetectorConfig config) : config_(config) {
   config_.validate();
   require(modules >= 1 && modules <= kMaxContactModules, "FlexContactDetector modules", modules,
           "must be in [1, 16]");
   modules_.resize(static_cast<std::size_t>(modules));
 }
 
-bool FlexContactDetector::calibrated() const {
+inline bool FlexContactDetector::calibrated() const {
   return std::all_of(modules_.begin(), modules_.end(), [](const Track& t) { return t.s.calibrated; });
 }
 
-const ModuleState& FlexContactDetector::state(int module) const {
+inline const ModuleState& FlexContactDetector::state(int module) const {
   require(module >= 0 && module < modules(), "FlexContactDetector module", module, "is out of range");
   return modules_[static_cast<std::size_t>(module)].s;
 }
 
-void FlexContactDetector::recalibrate() {
+inline void FlexContactDetector::recalibrate() {
   for (auto& tr : modules_) {
     const double last = tr.s.last_value;
     const bool faulted = tr.s.faulted;
@@ -104,7 +79,7 @@ void FlexContactDetector::recalibrate() {
   }
 }
 
-void FlexContactDetector::setCalibration(int module, double baseline, double sigma) {
+inline void FlexContactDetector::setCalibration(int module, double baseline, double sigma) {
   require(module >= 0 && module < modules(), "FlexContactDetector::setCalibration module", module,
           "is out of range");
   require(std::isfinite(baseline), "FlexContactDetector::setCalibration baseline", baseline,
@@ -118,12 +93,12 @@ void FlexContactDetector::setCalibration(int module, double baseline, double sig
   s.delta = std::max(config_.k_sigma * sigma, config_.min_delta);
 }
 
-double FlexContactDetector::onsetThreshold(const ModuleState& s) const {
+inline double FlexContactDetector::onsetThreshold(const ModuleState& s) const {
   if (!s.calibrated) return 0.0;
   return config_.polarity == Polarity::Falling ? s.lowerThreshold() : s.upperThreshold();
 }
 
-void FlexContactDetector::emit(std::vector<ContactEvent>& events, const ContactEvent& e) {
+inline void FlexContactDetector::emit(std::vector<ContactEvent>& events, const ContactEvent& e) {
   switch (e.type) {
     case ContactEventType::Contact:
       ++stats_.contacts;
@@ -141,8 +116,8 @@ void FlexContactDetector::emit(std::vector<ContactEvent>& events, const ContactE
   events.push_back(e);
 }
 
-void FlexContactDetector::fault(int m, double t, FaultReason reason, double threshold,
-                                std::vector<ContactEvent>& events) {
+inline void FlexContactDetector::fault(int m, double t, FaultReason reason, double threshold,
+                                       std::vector<ContactEvent>& events) {
   Track& tr = modules_[static_cast<std::size_t>(m)];
   // A fault ends a contact without a release: the signal that would release it is not trustworthy.
   tr.s.faulted = true;
@@ -153,7 +128,7 @@ void FlexContactDetector::fault(int m, double t, FaultReason reason, double thre
   emit(events, {t, ContactEventType::Fault, m, tr.s.last_value, threshold, reason});
 }
 
-void FlexContactDetector::checkStall(double now, std::vector<ContactEvent>& events) {
+inline void FlexContactDetector::checkStall(double now, std::vector<ContactEvent>& events) {
   if (!have_last_ || !(now - last_t_ > config_.stall_timeout)) return;
   const double t = last_t_ + config_.stall_timeout;
   for (int m = 0; m < modules(); ++m) {
@@ -162,7 +137,7 @@ void FlexContactDetector::checkStall(double now, std::vector<ContactEvent>& even
   }
 }
 
-void FlexContactDetector::linkLost(double t, std::vector<ContactEvent>& events) {
+inline void FlexContactDetector::linkLost(double t, std::vector<ContactEvent>& events) {
   const double when = have_last_ ? std::max(t, last_t_) : t;
   for (int m = 0; m < modules(); ++m) {
     const ModuleState& s = modules_[static_cast<std::size_t>(m)].s;
@@ -170,7 +145,7 @@ void FlexContactDetector::linkLost(double t, std::vector<ContactEvent>& events) 
   }
 }
 
-void FlexContactDetector::process(const ContactSample& sample, std::vector<ContactEvent>& events) {
+inline void FlexContactDetector::process(const ContactSample& sample, std::vector<ContactEvent>& events) {
   if (sample.values.size() != modules_.size())
     fail("FlexContactDetector::process: sample at t=", sample.t, " s has ", sample.values.size(),
          " values, expected ", modules_.size());
@@ -193,7 +168,7 @@ void FlexContactDetector::process(const ContactSample& sample, std::vector<Conta
     processModule(m, sample.t, sample.values[static_cast<std::size_t>(m)], events);
 }
 
-void FlexContactDetector::processModule(int m, double t, double v, std::vector<ContactEvent>& events) {
+inline void FlexContactDetector::processModule(int m, double t, double v, std::vector<ContactEvent>& events) {
   Track& tr = modules_[static_cast<std::size_t>(m)];
   ModuleState& s = tr.s;
   const int M = config_.debounce_samples;

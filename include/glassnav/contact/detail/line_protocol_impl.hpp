@@ -1,3 +1,6 @@
+#pragma once
+// Definitions of line_protocol.hpp, included at its end (header-only: glassnav::contact_core).
+
 #include "glassnav/contact/line_protocol.hpp"
 
 #include "glassnav/error.hpp"
@@ -7,7 +10,7 @@
 
 namespace glassnav {
 
-void LineProtocolConfig::validate() const {
+inline void LineProtocolConfig::validate() const {
   require(modules >= 1 && modules <= kMaxContactModules, "LineProtocolConfig.modules", modules,
           "must be in [1, 16]");
   require(adc_bits >= 1 && adc_bits <= 24, "LineProtocolConfig.adc_bits", adc_bits, "must be in [1, 24] bit");
@@ -17,32 +20,32 @@ void LineProtocolConfig::validate() const {
           max_line_length, "must be in [1, 65536] B");
 }
 
-namespace {
+namespace detail {
 constexpr bool isBlank(char c) {
   return c == ' ' || c == '\t';
 }
 constexpr bool isDigit(char c) {
   return c >= '0' && c <= '9';
 }
-}  // namespace
+}  // namespace detail
 
-LineError parseCountLine(std::string_view line, int modules, std::int64_t max_count,
-                         std::vector<std::int64_t>& counts) {
+inline LineError parseCountLine(std::string_view line, int modules, std::int64_t max_count,
+                                std::vector<std::int64_t>& counts) {
   counts.clear();
   if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
   std::size_t i = 0;
   const std::size_t n = line.size();
-  while (i < n && isBlank(line[i])) ++i;
+  while (i < n && detail::isBlank(line[i])) ++i;
   if (i == n) return LineError::Empty;
   bool out_of_range = false;
   for (;;) {
     // One field: optional sign, digits. A sign is parsed so that "-3" reads as out of range, not garbage.
     bool negative = false;
     if (i < n && (line[i] == '-' || line[i] == '+')) negative = line[i++] == '-';
-    if (i == n || !isDigit(line[i])) return LineError::BadToken;
+    if (i == n || !detail::isDigit(line[i])) return LineError::BadToken;
     std::int64_t value = 0;
     int digits = 0;
-    while (i < n && isDigit(line[i])) {
+    while (i < n && detail::isDigit(line[i])) {
       if (++digits <= 12) value = value * 10 + (line[i] - '0');
       ++i;
     }
@@ -50,15 +53,15 @@ LineError parseCountLine(std::string_view line, int modules, std::int64_t max_co
     if (digits > 12 || value > max_count) out_of_range = true;
     counts.push_back(value);
     // Separator: blanks with at most one comma among them, or the end of the line.
-    while (i < n && isBlank(line[i])) ++i;
+    while (i < n && detail::isBlank(line[i])) ++i;
     if (i == n) break;
     if (line[i] == ',') {
       ++i;
-      while (i < n && isBlank(line[i])) ++i;
+      while (i < n && detail::isBlank(line[i])) ++i;
       if (i == n) return LineError::BadToken;  // trailing comma: a field is missing
-    } else if (!isDigit(line[i]) && line[i] != '-' && line[i] != '+') {
+    } else if (!detail::isDigit(line[i]) && line[i] != '-' && line[i] != '+') {
       return LineError::BadToken;
-    } else if (!isBlank(line[i - 1])) {
+    } else if (!detail::isBlank(line[i - 1])) {
       return LineError::BadToken;  // e.g. "12-3": no separator between the fields
     }
   }
@@ -67,7 +70,7 @@ LineError parseCountLine(std::string_view line, int modules, std::int64_t max_co
   return LineError::None;
 }
 
-LineParser::LineParser(LineProtocolConfig config) : config_(config) {
+inline LineParser::LineParser(LineProtocolConfig config) : config_(config) {
   config_.validate();
   max_count_ = (std::int64_t{1} << config_.adc_bits) - 1;
   volts_per_count_ = config_.reference_voltage / static_cast<double>(max_count_);
@@ -75,13 +78,13 @@ LineParser::LineParser(LineProtocolConfig config) : config_(config) {
   counts_.reserve(static_cast<std::size_t>(kMaxContactModules) + 1);
 }
 
-void LineParser::resync() {
+inline void LineParser::resync() {
   line_.clear();
   overlong_ = false;
   discarding_ = true;
 }
 
-void LineParser::finishLine(double t, std::vector<ContactSample>& out, std::size_t& produced) {
+inline void LineParser::finishLine(double t, std::vector<ContactSample>& out, std::size_t& produced) {
   ++lines_;
   if (discarding_) {
     discarding_ = false;
@@ -116,7 +119,8 @@ void LineParser::finishLine(double t, std::vector<ContactSample>& out, std::size
   overlong_ = false;
 }
 
-std::size_t LineParser::feed(const char* data, std::size_t n, double t, std::vector<ContactSample>& out) {
+inline std::size_t LineParser::feed(const char* data, std::size_t n, double t,
+                                    std::vector<ContactSample>& out) {
   std::size_t produced = 0;
   const char* p = data;
   const char* end = data + n;
