@@ -1,16 +1,20 @@
 #!/usr/bin/python3
 """Checks that two glassnav-sim --benchmark results.json files are identical apart from timing fields
 (issue 17's behaviour check for refactors): every run, case, summary and ratio, compared field by field
-after dropping `timing`, `wall_time_s`, `cpu_time_s` and `peak_rss_mb` wherever they occur.
+after dropping `timing`, `wall_time_s`, `cpu_time_s`, `peak_rss_mb` and `sim_seconds_per_wall_second`
+wherever they occur, and the markdown's time line.
 
 Prints the first differing paths (at most 20) and exits 1 when the files differ, 0 when identical.
 
 Usage: results_identity.py REFERENCE.json CANDIDATE.json
 """
 import json
+import os
 import sys
 
-TIMING_FIELDS = {"timing", "wall_time_s", "cpu_time_s", "peak_rss_mb"}
+TIMING_FIELDS = {"timing", "wall_time_s", "cpu_time_s", "peak_rss_mb", "sim_seconds_per_wall_second"}
+TIMING_PATHS = {"/markdown/time"}  # the markdown's line of wall and CPU times
+PATH_FIELDS = {"/protocol/scenes"}  # input files: the same file from another checkout is the same
 
 
 def diff(a, b, path, out):
@@ -18,7 +22,7 @@ def diff(a, b, path, out):
         return
     if isinstance(a, dict) and isinstance(b, dict):
         for k in sorted(set(a) | set(b)):
-            if k in TIMING_FIELDS:
+            if k in TIMING_FIELDS or f"{path}/{k}" in TIMING_PATHS:
                 continue
             if k not in a or k not in b:
                 out.append(f"{path}/{k}: only in {'candidate' if k in b else 'reference'}")
@@ -29,6 +33,9 @@ def diff(a, b, path, out):
             out.append(f"{path}: {len(a)} vs {len(b)} entries")
         for i, (x, y) in enumerate(zip(a, b)):
             diff(x, y, f"{path}[{i}]", out)
+    elif path in PATH_FIELDS and isinstance(a, str) and isinstance(b, str):
+        if os.path.basename(a) != os.path.basename(b):
+            out.append(f"{path}: {a!r} vs {b!r}")
     elif a != b:
         out.append(f"{path}: {a!r} vs {b!r}")
 
