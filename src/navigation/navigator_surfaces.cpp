@@ -5,25 +5,6 @@
 
 namespace glassnav {
 
-namespace {
-
-// `s` without its point clouds: the checks need the polygon and the frame only.
-GlassSurface withoutPoints(const GlassSurface& s) {
-  GlassSurface light;
-  light.id = s.id;
-  light.state = s.state;
-  light.centroid = s.centroid;
-  light.normal = s.normal;
-  light.frame = s.frame;
-  light.polygon = s.polygon;
-  light.observations = s.observations;
-  light.confidence = s.confidence;
-  light.truncated = s.truncated;
-  return light;
-}
-
-}  // namespace
-
 void Navigator::Impl::insertDepth(const DepthImageView& depth, const Eigen::Isometry3d& T_world_camera) {
   InsertStats s;
   {
@@ -80,7 +61,7 @@ std::vector<GlassSurface> Navigator::Impl::safetyList(const ObstacleSet& exclude
   std::vector<GlassSurface> out;
   for (const GlassSurface& s : smap.surfaces()) {
     if (!actionable(s) || exclude.count(s.id)) continue;
-    GlassSurface light = withoutPoints(s);
+    GlassSurface light = s.withoutCloud();
     light.polygon = framedPolygon(s);
     out.push_back(std::move(light));
   }
@@ -101,7 +82,7 @@ std::vector<GlassSurface> Navigator::Impl::ruleSurfaces(const Eigen::Vector3d& p
   std::vector<GlassSurface> out;
   for (const GlassSurface& s : smap.surfaces()) {
     if (!(actionable(s) || (s.state == SurfaceState::Confirmed && !isDegenerate(s.polygon)))) continue;
-    GlassSurface light = withoutPoints(s);
+    GlassSurface light = s.withoutCloud();
     light.polygon = framedPolygon(s);
     if (distanceToSurfacePolygon(light.frame, light.polygon, position) < config.planning.vehicle_radius) continue;
     out.push_back(std::move(light));

@@ -34,3 +34,31 @@ TEST_CASE("normalToward orients the stored normal toward a viewpoint") {
   CHECK(s.normalToward({0, 0, 0}).isApprox(Eigen::Vector3d(-1, 0, 0)));
   CHECK(s.normalToward({3, 0, 0}).isApprox(Eigen::Vector3d(1, 0, 0)));
 }
+
+TEST_CASE("GlassSurface::withoutCloud keeps every field but the point cloud") {
+  GlassSurface s;
+  s.id = 7;
+  s.state = SurfaceState::Unresolved;
+  s.centroid = Eigen::Vector3d(1, 2, 3);
+  s.normal = Eigen::Vector3d::UnitY();
+  s.frame = PlaneFrame::fromPlane(Plane::fromPointNormal(s.centroid, s.normal), s.centroid);
+  s.polygon = {{0, 0}, {1, 0}, {1, 1}};
+  s.cloud = {Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(1, 2, 4)};
+  s.support_points = 40;
+  s.observations = 5;
+  s.confidence = 0.7;
+  s.truncated = true;
+  const GlassSurface light = s.withoutCloud();
+  CHECK(light.cloud.empty());
+  CHECK(light.id == 7);
+  CHECK(light.state == SurfaceState::Unresolved);
+  CHECK(light.centroid == s.centroid);
+  CHECK(light.normal == s.normal);
+  CHECK(light.frame.origin == s.frame.origin);
+  CHECK(light.frame.u == s.frame.u);
+  CHECK(light.polygon == s.polygon);
+  CHECK(light.support_points == 40);
+  CHECK(light.observations == 5);
+  CHECK(light.confidence == 0.7);
+  CHECK(light.truncated);
+}

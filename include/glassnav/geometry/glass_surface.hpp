@@ -45,6 +45,9 @@ struct GlassSurface {
   double area() const;
   /// Normal flipped, if needed, to point toward `viewpoint` (touch planning, safety check).
   Eigen::Vector3d normalToward(const Eigen::Vector3d& viewpoint) const;
+  /// This surface without its point cloud: every other field, for checks that need the outline only
+  /// (the safety check, the committed-safe rule) without copying C_i.
+  GlassSurface withoutCloud() const;
 };
 
 /// Points on a grid of spacing `resolution` [m] inside `polygon` (in `frame`), plus its vertices, so that

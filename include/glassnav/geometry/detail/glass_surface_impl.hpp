@@ -39,6 +39,39 @@ inline Eigen::Vector3d GlassSurface::normalToward(const Eigen::Vector3d& viewpoi
   return normal.dot(viewpoint - centroid) >= 0 ? normal : Eigen::Vector3d(-normal);
 }
 
+namespace detail {
+// GlassSurface's members, in order: a field added to GlassSurface changes its size and stops the build
+// here until withoutCloud() copies it too.
+struct GlassSurfaceFields {
+  int id;
+  SurfaceState state;
+  Eigen::Vector3d centroid, normal;
+  PlaneFrame frame;
+  Polygon2 polygon;
+  std::vector<Eigen::Vector3d> cloud;
+  int support_points, observations;
+  double confidence;
+  bool truncated;
+};
+static_assert(sizeof(GlassSurface) == sizeof(GlassSurfaceFields),
+              "GlassSurface has a new field: copy it in GlassSurface::withoutCloud()");
+}  // namespace detail
+
+inline GlassSurface GlassSurface::withoutCloud() const {
+  GlassSurface s;
+  s.id = id;
+  s.state = state;
+  s.centroid = centroid;
+  s.normal = normal;
+  s.frame = frame;
+  s.polygon = polygon;
+  s.support_points = support_points;
+  s.observations = observations;
+  s.confidence = confidence;
+  s.truncated = truncated;
+  return s;
+}
+
 inline std::vector<Eigen::Vector3d> samplePolygonCloud(const PlaneFrame& frame, const Polygon2& polygon,
                                                        double resolution) {
   if (!(resolution > 0) || !std::isfinite(resolution))
