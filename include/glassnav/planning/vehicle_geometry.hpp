@@ -7,8 +7,11 @@
 /// GlassDetectorConfig::cloud_resolution. FlightConfig::setGeometry and NavigatorConfig::withGeometry
 /// write them all from one VehicleGeometry (the simulator and glassnav-replay set it once, through
 /// them); the configs' validate() checks the copies against each other (docs/NAVIGATION.md, "One owner
-/// per shared quantity").
+/// per shared quantity"). Header-only (glassnav::core's error.hpp).
 
+#include "glassnav/error.hpp"
+
+#include <cmath>
 #include <string>
 
 namespace glassnav {
@@ -33,13 +36,23 @@ struct VehicleGeometry {
   /// body_radius + map_clearance: the map's collision sphere [m].
   double collisionRadius() const { return body_radius + map_clearance; }
   /// Throws glassnav::Error naming the field and value of the first invalid field.
-  void validate() const;
+  void validate() const {
+    require(std::isfinite(body_radius) && body_radius >= 0, "VehicleGeometry.body_radius", body_radius,
+            "must be finite and >= 0 m");
+    require(std::isfinite(map_clearance) && map_clearance >= 0, "VehicleGeometry.map_clearance",
+            map_clearance, "must be finite and >= 0 m");
+    // The volumetric map's range (VolumetricMapConfig::validate).
+    require(std::isfinite(resolution) && resolution >= 0.01 && resolution <= 10.0,
+            "VehicleGeometry.resolution", resolution, "must be in [0.01, 10] m");
+  }
 };
 
 /// Cross-field validation: throws glassnav::Error unless `ok`, naming both fields with their values and
 /// the reason, e.g. "NavigatorConfig.volumetric.collision_radius (0.2) must be >=
 /// NavigatorConfig.planning.vehicle_radius (0.25): <reason>".
-void requireRelation(bool ok, const std::string& field, double value, const char* relation,
-                     const std::string& other, double other_value, const char* reason);
+inline void requireRelation(bool ok, const std::string& field, double value, const char* relation,
+                            const std::string& other, double other_value, const char* reason) {
+  if (!ok) fail(field, " (", value, ") must be ", relation, " ", other, " (", other_value, "): ", reason);
+}
 
 }  // namespace glassnav

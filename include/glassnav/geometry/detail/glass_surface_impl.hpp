@@ -1,3 +1,6 @@
+#pragma once
+// Definitions of glass_surface.hpp, included at its end (header-only: glassnav::core).
+
 #include "glassnav/geometry/glass_surface.hpp"
 
 #include "glassnav/error.hpp"
@@ -7,7 +10,7 @@
 
 namespace glassnav {
 
-const char* toString(SurfaceState state) {
+inline const char* toString(SurfaceState state) {
   switch (state) {
     case SurfaceState::Potential:
       return "potential";
@@ -21,23 +24,56 @@ const char* toString(SurfaceState state) {
   return "unknown";
 }
 
-SurfaceState surfaceStateFromString(const std::string& text) {
+inline SurfaceState surfaceStateFromString(const std::string& text) {
   for (auto s : {SurfaceState::Potential, SurfaceState::Confirmed, SurfaceState::Invalidated,
                  SurfaceState::Unresolved})
     if (text == toString(s)) return s;
   fail("unknown surface state '", text, "' (expected potential, confirmed, invalidated or unresolved)");
 }
 
-double GlassSurface::area() const {
+inline double GlassSurface::area() const {
   return glassnav::area(polygon);
 }
 
-Eigen::Vector3d GlassSurface::normalToward(const Eigen::Vector3d& viewpoint) const {
+inline Eigen::Vector3d GlassSurface::normalToward(const Eigen::Vector3d& viewpoint) const {
   return normal.dot(viewpoint - centroid) >= 0 ? normal : Eigen::Vector3d(-normal);
 }
 
-std::vector<Eigen::Vector3d> samplePolygonCloud(const PlaneFrame& frame, const Polygon2& polygon,
-                                                double resolution) {
+namespace detail {
+// GlassSurface's members, in order: a field added to GlassSurface changes its size and stops the build
+// here until withoutCloud() copies it too.
+struct GlassSurfaceFields {
+  int id;
+  SurfaceState state;
+  Eigen::Vector3d centroid, normal;
+  PlaneFrame frame;
+  Polygon2 polygon;
+  std::vector<Eigen::Vector3d> cloud;
+  int support_points, observations;
+  double confidence;
+  bool truncated;
+};
+static_assert(sizeof(GlassSurface) == sizeof(GlassSurfaceFields),
+              "GlassSurface has a new field: copy it in GlassSurface::withoutCloud()");
+}  // namespace detail
+
+inline GlassSurface GlassSurface::withoutCloud() const {
+  GlassSurface s;
+  s.id = id;
+  s.state = state;
+  s.centroid = centroid;
+  s.normal = normal;
+  s.frame = frame;
+  s.polygon = polygon;
+  s.support_points = support_points;
+  s.observations = observations;
+  s.confidence = confidence;
+  s.truncated = truncated;
+  return s;
+}
+
+inline std::vector<Eigen::Vector3d> samplePolygonCloud(const PlaneFrame& frame, const Polygon2& polygon,
+                                                       double resolution) {
   if (!(resolution > 0) || !std::isfinite(resolution))
     fail("samplePolygonCloud: resolution must be > 0 m (got ", resolution, ")");
   std::vector<Eigen::Vector3d> cloud = frame.to3d(polygon);
