@@ -88,19 +88,22 @@ inline PlaneFit fitPlaneLeastSquares(const std::vector<Eigen::Vector3d>& points,
   return fit;
 }
 
-inline PlaneFit fitPlaneRansac(const std::vector<Eigen::Vector3d>& points, const RansacConfig& config) {
-  config.validate();
-  PlaneFit fit;
+namespace detail {
+
+/// The best hypothesis of the sampling loop and how many iterations it ran.
+struct RansacHypothesis {
+  Plane plane;
+  int count = 0;
+  int iterations = 0;
+};
+
+/// Samples triples until the adaptive iteration bound (or max_iterations) is reached.
+inline RansacHypothesis sampleBestPlane(const std::vector<Eigen::Vector3d>& points,
+                                        const RansacConfig& config) {
   const int n = static_cast<int>(points.size());
-  if (n < 3) return fit;
-  if (!detail::allFinite(points)) {
-    fit.status = PlaneFitStatus::NonFinite;
-    return fit;
-  }
   std::mt19937_64 rng(config.seed);
   std::uniform_int_distribution<int> pick(0, n - 1);
-  int best_count = 0;
-  Plane best;
+  RansacHypothesis best;
   int needed = config.max_iterations;
   int it = 0;
   for (; it < needed && it < config.max_iterations; ++it) {
@@ -112,9 +115,9 @@ inline PlaneFit fitPlaneRansac(const std::vector<Eigen::Vector3d>& points, const
     const Plane h = Plane::fromPointNormal(points[a], nrm);
     int count = 0;
     for (const auto& p : points) count += std::abs(h.signedDistance(p)) <= config.inlier_threshold;
-    if (count > best_count) {
-      best_count = count;
-      best = h;
+    if (count > best.count) {
+      best.count = count;
+      best.plane = h;
       // Adaptive exit: iterations for `confidence` of one all-inlier triple at this inlier ratio.
       const double w = static_cast<double>(count) / n;
       const double p_bad = 1.0 - w * w * w;
@@ -126,24 +129,47 @@ inline PlaneFit fitPlaneRansac(const std::vector<Eigen::Vector3d>& points, const
       }
     }
   }
+  best.iterations = it;
+  return best;
+}
+
+/// Indices of the points within `threshold` of `plane`, ascending.
+inline std::vector<int> planeInliers(const std::vector<Eigen::Vector3d>& points, const Plane& plane,
+                                     double threshold) {
+  std::vector<int> inliers;
+  const int n = static_cast<int>(points.size());
+  for (int i = 0; i < n; ++i)
+    if (std::abs(plane.signedDistance(points[i])) <= threshold) inliers.push_back(i);
+  return inliers;
+}
+
+}  // namespace detail
+
+inline PlaneFit fitPlaneRansac(const std::vector<Eigen::Vector3d>& points, const RansacConfig& config) {
+  config.validate();
+  PlaneFit fit;
+  const int n = static_cast<int>(points.size());
+  if (n < 3) return fit;
+  if (!detail::allFinite(points)) {
+    fit.status = PlaneFitStatus::NonFinite;
+    return fit;
+  }
+  const detail::RansacHypothesis best = detail::sampleBestPlane(points, config);
+  const int it = best.iterations;
   fit.iterations = it;
-  if (best_count < 3) {
+  if (best.count < 3) {
     // No valid triple: every sample was collinear.
     fit.status = PlaneFitStatus::Collinear;
     return fit;
   }
-  std::vector<int> inliers;
-  for (int i = 0; i < n; ++i)
-    if (std::abs(best.signedDistance(points[i])) <= config.inlier_threshold) inliers.push_back(i);
+  const std::vector<int> inliers = detail::planeInliers(points, best.plane, config.inlier_threshold);
   PlaneFit refined = detail::fitSubset(points, inliers, config.degenerate_extent);
   if (!refined.ok()) {
     refined.iterations = it;
     return refined;
   }
   // Re-collect inliers against the refined plane; refine once more if the set changed.
-  std::vector<int> again;
-  for (int i = 0; i < n; ++i)
-    if (std::abs(refined.plane.signedDistance(points[i])) <= config.inlier_threshold) again.push_back(i);
+  const std::vector<int> again = detail::planeInliers(points, refined.plane, config.inlier_threshold);
   if (again != inliers && again.size() >= 3) {
     PlaneFit second = detail::fitSubset(points, again, config.degenerate_extent);
     if (second.ok()) refined = second;
