@@ -110,6 +110,11 @@ class FlexContactDetector {
   };
 
   void processModule(int m, double t, double v, std::vector<ContactEvent>& events);
+  // The per-state steps of processModule (faulted, calibrating, idle, in contact).
+  void stepFaulted(int m, double t, double v, bool at_rail, std::vector<ContactEvent>& events);
+  void stepCalibrating(int m, double t, double v, bool at_rail);
+  void stepIdle(int m, double t, double v, bool at_rail, std::vector<ContactEvent>& events);
+  void stepInContact(int m, double t, double v, bool at_rail, std::vector<ContactEvent>& events);
   void fault(int m, double t, FaultReason reason, double threshold, std::vector<ContactEvent>& events);
   void emit(std::vector<ContactEvent>& events, const ContactEvent& e);
   double onsetThreshold(const ModuleState& s) const;

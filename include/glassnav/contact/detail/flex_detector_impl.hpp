@@ -184,15 +184,7 @@ inline void FlexContactDetector::processModule(int m, double t, double v, std::v
   }
 
   if (s.faulted) {
-    tr.good_run = at_rail ? 0 : tr.good_run + 1;
-    if (tr.good_run >= M) {
-      s.faulted = false;
-      s.fault_reason = FaultReason::None;
-      s.in_contact = false;
-      tr.run = 0;
-      tr.good_run = 0;
-      emit(events, {t, ContactEventType::Recovered, m, v, onsetThreshold(s), FaultReason::None});
-    }
+    stepFaulted(m, t, v, at_rail, events);
     return;
   }
   if (at_rail && tr.rail_run >= M && t - tr.rail_since >= config_.rail_duration) {
@@ -200,54 +192,83 @@ inline void FlexContactDetector::processModule(int m, double t, double v, std::v
           at_low ? config_.rail_margin : config_.reference_voltage - config_.rail_margin, events);
     return;
   }
-
   if (!s.calibrated) {
-    if (at_rail) return;  // a rail is not the rest level
-    if (tr.n == 0) tr.t_first = t;
-    ++tr.n;
-    const double d = v - tr.mean;
-    tr.mean += d / static_cast<double>(tr.n);
-    tr.m2 += d * (v - tr.mean);
-    if (tr.n >= static_cast<std::uint64_t>(config_.min_calibration_samples) &&
-        t - tr.t_first >= config_.calibration_duration) {
-      const double sigma = std::sqrt(std::max(0.0, tr.m2 / static_cast<double>(tr.n)));
-      setCalibration(m, tr.mean, sigma);
-    }
+    stepCalibrating(m, t, v, at_rail);
+  } else if (!s.in_contact) {
+    stepIdle(m, t, v, at_rail, events);
+  } else {
+    stepInContact(m, t, v, at_rail, events);
+  }
+}
+
+inline void FlexContactDetector::stepFaulted(int m, double t, double v, bool at_rail,
+                                             std::vector<ContactEvent>& events) {
+  Track& tr = modules_[static_cast<std::size_t>(m)];
+  ModuleState& s = tr.s;
+  tr.good_run = at_rail ? 0 : tr.good_run + 1;
+  if (tr.good_run >= config_.debounce_samples) {
+    s.faulted = false;
+    s.fault_reason = FaultReason::None;
+    s.in_contact = false;
+    tr.run = 0;
+    tr.good_run = 0;
+    emit(events, {t, ContactEventType::Recovered, m, v, onsetThreshold(s), FaultReason::None});
+  }
+}
+
+inline void FlexContactDetector::stepCalibrating(int m, double t, double v, bool at_rail) {
+  Track& tr = modules_[static_cast<std::size_t>(m)];
+  if (at_rail) return;  // a rail is not the rest level
+  if (tr.n == 0) tr.t_first = t;
+  ++tr.n;
+  const double d = v - tr.mean;
+  tr.mean += d / static_cast<double>(tr.n);
+  tr.m2 += d * (v - tr.mean);
+  if (tr.n >= static_cast<std::uint64_t>(config_.min_calibration_samples) &&
+      t - tr.t_first >= config_.calibration_duration) {
+    const double sigma = std::sqrt(std::max(0.0, tr.m2 / static_cast<double>(tr.n)));
+    setCalibration(m, tr.mean, sigma);
+  }
+}
+
+inline void FlexContactDetector::stepIdle(int m, double t, double v, bool at_rail,
+                                          std::vector<ContactEvent>& events) {
+  Track& tr = modules_[static_cast<std::size_t>(m)];
+  ModuleState& s = tr.s;
+  // A rail is a wiring fault until proven otherwise, never the start of a contact: a false contact would
+  // confirm glass that is not there.
+  if (at_rail) {
+    tr.run = 0;
     return;
   }
-
-  if (!s.in_contact) {
-    // A rail is a wiring fault until proven otherwise, never the start of a contact: a false contact would
-    // confirm glass that is not there.
-    if (at_rail) {
-      tr.run = 0;
-      return;
-    }
-    const bool above = v > s.upperThreshold() && config_.polarity != Polarity::Falling;
-    const bool below = v < s.lowerThreshold() && config_.polarity != Polarity::Rising;
-    if (!above && !below) {
-      tr.run = 0;
-      return;
-    }
-    if (tr.run > 0 && tr.run_above != above) tr.run = 0;  // crossing to the other side restarts the count
-    tr.run_above = above;
-    if (++tr.run >= M) {
-      tr.run = 0;
-      s.in_contact = true;
-      s.contact_above = above;
-      emit(events, {t, ContactEventType::Contact, m, v, above ? s.upperThreshold() : s.lowerThreshold(),
-                    FaultReason::None});
-    }
+  const bool above = v > s.upperThreshold() && config_.polarity != Polarity::Falling;
+  const bool below = v < s.lowerThreshold() && config_.polarity != Polarity::Rising;
+  if (!above && !below) {
+    tr.run = 0;
     return;
   }
+  if (tr.run > 0 && tr.run_above != above) tr.run = 0;  // crossing to the other side restarts the count
+  tr.run_above = above;
+  if (++tr.run >= config_.debounce_samples) {
+    tr.run = 0;
+    s.in_contact = true;
+    s.contact_above = above;
+    emit(events, {t, ContactEventType::Contact, m, v, above ? s.upperThreshold() : s.lowerThreshold(),
+                  FaultReason::None});
+  }
+}
 
+inline void FlexContactDetector::stepInContact(int m, double t, double v, bool at_rail,
+                                               std::vector<ContactEvent>& events) {
+  Track& tr = modules_[static_cast<std::size_t>(m)];
+  ModuleState& s = tr.s;
   const double release = s.releaseThreshold(config_.release_ratio);
   const bool inside = !at_rail && (s.contact_above ? v < release : v > release);
   if (!inside) {
     tr.run = 0;
     return;
   }
-  if (++tr.run >= M) {
+  if (++tr.run >= config_.debounce_samples) {
     tr.run = 0;
     s.in_contact = false;
     emit(events, {t, ContactEventType::Release, m, v, release, FaultReason::None});
