@@ -109,75 +109,56 @@ PathSearchResult PathSearch::search(const CollisionChecker& checker, const Eigen
   }
 }
 
-PathSearchResult PathSearch::searchIn(const CollisionChecker& checker, const Eigen::Vector3d& start,
-                                      const Eigen::Vector3d& goal, const AxisAlignedBox& box, double res) {
-  PathSearchResult r;
-  if (!box.contains(start) || !box.contains(goal)) {
-    r.status = PlanStatus::OutOfBounds;
-    r.message =
-        box.contains(start) ? "goal lies outside the search bounds" : "start lies outside the search bounds";
-    return r;
-  }
-  if (!checker.isFree(start)) {
-    r.status = PlanStatus::StartBlocked;
-    r.message = "start is in collision";
-    return r;
-  }
-  if (!checker.isFree(goal)) {
-    r.status = PlanStatus::GoalBlocked;
-    r.message = "goal is in collision";
-    return r;
-  }
+// One search's lattice: grid points every `res` from the box's minimum corner, indexed x fastest.
+struct PathSearch::Lattice {
+  const AxisAlignedBox& box;
+  double res;
   std::array<long, 3> dims;
-  for (int a = 0; a < 3; ++a) dims[a] = static_cast<long>(std::floor((box.max(a) - box.min(a)) / res)) + 1;
-  const double cells = gridCells(box, res);
-  if (cells > static_cast<double>(config_.max_cells)) {
-    r.too_large = true;
-    r.message = detail::concat("search grid of ", cells, " cells exceeds PathSearchConfig.max_cells (",
-                               config_.max_cells, ")");
-    return r;
+  long nx, ny, nz, nxy;
+
+  Lattice(const AxisAlignedBox& b, double r) : box(b), res(r) {
+    for (int a = 0; a < 3; ++a) dims[a] = static_cast<long>(std::floor((box.max(a) - box.min(a)) / res)) + 1;
+    nx = dims[0];
+    ny = dims[1];
+    nz = dims[2];
+    nxy = nx * ny;
   }
-  const long n = static_cast<long>(cells);
-  if (static_cast<long>(g_.size()) < n) {
-    g_.assign(n, 0.0f);
-    parent_.assign(n, -1);
-    stamp_.assign(n, 0);
-    flags_.assign(n, 0);
-    generation_ = 0;
-  }
-  if (++generation_ == 0) {  // wrapped: forget every stamp
-    std::fill(stamp_.begin(), stamp_.end(), 0);
-    generation_ = 1;
-  }
-  const long nx = dims[0], ny = dims[1], nz = dims[2], nxy = nx * ny;
-  auto cellOf = [&](const Eigen::Vector3d& p) {
+  std::array<long, 3> cellOf(const Eigen::Vector3d& p) const {
     std::array<long, 3> c;
     for (int a = 0; a < 3; ++a)
       c[a] = std::clamp(static_cast<long>(std::lround((p(a) - box.min(a)) / res)), 0L, dims[a] - 1);
     return c;
-  };
+  }
+  long indexOf(const std::array<long, 3>& c) const { return (c[2] * ny + c[1]) * nx + c[0]; }
   // Cell coordinates of an index: in 32 bits (the grid has at most max_cells < 2³² cells), where a
   // 64-bit division costs several times more and the search divides at every expansion.
-  auto coordinatesOf = [&](long idx, long& x, long& y, long& z) {
+  void coordinatesOf(long idx, long& x, long& y, long& z) const {
     const auto i = static_cast<std::uint32_t>(idx), ux = static_cast<std::uint32_t>(nx);
     const std::uint32_t row = i / ux;
     x = static_cast<long>(i - row * ux);
     y = static_cast<long>(row % static_cast<std::uint32_t>(ny));
     z = static_cast<long>(row / static_cast<std::uint32_t>(ny));
-  };
-  auto pointAt = [&](long x, long y, long z) {
+  }
+  Eigen::Vector3d pointAt(long x, long y, long z) const {
     return Eigen::Vector3d(box.min.x() + x * res, box.min.y() + y * res, box.min.z() + z * res);
-  };
-  auto pointOf = [&](long idx) {
+  }
+  Eigen::Vector3d pointOf(long idx) const {
     long x, y, z;
     coordinatesOf(idx, x, y, z);
     return pointAt(x, y, z);
-  };
-  struct Neighbour {
-    int dx, dy, dz;
-    long delta;
-    float cost;
-  };
+  }
+};
+
+namespace {
+
+struct Neighbour {
+  int dx, dy, dz;
+  long delta;
+  float cost;
+};
+
+// The 26 steps to a cell's neighbours, with their index offsets and lengths [cells].
+std::array<Neighbour, 26> neighbourSteps(long nx, long nxy) {
   std::array<Neighbour, 26> neighbours;
   int count = 0;
   for (int dz = -1; dz <= 1; ++dz)
@@ -190,55 +171,106 @@ PathSearchResult PathSearch::searchIn(const CollisionChecker& checker, const Eig
                                                   : k == 2 ? std::sqrt(2.0)
                                                            : std::sqrt(3.0))};
       }
-  const auto sc = cellOf(start), gc = cellOf(goal);
-  const long s_idx = (sc[2] * ny + sc[1]) * nx + sc[0], g_idx = (gc[2] * ny + gc[1]) * nx + gc[0];
+  return neighbours;
+}
+
+// Open list: a bucket queue over f (in cells, bucket width 1/8 cell). Push and pop are O(1), where a
+// binary heap spent most of the search sifting; within a bucket the last pushed comes first, which
+// only reorders nodes whose f differs by less than a bucket.
+struct BucketQueue {
+  static constexpr double kBucketsPerCell = 8.0;
+  std::vector<std::vector<std::uint32_t>>& buckets;
+  size_t lowest = std::numeric_limits<size_t>::max();
+  long queued = 0;
+
+  explicit BucketQueue(std::vector<std::vector<std::uint32_t>>& storage) : buckets(storage) {
+    for (auto& b : buckets) b.clear();
+  }
+  void push(double f, long idx) {
+    const size_t b = static_cast<size_t>(f * kBucketsPerCell);
+    if (b >= buckets.size()) buckets.resize(b + 1 + b / 2);
+    buckets[b].push_back(static_cast<std::uint32_t>(idx));
+    lowest = std::min(lowest, b);
+    ++queued;
+  }
+  long pop() {
+    while (buckets[lowest].empty()) ++lowest;
+    const long cur = buckets[lowest].back();
+    buckets[lowest].pop_back();
+    --queued;
+    return cur;
+  }
+};
+
+// Fills r's status and message where start or goal cannot be searched from; true where both can.
+bool endpointsUsable(const CollisionChecker& checker, const Eigen::Vector3d& start,
+                     const Eigen::Vector3d& goal, const AxisAlignedBox& box, PathSearchResult& r) {
+  if (!box.contains(start) || !box.contains(goal)) {
+    r.status = PlanStatus::OutOfBounds;
+    r.message =
+        box.contains(start) ? "goal lies outside the search bounds" : "start lies outside the search bounds";
+    return false;
+  }
+  if (!checker.isFree(start)) {
+    r.status = PlanStatus::StartBlocked;
+    r.message = "start is in collision";
+    return false;
+  }
+  if (!checker.isFree(goal)) {
+    r.status = PlanStatus::GoalBlocked;
+    r.message = "goal is in collision";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+void PathSearch::resetScratch(long n) {
+  if (static_cast<long>(g_.size()) < n) {
+    g_.assign(n, 0.0f);
+    parent_.assign(n, -1);
+    stamp_.assign(n, 0);
+    flags_.assign(n, 0);
+    generation_ = 0;
+  }
+  if (++generation_ == 0) {  // wrapped: forget every stamp
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    generation_ = 1;
+  }
+}
+
+inline void PathSearch::touch(long i) {
+  if (stamp_[i] != generation_) {
+    stamp_[i] = generation_;
+    g_[i] = std::numeric_limits<float>::infinity();
+    parent_[i] = -1;
+    flags_[i] = 0;
+  }
+}
+
+bool PathSearch::expand(const CollisionChecker& checker, const Lattice& grid, const std::array<long, 3>& sc,
+                        const std::array<long, 3>& gc, PathSearchResult& r) {
+  const long nx = grid.nx, ny = grid.ny, nz = grid.nz;
+  const std::array<Neighbour, 26> neighbours = neighbourSteps(nx, grid.nxy);
+  const long s_idx = grid.indexOf(sc), g_idx = grid.indexOf(gc);
   const double weight = config_.heuristic_weight;
-  auto touch = [&](long i) {
-    if (stamp_[i] != generation_) {
-      stamp_[i] = generation_;
-      g_[i] = std::numeric_limits<float>::infinity();
-      parent_[i] = -1;
-      flags_[i] = 0;
-    }
-  };
-  // Start and goal grid points count as free: the exact points were checked above.
+  // Start and goal grid points count as free: the exact points were checked by the caller.
   touch(s_idx);
   touch(g_idx);
   flags_[s_idx] |= kChecked | kFree;
   flags_[g_idx] |= kChecked | kFree;
   g_[s_idx] = 0.0f;
-
-  // Open list: a bucket queue over f (in cells, bucket width 1/8 cell). Push and pop are O(1), where a
-  // binary heap spent most of the search sifting; within a bucket the last pushed comes first, which
-  // only reorders nodes whose f differs by less than a bucket.
-  constexpr double kBucketsPerCell = 8.0;
-  auto bucketOf = [&](double f) { return static_cast<size_t>(f * kBucketsPerCell); };
-  for (auto& b : buckets_) b.clear();
-  size_t lowest = std::numeric_limits<size_t>::max();
-  long queued = 0;
-  auto push = [&](double f, long idx) {
-    const size_t b = bucketOf(f);
-    if (b >= buckets_.size()) buckets_.resize(b + 1 + b / 2);
-    buckets_[b].push_back(static_cast<std::uint32_t>(idx));
-    lowest = std::min(lowest, b);
-    ++queued;
-  };
-  push(weight * octile(gc[0] - sc[0], gc[1] - sc[1], gc[2] - sc[2]), s_idx);
-  bool found = false;
-  while (queued > 0) {
-    while (buckets_[lowest].empty()) ++lowest;
-    const long cur = buckets_[lowest].back();
-    buckets_[lowest].pop_back();
-    --queued;
+  BucketQueue open(buckets_);
+  open.push(weight * octile(gc[0] - sc[0], gc[1] - sc[1], gc[2] - sc[2]), s_idx);
+  while (open.queued > 0) {
+    const long cur = open.pop();
     if (flags_[cur] & kClosed) continue;
     flags_[cur] |= kClosed;
-    if (cur == g_idx) {
-      found = true;
-      break;
-    }
-    if (++r.expansions > config_.max_expansions) break;
+    if (cur == g_idx) return true;
+    if (++r.expansions > config_.max_expansions) return false;
     long cx, cy, cz;
-    coordinatesOf(cur, cx, cy, cz);
+    grid.coordinatesOf(cur, cx, cy, cz);
     const bool interior = cx > 0 && cy > 0 && cz > 0 && cx < nx - 1 && cy < ny - 1 && cz < nz - 1;
     const float g_cur = g_[cur];
     for (const Neighbour& nb_step : neighbours) {
@@ -253,29 +285,51 @@ PathSearchResult PathSearch::searchIn(const CollisionChecker& checker, const Eig
       if (!(f & kChecked)) {
         f |= kChecked;
         ++r.checks;
-        if (checker.isFree(pointAt(x, y, z))) f |= kFree;
+        if (checker.isFree(grid.pointAt(x, y, z))) f |= kFree;
       }
       if (!(f & kFree)) continue;
       g_[nb] = g;
       parent_[nb] = static_cast<std::int32_t>(cur);
-      push(g + weight * octile(gc[0] - x, gc[1] - y, gc[2] - z), nb);
+      open.push(g + weight * octile(gc[0] - x, gc[1] - y, gc[2] - z), nb);
     }
   }
-  if (!found) {
-    r.budget_exhausted = r.expansions > config_.max_expansions;
-    r.message = r.budget_exhausted ? detail::concat("search stopped after PathSearchConfig.max_expansions = ",
-                                                    config_.max_expansions)
-                                   : std::string("no collision-free path between start and goal");
-    return r;
-  }
+  return false;
+}
+
+void PathSearch::tracePath(const Lattice& grid, long g_idx, const Eigen::Vector3d& start,
+                           const Eigen::Vector3d& goal, PathSearchResult& r) const {
   std::vector<Eigen::Vector3d> reversed;
-  for (long i = g_idx; i != -1; i = parent_[i]) reversed.push_back(pointOf(i));
+  for (long i = g_idx; i != -1; i = parent_[i]) reversed.push_back(grid.pointOf(i));
   r.path.assign(reversed.rbegin(), reversed.rend());
   r.path.front() = start;
   if (r.path.size() == 1)
     r.path.push_back(goal);
   else
     r.path.back() = goal;
+}
+
+PathSearchResult PathSearch::searchIn(const CollisionChecker& checker, const Eigen::Vector3d& start,
+                                      const Eigen::Vector3d& goal, const AxisAlignedBox& box, double res) {
+  PathSearchResult r;
+  if (!endpointsUsable(checker, start, goal, box, r)) return r;
+  const Lattice grid(box, res);
+  const double cells = gridCells(box, res);
+  if (cells > static_cast<double>(config_.max_cells)) {
+    r.too_large = true;
+    r.message = detail::concat("search grid of ", cells, " cells exceeds PathSearchConfig.max_cells (",
+                               config_.max_cells, ")");
+    return r;
+  }
+  resetScratch(static_cast<long>(cells));
+  const auto sc = grid.cellOf(start), gc = grid.cellOf(goal);
+  if (!expand(checker, grid, sc, gc, r)) {
+    r.budget_exhausted = r.expansions > config_.max_expansions;
+    r.message = r.budget_exhausted ? detail::concat("search stopped after PathSearchConfig.max_expansions = ",
+                                                    config_.max_expansions)
+                                   : std::string("no collision-free path between start and goal");
+    return r;
+  }
+  tracePath(grid, grid.indexOf(gc), start, goal, r);
   r.status = PlanStatus::Ok;
   return r;
 }

@@ -15,6 +15,59 @@ struct Anchor {
   double path_index;
 };
 
+// Throws glassnav::Error naming the first non-finite input.
+void checkFinite(const VehicleState& start, const std::vector<Eigen::Vector3d>& goals,
+                 const GoalOptions& options) {
+  if (goals.empty()) fail("Replanner::planThrough: needs at least one goal");
+  if (!start.position.allFinite() || !start.velocity.allFinite() || !start.acceleration.allFinite() ||
+      !std::isfinite(start.yaw) || !std::isfinite(start.yaw_rate))
+    fail("Replanner: start state must be finite");
+  for (size_t i = 0; i < goals.size(); ++i)
+    if (!goals[i].allFinite()) fail("Replanner: goal ", i, " is not finite");
+  if (!options.velocity.allFinite() || (options.yaw && !std::isfinite(*options.yaw)))
+    fail("Replanner: goal velocity and yaw must be finite");
+}
+
+// A* from the start through every goal in turn: appends each leg to r.path and its line-of-sight
+// anchors to `anchors`. False (r.status and r.message set) where a leg has no path.
+bool searchLegs(PathSearch& search, const CollisionChecker& checker, double step,
+                const Eigen::Vector3d& start, const std::vector<Eigen::Vector3d>& goals, ReplanResult& r,
+                std::vector<Anchor>& anchors) {
+  Eigen::Vector3d from = start;
+  for (size_t i = 0; i < goals.size(); ++i) {
+    const PathSearchResult s = search.search(checker, from, goals[i]);
+    r.expansions += s.expansions;
+    if (!s.ok()) {
+      // A blocked start of a later leg is the previous goal.
+      r.status = (i > 0 && s.status == PlanStatus::StartBlocked) ? PlanStatus::GoalBlocked : s.status;
+      r.message = goals.size() > 1 ? detail::concat("leg ", i, ": ", s.message) : s.message;
+      return false;
+    }
+    const size_t offset = r.path.empty() ? 0 : r.path.size() - 1;
+    r.path.insert(r.path.end(), s.path.begin() + (r.path.empty() ? 0 : 1), s.path.end());
+    for (size_t k : prunePath(checker, s.path, step))
+      if (anchors.empty() || k > 0) anchors.push_back({s.path[k], static_cast<double>(offset + k)});
+    from = goals[i];
+  }
+  return true;
+}
+
+std::vector<Eigen::Vector3d> anchorPoints(const std::vector<Anchor>& anchors) {
+  std::vector<Eigen::Vector3d> points;
+  for (const auto& a : anchors) points.push_back(a.point);
+  return points;
+}
+
+// The anchor inserted between a and b when their leg collides: the A* node halfway along the path
+// between them, or the chord's midpoint where they are adjacent nodes.
+Anchor midAnchor(const Anchor& a, const Anchor& b, const std::vector<Eigen::Vector3d>& path) {
+  if (b.path_index - a.path_index >= 2.0) {
+    const auto k = static_cast<size_t>(std::lround(0.5 * (a.path_index + b.path_index)));
+    return {path[k], static_cast<double>(k)};
+  }
+  return {0.5 * (a.point + b.point), 0.5 * (a.path_index + b.path_index)};
+}
+
 }  // namespace
 
 Replanner::Replanner(const CollisionChecker& checker, PlanningConfig config)
@@ -64,40 +117,15 @@ std::optional<TrajectoryResult> Replanner::stopAndGo(const std::vector<Eigen::Ve
 
 ReplanResult Replanner::planThrough(const VehicleState& start, const std::vector<Eigen::Vector3d>& goals,
                                     const GoalOptions& options) {
-  if (goals.empty()) fail("Replanner::planThrough: needs at least one goal");
-  if (!start.position.allFinite() || !start.velocity.allFinite() || !start.acceleration.allFinite() ||
-      !std::isfinite(start.yaw) || !std::isfinite(start.yaw_rate))
-    fail("Replanner: start state must be finite");
-  for (size_t i = 0; i < goals.size(); ++i)
-    if (!goals[i].allFinite()) fail("Replanner: goal ", i, " is not finite");
-  if (!options.velocity.allFinite() || (options.yaw && !std::isfinite(*options.yaw)))
-    fail("Replanner: goal velocity and yaw must be finite");
-
+  checkFinite(start, goals, options);
   ReplanResult r;
   std::vector<Anchor> anchors;
-  Eigen::Vector3d from = start.position;
-  const double step = config_.search.check_step;
-  for (size_t i = 0; i < goals.size(); ++i) {
-    const PathSearchResult s = search_.search(checker_, from, goals[i]);
-    r.expansions += s.expansions;
-    if (!s.ok()) {
-      // A blocked start of a later leg is the previous goal.
-      r.status = (i > 0 && s.status == PlanStatus::StartBlocked) ? PlanStatus::GoalBlocked : s.status;
-      r.message = goals.size() > 1 ? detail::concat("leg ", i, ": ", s.message) : s.message;
-      return r;
-    }
-    const size_t offset = r.path.empty() ? 0 : r.path.size() - 1;
-    r.path.insert(r.path.end(), s.path.begin() + (r.path.empty() ? 0 : 1), s.path.end());
-    for (size_t k : prunePath(checker_, s.path, step))
-      if (anchors.empty() || k > 0) anchors.push_back({s.path[k], static_cast<double>(offset + k)});
-    from = goals[i];
-  }
+  if (!searchLegs(search_, checker_, config_.search.check_step, start.position, goals, r, anchors)) return r;
 
   const EndpointDerivatives begin{start.velocity, start.acceleration};
   const EndpointDerivatives finish{options.velocity, Eigen::Vector3d::Zero()};
   for (int attempt = 0;; ++attempt) {
-    std::vector<Eigen::Vector3d> points;
-    for (const auto& a : anchors) points.push_back(a.point);
+    const std::vector<Eigen::Vector3d> points = anchorPoints(anchors);
     const TrajectoryResult tr =
         generateTrajectory(points, begin, finish, config_.limits, config_.time_allocation);
     r.evaluations += tr.evaluations;
@@ -116,8 +144,7 @@ ReplanResult Replanner::planThrough(const VehicleState& start, const std::vector
       break;
     }
     if (attempt >= config_.search.max_insertions) {
-      std::vector<Eigen::Vector3d> stops;
-      for (const auto& a : anchors) stops.push_back(a.point);
+      std::vector<Eigen::Vector3d> stops = anchorPoints(anchors);
       if (auto fallback = config_.search.stop_and_go ? stopAndGo(stops, begin, finish, r.evaluations)
                                                      : std::nullopt) {
         r.trajectory = std::move(fallback->trajectory);
@@ -135,16 +162,8 @@ ReplanResult Replanner::planThrough(const VehicleState& start, const std::vector
       break;
     }
     const size_t leg = static_cast<size_t>(tr.leg_of_segment.at(tr.trajectory.locate(*hit).first));
-    const Anchor& a = anchors[leg];
-    const Anchor& b = anchors[leg + 1];
-    Anchor mid;
-    if (b.path_index - a.path_index >= 2.0) {
-      const auto k = static_cast<size_t>(std::lround(0.5 * (a.path_index + b.path_index)));
-      mid = {r.path[k], static_cast<double>(k)};
-    } else {
-      mid = {0.5 * (a.point + b.point), 0.5 * (a.path_index + b.path_index)};
-    }
-    anchors.insert(anchors.begin() + static_cast<long>(leg) + 1, mid);
+    anchors.insert(anchors.begin() + static_cast<long>(leg) + 1,
+                   midAnchor(anchors[leg], anchors[leg + 1], r.path));
     ++r.insertions;
   }
   r.trajectory.setYaw(planYaw(r.trajectory, start.yaw, start.yaw_rate, options.yaw, config_));

@@ -6,6 +6,7 @@
 #include "glassnav/planning/collision_checker.hpp"
 #include "glassnav/planning/planning_config.hpp"
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -46,6 +47,15 @@ class PathSearch {
   PathSearchResult searchIn(const CollisionChecker& checker, const Eigen::Vector3d& start,
                             const Eigen::Vector3d& goal, const AxisAlignedBox& box, double resolution);
   bool repairSteps(const CollisionChecker& checker, PathSearchResult& coarse, const AxisAlignedBox& box);
+  // The pieces of searchIn: the lattice of one search, the scratch arrays' reset, the A* loop, and the
+  // path read back from the parents.
+  struct Lattice;
+  void resetScratch(long cells);
+  void touch(long i);
+  bool expand(const CollisionChecker& checker, const Lattice& grid, const std::array<long, 3>& sc,
+              const std::array<long, 3>& gc, PathSearchResult& r);
+  void tracePath(const Lattice& grid, long g_idx, const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
+                 PathSearchResult& r) const;
   PathSearchConfig config_;
   std::vector<float> g_;
   std::vector<std::int32_t> parent_;
