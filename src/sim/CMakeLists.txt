@@ -5,7 +5,8 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 glassnav_add_library(sim
   SOURCES camera_paths.cpp raycast.cpp rgbd_camera.cpp rgbd_trace.cpp scene_truth.cpp
           simulator.cpp simulator_config.cpp sim_loop.cpp contact_based.cpp flex_sensor_sim.cpp
-          segmenter_noise.cpp random_scene.cpp scene_families.cpp goal_sampler.cpp
+          segmenter_noise.cpp random_scene.cpp scene_families.cpp scene_reachability.cpp
+          goal_sampler.cpp
           benchmark.cpp benchmark_stats.cpp
   PARTS core io navigation
   PUBLIC opencv_core

@@ -44,19 +44,24 @@ BenchmarkResult runBenchmark(const Scene& scene, const BenchmarkConfig& config,
   return runBenchmark(cases, config, progress);
 }
 
-BenchmarkResult runBenchmark(const std::vector<BenchmarkCase>& cases, const BenchmarkConfig& config,
-                             const BenchmarkProgressFn& progress) {
-  config.validate();
-  if (cases.empty()) fail("runBenchmark: no cases");
-  const auto wall_start = std::chrono::steady_clock::now();
-  struct Job {
-    BenchmarkMethod method;
-    int case_index = 0;
-  };
+namespace {
+
+// One run of the benchmark: a method on a case.
+struct Job {
+  BenchmarkMethod method;
+  int case_index = 0;
+};
+
+std::vector<Job> makeJobs(const BenchmarkConfig& config, const std::vector<BenchmarkCase>& cases) {
   std::vector<Job> jobs;
   for (const auto& m : config.methods)
     for (std::size_t i = 0; i < cases.size(); ++i) jobs.push_back({m, static_cast<int>(i)});
-  // Every simulator is built (and so validated) up front: an invalid scene fails before any thread starts.
+  return jobs;
+}
+
+// Every simulator is built (and so validated) up front: an invalid scene fails before any thread starts.
+std::vector<Simulator> makeSimulators(const std::vector<Job>& jobs, const std::vector<BenchmarkCase>& cases,
+                                      const BenchmarkConfig& config) {
   std::vector<Simulator> sims;
   sims.reserve(jobs.size());
   for (const Job& j : jobs) {
@@ -67,12 +72,13 @@ BenchmarkResult runBenchmark(const std::vector<BenchmarkCase>& cases, const Benc
     c.seed = k.seed;
     sims.emplace_back(k.scene, c);
   }
+  return sims;
+}
 
-  BenchmarkResult result;
-  result.scene = cases.front().scene.name;
-  result.cases = cases;
-  result.runs.resize(jobs.size());
-  for (const Job& j : jobs) result.case_of_run.push_back(j.case_index);
+// Runs sims[i] into result.runs[i] on up to `threads` workers; rethrows the first exception of a run.
+void runJobs(const std::vector<Job>& jobs, std::vector<Simulator>& sims,
+             const std::vector<BenchmarkCase>& cases, int threads, const BenchmarkProgressFn& progress,
+             BenchmarkResult& result) {
   std::atomic<std::size_t> next{0};
   std::mutex mutex;
   int finished = 0;
@@ -97,11 +103,29 @@ BenchmarkResult runBenchmark(const std::vector<BenchmarkCase>& cases, const Benc
       sims[i] = Simulator(cases[static_cast<std::size_t>(jobs[i].case_index)].scene, sims[i].config());
     }
   };
-  const int n = std::min<int>(config.threads, static_cast<int>(jobs.size()));
-  std::vector<std::thread> threads;
-  for (int k = 0; k < n; ++k) threads.emplace_back(worker);
-  for (auto& t : threads) t.join();
+  const int n = std::min<int>(threads, static_cast<int>(jobs.size()));
+  std::vector<std::thread> pool;
+  for (int k = 0; k < n; ++k) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
+}
+
+}  // namespace
+
+BenchmarkResult runBenchmark(const std::vector<BenchmarkCase>& cases, const BenchmarkConfig& config,
+                             const BenchmarkProgressFn& progress) {
+  config.validate();
+  if (cases.empty()) fail("runBenchmark: no cases");
+  const auto wall_start = std::chrono::steady_clock::now();
+  const std::vector<Job> jobs = makeJobs(config, cases);
+  std::vector<Simulator> sims = makeSimulators(jobs, cases, config);
+
+  BenchmarkResult result;
+  result.scene = cases.front().scene.name;
+  result.cases = cases;
+  result.runs.resize(jobs.size());
+  for (const Job& j : jobs) result.case_of_run.push_back(j.case_index);
+  runJobs(jobs, sims, cases, config.threads, progress, result);
 
   result.summary = summarize(result.runs, config.methods);
   result.ratios = pairedRatios(result.runs, result.case_of_run, config.methods);

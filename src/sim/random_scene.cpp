@@ -54,109 +54,139 @@ double footprintDistance(const SceneBox& b, const Eigen::Vector3d& p) {
   return std::hypot(dx, dy);
 }
 
+// The room generator's random draws; each builds its distribution afresh, as the generator always has.
+struct RoomDraw {
+  std::mt19937_64 rng;
+  double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
+  bool chance(double p) { return uniform(0.0, 1.0) < p; }
+};
+
+// Panes of both kinds; a doorway when nothing else lets the vehicle through without passing glass.
+// The items come shuffled, each at y0 = 0 with its width in y1.
+std::vector<WallItem> drawWallItems(Scene& s, const RandomSceneConfig& c, RoomDraw& draw) {
+  const int n = std::uniform_int_distribution<int>(c.min_panes, c.max_panes)(draw.rng);
+  std::vector<WallItem> items;
+  bool open_way = false;
+  for (int i = 0; i < n; ++i) {
+    ScenePane p;
+    p.glass = draw.chance(0.6);
+    p.frame = draw.uniform(c.min_frame, c.max_frame);
+    p.confidence = draw.uniform(c.min_confidence, 0.98);
+    const double w = draw.uniform(1.1, 1.5), z0 = draw.uniform(0.45, 0.7), z1 = draw.uniform(1.65, 1.95);
+    open_way = open_way || !p.glass;
+    items.push_back({0.0, w + 2 * p.frame, z0 - p.frame, z1 + p.frame, static_cast<int>(s.panes.size())});
+    s.panes.push_back(p);
+  }
+  if (!open_way || draw.chance(0.4)) items.push_back({0.0, draw.uniform(1.2, 1.4), 0.0, 2.1, -1});
+  std::shuffle(items.begin(), items.end(), draw.rng);
+  return items;
+}
+
+// Places the items along the wall of width W; false where they do not fit.
+bool spreadWallItems(std::vector<WallItem>& items, double W, RoomDraw& draw) {
+  double used = 0.6 + 0.4 * static_cast<double>(items.size() - 1);  // end margins, least gaps
+  for (const auto& it : items) used += it.y1;
+  const double slack = W - used;
+  if (slack < 0) return false;
+  // Spread the slack over the k + 1 gaps at random.
+  std::vector<double> share(items.size() + 1);
+  for (auto& x : share) x = draw.uniform(0.0, 1.0);
+  double total = 0;
+  for (double x : share) total += x;
+  double y = 0.3;
+  for (size_t i = 0; i < items.size(); ++i) {
+    y += slack * share[i] / total + (i > 0 ? 0.4 : 0.0);
+    const double w = items[i].y1;
+    items[i].y0 = y;
+    items[i].y1 = y + w;
+    y += w;
+  }
+  return true;
+}
+
+// The dividing wall at x = xw around the items, and the pane corners inside their frames.
+void buildDividingWall(Scene& s, const std::vector<WallItem>& items, double xw, double W, double H) {
+  const double t = 0.05;
+  double cursor = 0.0;
+  for (const auto& it : items) {
+    if (it.y0 > cursor) s.boxes.push_back(box({xw - t, cursor, 0.0}, {xw + t, it.y0, H}, 0.8));
+    if (it.z0 > 0) s.boxes.push_back(box({xw - t, it.y0, 0.0}, {xw + t, it.y1, it.z0}, 0.8));
+    if (it.z1 < H) s.boxes.push_back(box({xw - t, it.y0, it.z1}, {xw + t, it.y1, H}, 0.8));
+    cursor = it.y1;
+    if (it.pane < 0) continue;
+    ScenePane& p = s.panes[static_cast<size_t>(it.pane)];
+    const double f = p.frame;
+    p.corners = {{xw, it.y0 + f, it.z0 + f},
+                 {xw, it.y1 - f, it.z0 + f},
+                 {xw, it.y1 - f, it.z1 - f},
+                 {xw, it.y0 + f, it.z1 - f}};
+  }
+  if (cursor < W) s.boxes.push_back(box({xw - t, cursor, 0.0}, {xw + t, W, H}, 0.8));
+}
+
+// Start and first goal on a straight line through a random pane, then the other goals alternating
+// sides; false where the line misses the pane.
+bool placeStartAndGoals(Scene& s, const RandomSceneConfig& c, double xw, RoomDraw& draw) {
+  const double L = c.length, W = c.width;
+  const ScenePane& target = s.panes[std::uniform_int_distribution<size_t>(0, s.panes.size() - 1)(draw.rng)];
+  const double ty0 = target.corners[0].y(), ty1 = target.corners[1].y();
+  const double tz0 = target.corners[0].z(), tz1 = target.corners[2].z();
+  const Eigen::Vector3d aim(xw, draw.uniform(ty0 + 0.2 * (ty1 - ty0), ty1 - 0.2 * (ty1 - ty0)),
+                            draw.uniform(tz0 + 0.2 * (tz1 - tz0), tz1 - 0.2 * (tz1 - tz0)));
+  s.start = {draw.uniform(0.8, xw - 1.6), std::clamp(aim.y() + draw.uniform(-1.2, 1.2), 0.8, W - 0.8),
+             draw.uniform(0.9, 1.5)};
+  const double gx = draw.uniform(xw + 1.6, L - 0.8);
+  Eigen::Vector3d g0 = s.start + (aim - s.start) * ((gx - s.start.x()) / (aim.x() - s.start.x()));
+  g0.y() = std::clamp(g0.y(), 0.8, W - 0.8);
+  g0.z() = std::clamp(g0.z(), 0.8, 1.8);
+  if (!segmentCrossesPane(target, s.start, g0)) return false;
+  s.goals.push_back(g0);
+  for (int k = 1; k < c.goals; ++k) {
+    const bool far = k % 2 == 0;
+    s.goals.push_back({far ? draw.uniform(xw + 1.6, L - 0.8) : draw.uniform(0.8, xw - 1.6),
+                       draw.uniform(0.8, W - 0.8), draw.uniform(0.8, 1.6)});
+  }
+  return true;
+}
+
+// Low furniture, clear of the wall's approaches, the start and the goals.
+void addFurniture(Scene& s, const RandomSceneConfig& c, double xw, RoomDraw& draw) {
+  const double L = c.length, W = c.width;
+  for (int side = 0; side < 2; ++side) {
+    const int m = std::uniform_int_distribution<int>(0, c.max_furniture)(draw.rng);
+    for (int k = 0; k < m; ++k)
+      for (int tries = 0; tries < 20; ++tries) {
+        const double sx = draw.uniform(0.4, 0.8), sy = draw.uniform(0.4, 0.8), h = draw.uniform(0.4, 0.9);
+        const double x0 = side == 0 ? draw.uniform(0.3, xw - 1.2 - sx) : draw.uniform(xw + 1.2, L - 0.3 - sx);
+        const double y0 = draw.uniform(0.3, W - 0.3 - sy);
+        const SceneBox b = box({x0, y0, 0.0}, {x0 + sx, y0 + sy, h}, 0.45);
+        bool clear = footprintDistance(b, s.start) > 0.9;
+        for (const auto& g : s.goals) clear = clear && footprintDistance(b, g) > 0.9;
+        if (!clear) continue;
+        s.boxes.push_back(b);
+        break;
+      }
+  }
+}
+
 }  // namespace
 
 Scene randomScene(std::uint64_t seed, const RandomSceneConfig& c) {
   c.validate();
   if (c.family != SceneFamily::Room) return sim_detail::familyScene(seed, c);
   // The room family below is the soak's original generator: its scenes must not change for a seed.
-  std::mt19937_64 rng(seed);
-  const auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
-  const auto chance = [&](double p) { return uniform(0.0, 1.0) < p; };
+  RoomDraw draw{std::mt19937_64(seed)};
   const double L = c.length, W = c.width, H = c.height, xw = 0.5 * L;
 
   for (int attempt = 0; attempt < 200; ++attempt) {
     Scene s;
     s.name = "random_" + std::to_string(seed);
     sim_detail::addShell(s, L, W, H);
-
-    // Panes of both kinds; a doorway when nothing else lets the vehicle through without passing glass.
-    const int n = std::uniform_int_distribution<int>(c.min_panes, c.max_panes)(rng);
-    std::vector<WallItem> items;
-    bool open_way = false;
-    for (int i = 0; i < n; ++i) {
-      ScenePane p;
-      p.glass = chance(0.6);
-      p.frame = uniform(c.min_frame, c.max_frame);
-      p.confidence = uniform(c.min_confidence, 0.98);
-      const double w = uniform(1.1, 1.5), z0 = uniform(0.45, 0.7), z1 = uniform(1.65, 1.95);
-      open_way = open_way || !p.glass;
-      items.push_back({0.0, w + 2 * p.frame, z0 - p.frame, z1 + p.frame, static_cast<int>(s.panes.size())});
-      s.panes.push_back(p);
-    }
-    if (!open_way || chance(0.4)) items.push_back({0.0, uniform(1.2, 1.4), 0.0, 2.1, -1});
-    std::shuffle(items.begin(), items.end(), rng);
-    double used = 0.6 + 0.4 * static_cast<double>(items.size() - 1);  // end margins, least gaps
-    for (const auto& it : items) used += it.y1;
-    const double slack = W - used;
-    if (slack < 0) continue;
-    // Spread the slack over the k + 1 gaps at random.
-    std::vector<double> share(items.size() + 1);
-    for (auto& x : share) x = uniform(0.0, 1.0);
-    double total = 0;
-    for (double x : share) total += x;
-    double y = 0.3;
-    for (size_t i = 0; i < items.size(); ++i) {
-      y += slack * share[i] / total + (i > 0 ? 0.4 : 0.0);
-      const double w = items[i].y1;
-      items[i].y0 = y;
-      items[i].y1 = y + w;
-      y += w;
-    }
-    // The dividing wall around the items, and the pane corners inside their frames.
-    const double t = 0.05;
-    double cursor = 0.0;
-    for (const auto& it : items) {
-      if (it.y0 > cursor) s.boxes.push_back(box({xw - t, cursor, 0.0}, {xw + t, it.y0, H}, 0.8));
-      if (it.z0 > 0) s.boxes.push_back(box({xw - t, it.y0, 0.0}, {xw + t, it.y1, it.z0}, 0.8));
-      if (it.z1 < H) s.boxes.push_back(box({xw - t, it.y0, it.z1}, {xw + t, it.y1, H}, 0.8));
-      cursor = it.y1;
-      if (it.pane < 0) continue;
-      ScenePane& p = s.panes[static_cast<size_t>(it.pane)];
-      const double f = p.frame;
-      p.corners = {{xw, it.y0 + f, it.z0 + f},
-                   {xw, it.y1 - f, it.z0 + f},
-                   {xw, it.y1 - f, it.z1 - f},
-                   {xw, it.y0 + f, it.z1 - f}};
-    }
-    if (cursor < W) s.boxes.push_back(box({xw - t, cursor, 0.0}, {xw + t, W, H}, 0.8));
-
-    // Start and first goal on a straight line through a random pane.
-    const ScenePane& target = s.panes[std::uniform_int_distribution<size_t>(0, s.panes.size() - 1)(rng)];
-    const double ty0 = target.corners[0].y(), ty1 = target.corners[1].y();
-    const double tz0 = target.corners[0].z(), tz1 = target.corners[2].z();
-    const Eigen::Vector3d aim(xw, uniform(ty0 + 0.2 * (ty1 - ty0), ty1 - 0.2 * (ty1 - ty0)),
-                              uniform(tz0 + 0.2 * (tz1 - tz0), tz1 - 0.2 * (tz1 - tz0)));
-    s.start = {uniform(0.8, xw - 1.6), std::clamp(aim.y() + uniform(-1.2, 1.2), 0.8, W - 0.8),
-               uniform(0.9, 1.5)};
-    const double gx = uniform(xw + 1.6, L - 0.8);
-    Eigen::Vector3d g0 = s.start + (aim - s.start) * ((gx - s.start.x()) / (aim.x() - s.start.x()));
-    g0.y() = std::clamp(g0.y(), 0.8, W - 0.8);
-    g0.z() = std::clamp(g0.z(), 0.8, 1.8);
-    if (!segmentCrossesPane(target, s.start, g0)) continue;
-    s.goals.push_back(g0);
-    for (int k = 1; k < c.goals; ++k) {
-      const bool far = k % 2 == 0;
-      s.goals.push_back({far ? uniform(xw + 1.6, L - 0.8) : uniform(0.8, xw - 1.6), uniform(0.8, W - 0.8),
-                         uniform(0.8, 1.6)});
-    }
-
-    // Low furniture, clear of the wall's approaches, the start and the goals.
-    for (int side = 0; side < 2; ++side) {
-      const int m = std::uniform_int_distribution<int>(0, c.max_furniture)(rng);
-      for (int k = 0; k < m; ++k)
-        for (int tries = 0; tries < 20; ++tries) {
-          const double sx = uniform(0.4, 0.8), sy = uniform(0.4, 0.8), h = uniform(0.4, 0.9);
-          const double x0 = side == 0 ? uniform(0.3, xw - 1.2 - sx) : uniform(xw + 1.2, L - 0.3 - sx);
-          const double y0 = uniform(0.3, W - 0.3 - sy);
-          const SceneBox b = box({x0, y0, 0.0}, {x0 + sx, y0 + sy, h}, 0.45);
-          bool clear = footprintDistance(b, s.start) > 0.9;
-          for (const auto& g : s.goals) clear = clear && footprintDistance(b, g) > 0.9;
-          if (!clear) continue;
-          s.boxes.push_back(b);
-          break;
-        }
-    }
+    std::vector<WallItem> items = drawWallItems(s, c, draw);
+    if (!spreadWallItems(items, W, draw)) continue;
+    buildDividingWall(s, items, xw, W, H);
+    if (!placeStartAndGoals(s, c, xw, draw)) continue;
+    addFurniture(s, c, xw, draw);
     s.validate();
     return s;
   }

@@ -92,6 +92,60 @@ void perturbEdges(const cv::Mat& labels, double amplitude, std::uint64_t key, cv
 void makeOwn(cv::Mat& m) {
   if (m.u && m.u->refcount > 1) m.release();
 }
+
+// The traced depth as the sensor reports it: range limits, depth noise, quantisation to 16 bits.
+void quantiseDepth(const sim_detail::TraceOutput& t, const RgbdCameraConfig& c, std::uint64_t noise_key,
+                   cv::Mat& depth) {
+  depth.create(t.depth.size(), CV_16UC1);
+  const auto& table = normalTable();
+  for (int v = 0; v < t.depth.rows; ++v) {
+    const float* z_row = t.depth.ptr<float>(v);
+    const std::uint8_t* g_row = t.glass.ptr<std::uint8_t>(v);
+    std::uint16_t* out = depth.ptr<std::uint16_t>(v);
+    for (int u = 0; u < t.depth.cols; ++u) {
+      double z = z_row[u];
+      if (!validDepth(z, g_row[u] != 0, c)) {
+        out[u] = 0;
+        continue;
+      }
+      if (c.depth_noise) {
+        const auto pixel = static_cast<std::uint64_t>(v) * static_cast<std::uint64_t>(t.depth.cols) +
+                           static_cast<std::uint64_t>(u);
+        z += (c.sigma_constant + c.sigma_quadratic * z * z) * table[mix(noise_key + pixel) >> 48];
+      }
+      const double q = z * c.depth_scale + 0.5;  // round half up; q < 1 is invalid anyway
+      out[u] = q >= 1 && q < 65535.5 ? static_cast<std::uint16_t>(q) : 0;
+    }
+  }
+}
+
+// Drops whole instances from f.mask with probability mask_dropout and gives the others their pane's
+// confidence. Labels are pane indices + 1, so presence is a flag per pane.
+void dropMasks(const SceneRaycaster& rc, const RgbdCameraConfig& c, std::uint64_t drop_key, RgbdFrame& f) {
+  const std::size_t n_panes = rc.panes().size();
+  std::vector<std::uint8_t> present(n_panes + 1, 0), dropped(n_panes + 1, 0);
+  for (int v = 0; v < f.mask.rows; ++v) {
+    const auto* row = f.mask.ptr<std::uint16_t>(v);
+    for (int u = 0; u < f.mask.cols; ++u) present[row[u]] = 1;
+  }
+  bool any_dropped = false;
+  for (std::size_t label = 1; label <= n_panes; ++label) {
+    if (!present[label]) continue;
+    if (c.mask_dropout > 0 && uniform01(mix(drop_key + label)) < c.mask_dropout) {
+      dropped[label] = 1;
+      any_dropped = true;
+    } else {
+      f.confidence[static_cast<int>(label)] = rc.panes()[label - 1].confidence;
+    }
+  }
+  if (any_dropped) {
+    for (int v = 0; v < f.mask.rows; ++v) {
+      auto* row = f.mask.ptr<std::uint16_t>(v);
+      for (int u = 0; u < f.mask.cols; ++u)
+        if (dropped[row[u]]) row[u] = 0;
+    }
+  }
+}
 }  // namespace
 
 void RgbdCameraConfig::validate() const {
@@ -154,54 +208,8 @@ void RgbdCamera::render(const Eigen::Isometry3d& T_world_camera, std::uint64_t f
   f.confidence.clear();
   f.depth_scale = config_.depth_scale;
   f.T_world_camera = T_world_camera;
-  f.depth.create(t.depth.size(), CV_16UC1);
-  const auto& table = normalTable();
-  const std::uint64_t noise_key = streamKey(config_.seed, frame_index, kDepthNoise);
-  for (int v = 0; v < t.depth.rows; ++v) {
-    const float* z_row = t.depth.ptr<float>(v);
-    const std::uint8_t* g_row = t.glass.ptr<std::uint8_t>(v);
-    std::uint16_t* out = f.depth.ptr<std::uint16_t>(v);
-    for (int u = 0; u < t.depth.cols; ++u) {
-      double z = z_row[u];
-      if (!validDepth(z, g_row[u] != 0, config_)) {
-        out[u] = 0;
-        continue;
-      }
-      if (config_.depth_noise) {
-        const auto pixel = static_cast<std::uint64_t>(v) * static_cast<std::uint64_t>(t.depth.cols) +
-                           static_cast<std::uint64_t>(u);
-        z += (config_.sigma_constant + config_.sigma_quadratic * z * z) * table[mix(noise_key + pixel) >> 48];
-      }
-      const double q = z * config_.depth_scale + 0.5;  // round half up; q < 1 is invalid anyway
-      out[u] = q >= 1 && q < 65535.5 ? static_cast<std::uint16_t>(q) : 0;
-    }
-  }
-
-  // Labels are pane indices + 1, so presence is a flag per pane.
-  const std::size_t n_panes = raycaster_.panes().size();
-  std::vector<std::uint8_t> present(n_panes + 1, 0), dropped(n_panes + 1, 0);
-  for (int v = 0; v < f.mask.rows; ++v) {
-    const auto* row = f.mask.ptr<std::uint16_t>(v);
-    for (int u = 0; u < f.mask.cols; ++u) present[row[u]] = 1;
-  }
-  bool any_dropped = false;
-  const std::uint64_t drop_key = streamKey(config_.seed, frame_index, kDropout);
-  for (std::size_t label = 1; label <= n_panes; ++label) {
-    if (!present[label]) continue;
-    if (config_.mask_dropout > 0 && uniform01(mix(drop_key + label)) < config_.mask_dropout) {
-      dropped[label] = 1;
-      any_dropped = true;
-    } else {
-      f.confidence[static_cast<int>(label)] = raycaster_.panes()[label - 1].confidence;
-    }
-  }
-  if (any_dropped) {
-    for (int v = 0; v < f.mask.rows; ++v) {
-      auto* row = f.mask.ptr<std::uint16_t>(v);
-      for (int u = 0; u < f.mask.cols; ++u)
-        if (dropped[row[u]]) row[u] = 0;
-    }
-  }
+  quantiseDepth(t, config_, streamKey(config_.seed, frame_index, kDepthNoise), f.depth);
+  dropMasks(raycaster_, config_, streamKey(config_.seed, frame_index, kDropout), f);
 }
 
 cv::Mat RgbdCamera::renderTrueDepth(const Eigen::Isometry3d& T_world_camera) const {

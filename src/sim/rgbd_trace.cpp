@@ -114,6 +114,215 @@ std::vector<int> binItems(const std::vector<T>& items, GetVerts verts, GetEdges 
   });
   return order;
 }
+
+// Panes are bounded by their vertex ring: edge k joins vertex k to k + 1.
+std::vector<int> binPanes(const std::vector<PanePrimitive>& panes, const Eigen::Matrix3d& Rt,
+                          const Eigen::Vector3d& o, const PinholeIntrinsics& K, std::vector<Footprint>& pfp) {
+  std::vector<std::vector<std::array<int, 2>>> rings(panes.size());
+  for (std::size_t i = 0; i < panes.size(); ++i) {
+    const int n = static_cast<int>(panes[i].vertices.size());
+    for (int k = 0; k < n; ++k) rings[i].push_back({k, (k + 1) % n});
+  }
+  return binItems(
+      panes, [](const PanePrimitive& p) { return p.vertices; },
+      [&](const PanePrimitive& p) {
+        const auto& r = rings[static_cast<std::size_t>(&p - panes.data())];
+        return std::make_pair(r.data(), r.size());
+      },
+      Rt, o, K, pfp);
+}
+
+// The solids relative to camera origin o, with their faces shaded for this frame's lights.
+std::vector<FrameSolid> frameSolids(const std::vector<ConvexSolid>& solids, const std::vector<Footprint>& sfp,
+                                    const Eigen::Vector3d& o, const TraceStyle& style) {
+  const Eigen::Vector3d key = style.light.normalized(), fill = style.fill_light.normalized();
+  const auto shade = [&](const Eigen::Vector3d& n) {  // ambient + key + fill, Lambertian
+    return 0.35 + 0.5 * std::max(0.0, n.dot(key)) + 0.15 * std::max(0.0, n.dot(fill));
+  };
+  std::vector<FrameSolid> fs(solids.size());
+  for (std::size_t i = 0; i < solids.size(); ++i) {
+    const ConvexSolid& s = solids[i];
+    fs[i].solid = &s;
+    fs[i].zmin = sfp[i].zmin;
+    fs[i].axis_aligned = s.axis_aligned;
+    for (int k = 0; k < 6; ++k) {
+      const Eigen::Vector3d n = s.axis_aligned
+                                    ? Eigen::Vector3d((k % 2 ? 1.0 : -1.0) * Eigen::Vector3d::Unit(k / 2))
+                                    : s.normals[static_cast<std::size_t>(k)];
+      fs[i].face_color[static_cast<std::size_t>(k)] = (s.color * shade(n)).cast<float>();
+    }
+    fs[i].inside_color = (s.color * shade(Eigen::Vector3d::Zero())).cast<float>();
+    for (int a = 0; a < 3; ++a) fs[i].lo[a] = s.aabb.min()[a] - o[a], fs[i].hi[a] = s.aabb.max()[a] - o[a];
+    for (int k = 0; k < 6; ++k)
+      fs[i].dist[static_cast<std::size_t>(k)] =
+          s.normals[static_cast<std::size_t>(k)].dot(o) + s.offsets[static_cast<std::size_t>(k)];
+  }
+  return fs;
+}
+
+std::vector<FramePane> framePanes(const std::vector<PanePrimitive>& panes, const std::vector<Footprint>& pfp,
+                                  const Eigen::Vector3d& o) {
+  std::vector<FramePane> fpn(panes.size());
+  for (std::size_t i = 0; i < panes.size(); ++i) {
+    const PanePrimitive& p = panes[i];
+    fpn[i].pane = &p;
+    fpn[i].zmin = pfp[i].zmin;
+    fpn[i].dist = p.normal.dot(o) + p.offset;
+    fpn[i].ou = (o - p.plane_frame.origin).dot(p.plane_frame.u);
+    fpn[i].ov = (o - p.plane_frame.origin).dot(p.plane_frame.v);
+  }
+  return fpn;
+}
+
+struct SolidHit {
+  double best;            // ray parameter of the nearest solid, inf if none
+  const FrameSolid* hit;  // that solid
+  int face;               // axis-aligned: 2·axis + (d[axis] < 0); general: face index; −1 inside
+};
+
+// The nearest of a tile's ns solids `sl` (nearest first) along direction d. Called once per pixel:
+// the helpers below are single-use, so the compiler inlines them into the tile loop.
+inline SolidHit nearestSolid(const FrameSolid* fs, const int* sl, int ns, const Eigen::Vector3d& d) {
+  const double inf = std::numeric_limits<double>::infinity();
+  // Inverse direction once per pixel; a zero component becomes a huge finite one, so the slab
+  // test still gives the right answer for rays parallel to a face.
+  const double inv[3] = {1.0 / (d.x() != 0.0 ? d.x() : 1e-300), 1.0 / (d.y() != 0.0 ? d.y() : 1e-300),
+                         1.0 / (d.z() != 0.0 ? d.z() : 1e-300)};
+  double best = inf;
+  const FrameSolid* hit = nullptr;
+  int hit_face = -1;
+  for (int k = 0; k < ns; ++k) {
+    const FrameSolid& f = fs[static_cast<std::size_t>(sl[k])];
+    if (f.zmin >= best) break;
+    if (f.axis_aligned) {
+      double tn = -inf, tf = inf;
+      int axis = -1;
+      for (int a = 0; a < 3; ++a) {
+        const double t1 = f.lo[a] * inv[a], t2 = f.hi[a] * inv[a];
+        const double near_t = std::min(t1, t2), far_t = std::max(t1, t2);
+        if (near_t > tn) tn = near_t, axis = a;
+        tf = std::min(tf, far_t);
+      }
+      if (tn > tf || tf <= 0) continue;
+      const double t = std::max(tn, 0.0);
+      if (t >= best) continue;
+      best = t;
+      hit = &f;
+      hit_face = tn > 0 ? 2 * axis + (d[axis] < 0 ? 1 : 0) : -1;
+    } else {
+      // General convex solid: clip the ray against its 6 faces (dist = n·o + offset per face).
+      double tn = 0.0, tf = best;
+      int face = -1;
+      bool miss = false;
+      for (std::size_t k2 = 0; k2 < 6 && !miss; ++k2) {
+        const double denom = f.solid->normals[k2].dot(d);
+        const double dist = f.dist[k2];
+        if (denom == 0.0) {
+          miss = dist > 0;
+        } else if (denom < 0) {
+          const double t = -dist / denom;
+          if (t > tn) tn = t, face = static_cast<int>(k2);
+        } else {
+          tf = std::min(tf, -dist / denom);
+        }
+        miss = miss || tn > tf;
+      }
+      if (miss || tn >= best) continue;
+      best = tn;
+      hit = &f;
+      hit_face = face;
+    }
+  }
+  return {best, hit, hit_face};
+}
+
+struct PaneHit {
+  int label = 0;          // nearest pane in front of the solid (index + 1), 0 none
+  int glass_crossed = 0;  // real glass panes in front of the solid
+};
+
+// The panes of a tile's np panes `pl` (nearest first) that direction d crosses before ray parameter best.
+inline PaneHit panesInFront(const FramePane* fpn, const int* pl, int np, const Eigen::Vector3d& d,
+                            double best) {
+  PaneHit h;
+  double pane_t = best;
+  for (int k = 0; k < np; ++k) {
+    const FramePane& p = fpn[static_cast<std::size_t>(pl[k])];
+    if (p.zmin >= best) break;
+    const double denom = p.pane->normal.dot(d);
+    if (denom == 0.0) continue;
+    const double t = -p.dist / denom;
+    if (!(t > 0 && t < best)) continue;
+    const double x = p.ou + t * d.dot(p.pane->plane_frame.u);
+    const double y = p.ov + t * d.dot(p.pane->plane_frame.v);
+    if (!p.pane->contains2d(x, y)) continue;
+    if (p.pane->glass) ++h.glass_crossed;
+    if (t < pane_t) pane_t = t, h.label = p.pane->index + 1;
+  }
+  return h;
+}
+
+// Everything the pixels of one frame share.
+struct FrameView {
+  Eigen::Matrix3d R;
+  const FrameSolid* fs;
+  const FramePane* fpn;
+  const TileBins& sbins;
+  const TileBins& pbins;
+  std::vector<double> xs, ys;  // normalised image coordinates per column and row
+  Eigen::Vector3f background, tint;
+  float keep;  // share of the colour behind a glass pane kept [-]
+  bool shade;
+  int W, H;
+};
+
+inline cv::Vec3b pixelColor(const FrameView& f, const SolidHit& s, int glass_crossed) {
+  Eigen::Vector3f c = f.background;
+  if (s.hit) {
+    c = s.face >= 0 ? s.hit->face_color[static_cast<std::size_t>(s.face)] : s.hit->inside_color;
+    c *= static_cast<float>(1.0 / (1.0 + 0.04 * s.best));  // faint depth cue
+  }
+  for (int g = 0; g < glass_crossed; ++g) c = f.keep * c + f.tint;
+  const auto byte = [](float x) {
+    return static_cast<std::uint8_t>(std::clamp(x * 255.0f + 0.5f, 0.0f, 255.0f));
+  };
+  return cv::Vec3b(byte(c.z()), byte(c.y()), byte(c.x()));
+}
+
+void traceTile(const FrameView& f, int tx, int ty, TraceOutput& out) {
+  const double inf = std::numeric_limits<double>::infinity();
+  // Locals, not loads through `f`: the byte stores below may alias anything as far as the compiler knows.
+  const Eigen::Matrix3d R = f.R;
+  const FrameSolid* const fs = f.fs;
+  const FramePane* const fpn = f.fpn;
+  const double* const xs = f.xs.data();
+  const double* const ys = f.ys.data();
+  const int W = f.W, H = f.H;
+  const bool shade = f.shade;
+  const auto tile = static_cast<std::size_t>(ty * f.sbins.tiles_x + tx);
+  const int* sl = f.sbins.items.data() + f.sbins.start[tile];
+  const int ns = f.sbins.start[tile + 1] - f.sbins.start[tile];
+  const int* pl = f.pbins.items.data() + f.pbins.start[tile];
+  const int np = f.pbins.start[tile + 1] - f.pbins.start[tile];
+  for (int v = ty * kTile; v < std::min(H, (ty + 1) * kTile); ++v) {
+    auto* drow = out.depth.ptr<float>(v);
+    auto* grow = out.glass.ptr<std::uint8_t>(v);
+    auto* lrow = out.labels.ptr<std::uint16_t>(v);
+    auto* crow = shade ? out.rgb.ptr<cv::Vec3b>(v) : nullptr;
+    const Eigen::Vector3d row_dir = R.col(2) + R.col(1) * ys[v];
+    for (int u = tx * kTile; u < std::min(W, (tx + 1) * kTile); ++u) {
+      const Eigen::Vector3d d = row_dir + R.col(0) * xs[u];
+      const SolidHit s = nearestSolid(fs, sl, ns, d);
+      const PaneHit p = panesInFront(fpn, pl, np, d, s.best);
+      drow[u] = s.best < inf ? static_cast<float>(s.best) : 0.0f;
+      grow[u] = p.glass_crossed > 0;
+      lrow[u] = static_cast<std::uint16_t>(p.label);
+      if (!crow) continue;
+      crow[u] = pixelColor(f, s, p.glass_crossed);
+    }
+  }
+}
+
 }  // namespace
 
 void traceScene(const SceneRaycaster& rc, const PinholeIntrinsics& K, const Eigen::Isometry3d& T,
@@ -137,158 +346,30 @@ void traceScene(const SceneRaycaster& rc, const PinholeIntrinsics& K, const Eige
   const auto solid_order = binItems(
       solids, [](const ConvexSolid& s) { return s.vertices; },
       [](const ConvexSolid&) { return std::make_pair(kBoxEdges, std::size_t{12}); }, Rt, o, K, sfp);
-  std::vector<std::vector<std::array<int, 2>>> rings(panes.size());
-  for (std::size_t i = 0; i < panes.size(); ++i) {
-    const int n = static_cast<int>(panes[i].vertices.size());
-    for (int k = 0; k < n; ++k) rings[i].push_back({k, (k + 1) % n});
-  }
-  const auto pane_order = binItems(
-      panes, [](const PanePrimitive& p) { return p.vertices; },
-      [&](const PanePrimitive& p) {
-        const auto& r = rings[static_cast<std::size_t>(&p - panes.data())];
-        return std::make_pair(r.data(), r.size());
-      },
-      Rt, o, K, pfp);
+  const auto pane_order = binPanes(panes, Rt, o, K, pfp);
   TileBins sbins, pbins;
   sbins.build(sfp, solid_order, W, H);
   pbins.build(pfp, pane_order, W, H);
 
-  const Eigen::Vector3d key = style.light.normalized(), fill = style.fill_light.normalized();
-  const auto shade = [&](const Eigen::Vector3d& n) {  // ambient + key + fill, Lambertian
-    return 0.35 + 0.5 * std::max(0.0, n.dot(key)) + 0.15 * std::max(0.0, n.dot(fill));
-  };
-  std::vector<FrameSolid> fs(solids.size());
-  for (std::size_t i = 0; i < solids.size(); ++i) {
-    const ConvexSolid& s = solids[i];
-    fs[i].solid = &s;
-    fs[i].zmin = sfp[i].zmin;
-    fs[i].axis_aligned = s.axis_aligned;
-    for (int k = 0; k < 6; ++k) {
-      const Eigen::Vector3d n = s.axis_aligned
-                                    ? Eigen::Vector3d((k % 2 ? 1.0 : -1.0) * Eigen::Vector3d::Unit(k / 2))
-                                    : s.normals[static_cast<std::size_t>(k)];
-      fs[i].face_color[static_cast<std::size_t>(k)] = (s.color * shade(n)).cast<float>();
-    }
-    fs[i].inside_color = (s.color * shade(Eigen::Vector3d::Zero())).cast<float>();
-    for (int a = 0; a < 3; ++a) fs[i].lo[a] = s.aabb.min()[a] - o[a], fs[i].hi[a] = s.aabb.max()[a] - o[a];
-    for (int k = 0; k < 6; ++k)
-      fs[i].dist[static_cast<std::size_t>(k)] =
-          s.normals[static_cast<std::size_t>(k)].dot(o) + s.offsets[static_cast<std::size_t>(k)];
-  }
-  std::vector<FramePane> fpn(panes.size());
-  for (std::size_t i = 0; i < panes.size(); ++i) {
-    const PanePrimitive& p = panes[i];
-    fpn[i].pane = &p;
-    fpn[i].zmin = pfp[i].zmin;
-    fpn[i].dist = p.normal.dot(o) + p.offset;
-    fpn[i].ou = (o - p.plane_frame.origin).dot(p.plane_frame.u);
-    fpn[i].ov = (o - p.plane_frame.origin).dot(p.plane_frame.v);
-  }
-
-  std::vector<double> xs(static_cast<std::size_t>(W)), ys(static_cast<std::size_t>(H));
-  for (int u = 0; u < W; ++u) xs[static_cast<std::size_t>(u)] = (u - K.cx) / K.fx;
-  for (int v = 0; v < H; ++v) ys[static_cast<std::size_t>(v)] = (v - K.cy) / K.fy;
-  const double inf = std::numeric_limits<double>::infinity();
-  const Eigen::Vector3f background = style.background.cast<float>();
-  const auto keep = static_cast<float>(1.0 - style.glass_tint);
-  const Eigen::Vector3f tint = (style.glass_tint * style.tint).cast<float>();
-
+  const std::vector<FrameSolid> fs = frameSolids(solids, sfp, o, style);
+  const std::vector<FramePane> fpn = framePanes(panes, pfp, o);
+  FrameView view{R,
+                 fs.data(),
+                 fpn.data(),
+                 sbins,
+                 pbins,
+                 std::vector<double>(static_cast<std::size_t>(W)),
+                 std::vector<double>(static_cast<std::size_t>(H)),
+                 style.background.cast<float>(),
+                 (style.glass_tint * style.tint).cast<float>(),
+                 static_cast<float>(1.0 - style.glass_tint),
+                 style.shade,
+                 W,
+                 H};
+  for (int u = 0; u < W; ++u) view.xs[static_cast<std::size_t>(u)] = (u - K.cx) / K.fx;
+  for (int v = 0; v < H; ++v) view.ys[static_cast<std::size_t>(v)] = (v - K.cy) / K.fy;
   for (int ty = 0; ty < sbins.tiles_y; ++ty)
-    for (int tx = 0; tx < sbins.tiles_x; ++tx) {
-      const auto tile = static_cast<std::size_t>(ty * sbins.tiles_x + tx);
-      const int* sl = sbins.items.data() + sbins.start[tile];
-      const int ns = sbins.start[tile + 1] - sbins.start[tile];
-      const int* pl = pbins.items.data() + pbins.start[tile];
-      const int np = pbins.start[tile + 1] - pbins.start[tile];
-      for (int v = ty * kTile; v < std::min(H, (ty + 1) * kTile); ++v) {
-        auto* drow = out.depth.ptr<float>(v);
-        auto* grow = out.glass.ptr<std::uint8_t>(v);
-        auto* lrow = out.labels.ptr<std::uint16_t>(v);
-        auto* crow = style.shade ? out.rgb.ptr<cv::Vec3b>(v) : nullptr;
-        const Eigen::Vector3d row_dir = R.col(2) + R.col(1) * ys[static_cast<std::size_t>(v)];
-        for (int u = tx * kTile; u < std::min(W, (tx + 1) * kTile); ++u) {
-          const Eigen::Vector3d d = row_dir + R.col(0) * xs[static_cast<std::size_t>(u)];
-          // Inverse direction once per pixel; a zero component becomes a huge finite one, so the slab
-          // test still gives the right answer for rays parallel to a face.
-          const double inv[3] = {1.0 / (d.x() != 0.0 ? d.x() : 1e-300), 1.0 / (d.y() != 0.0 ? d.y() : 1e-300),
-                                 1.0 / (d.z() != 0.0 ? d.z() : 1e-300)};
-          double best = inf;
-          const FrameSolid* hit = nullptr;
-          int hit_face = -1;  // axis-aligned: 2·axis + (d[axis] < 0); general: face index; −1 inside
-          for (int k = 0; k < ns; ++k) {
-            const FrameSolid& f = fs[static_cast<std::size_t>(sl[k])];
-            if (f.zmin >= best) break;
-            if (f.axis_aligned) {
-              double tn = -inf, tf = inf;
-              int axis = -1;
-              for (int a = 0; a < 3; ++a) {
-                const double t1 = f.lo[a] * inv[a], t2 = f.hi[a] * inv[a];
-                const double near_t = std::min(t1, t2), far_t = std::max(t1, t2);
-                if (near_t > tn) tn = near_t, axis = a;
-                tf = std::min(tf, far_t);
-              }
-              if (tn > tf || tf <= 0) continue;
-              const double t = std::max(tn, 0.0);
-              if (t >= best) continue;
-              best = t;
-              hit = &f;
-              hit_face = tn > 0 ? 2 * axis + (d[axis] < 0 ? 1 : 0) : -1;
-            } else {
-              // General convex solid: clip the ray against its 6 faces (dist = n·o + offset per face).
-              double tn = 0.0, tf = best;
-              int face = -1;
-              bool miss = false;
-              for (std::size_t k2 = 0; k2 < 6 && !miss; ++k2) {
-                const double denom = f.solid->normals[k2].dot(d);
-                const double dist = f.dist[k2];
-                if (denom == 0.0) {
-                  miss = dist > 0;
-                } else if (denom < 0) {
-                  const double t = -dist / denom;
-                  if (t > tn) tn = t, face = static_cast<int>(k2);
-                } else {
-                  tf = std::min(tf, -dist / denom);
-                }
-                miss = miss || tn > tf;
-              }
-              if (miss || tn >= best) continue;
-              best = tn;
-              hit = &f;
-              hit_face = face;
-            }
-          }
-          double pane_t = best;
-          int label = 0, glass_crossed = 0;
-          for (int k = 0; k < np; ++k) {
-            const FramePane& p = fpn[static_cast<std::size_t>(pl[k])];
-            if (p.zmin >= best) break;
-            const double denom = p.pane->normal.dot(d);
-            if (denom == 0.0) continue;
-            const double t = -p.dist / denom;
-            if (!(t > 0 && t < best)) continue;
-            const double x = p.ou + t * d.dot(p.pane->plane_frame.u);
-            const double y = p.ov + t * d.dot(p.pane->plane_frame.v);
-            if (!p.pane->contains2d(x, y)) continue;
-            if (p.pane->glass) ++glass_crossed;
-            if (t < pane_t) pane_t = t, label = p.pane->index + 1;
-          }
-          drow[u] = best < inf ? static_cast<float>(best) : 0.0f;
-          grow[u] = glass_crossed > 0;
-          lrow[u] = static_cast<std::uint16_t>(label);
-          if (!crow) continue;
-          Eigen::Vector3f c = background;
-          if (hit) {
-            c = hit_face >= 0 ? hit->face_color[static_cast<std::size_t>(hit_face)] : hit->inside_color;
-            c *= static_cast<float>(1.0 / (1.0 + 0.04 * best));  // faint depth cue
-          }
-          for (int g = 0; g < glass_crossed; ++g) c = keep * c + tint;
-          const auto byte = [](float x) {
-            return static_cast<std::uint8_t>(std::clamp(x * 255.0f + 0.5f, 0.0f, 255.0f));
-          };
-          crow[u] = cv::Vec3b(byte(c.z()), byte(c.y()), byte(c.x()));
-        }
-      }
-    }
+    for (int tx = 0; tx < sbins.tiles_x; ++tx) traceTile(view, tx, ty, out);
 }
 
 }  // namespace glassnav::sim_detail

@@ -1,4 +1,4 @@
-// The soak's hard scene families (random_scene.hpp) and the ground-truth reachability that keeps them fair.
+// The soak's hard scene families (random_scene.hpp); scene_reachability.cpp keeps them fair.
 #include "scene_families.hpp"
 
 #include "glassnav/error.hpp"
@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <random>
 
 namespace glassnav {
@@ -43,77 +42,6 @@ SceneFamily sceneFamilyFromString(const std::string& text) {
     names += toString(f);
   }
   fail("unknown scene family '", text, "' (known: ", names, ")");
-}
-
-std::vector<bool> reachableGoals(const Scene& scene, double clearance, double resolution) {
-  require(std::isfinite(clearance) && clearance > 0, "reachableGoals: clearance", clearance, "must be > 0 m");
-  require(std::isfinite(resolution) && resolution > 0, "reachableGoals: resolution", resolution,
-          "must be > 0 m");
-  const SceneTruth truth(scene);
-  const Eigen::Vector3d lo = scene.bounds.min(), extent = scene.bounds.sizes();
-  Eigen::Vector3i n;
-  for (int a = 0; a < 3; ++a) n[a] = std::max(1, static_cast<int>(std::ceil(extent[a] / resolution)));
-  const Eigen::Vector3d step = extent.cwiseQuotient(n.cast<double>());  // ≤ resolution on every axis
-  const long cells = static_cast<long>(n.x()) * n.y() * n.z();
-  if (cells > 50'000'000L)
-    fail("reachableGoals: ", cells, " cells; use a coarser resolution than ", resolution, " m");
-  const auto index = [&](const Eigen::Vector3i& c) {
-    return (static_cast<long>(c.z()) * n.y() + c.y()) * n.x() + c.x();
-  };
-  const auto centre = [&](const Eigen::Vector3i& c) {
-    return Eigen::Vector3d(lo + (c.cast<double>().array() + 0.5).matrix().cwiseProduct(step));
-  };
-  const auto clear = [&](const Eigen::Vector3d& p) { return !truth.nearestObstacle(p, clearance).hit(); };
-  std::vector<signed char> state(static_cast<std::size_t>(cells), -1);  // -1 unknown, 0 blocked, 1 free
-  std::vector<bool> visited(static_cast<std::size_t>(cells), false);
-  const auto isFree = [&](const Eigen::Vector3i& c) {
-    signed char& s = state[static_cast<std::size_t>(index(c))];
-    if (s < 0) s = clear(centre(c)) ? 1 : 0;
-    return s == 1;
-  };
-  const auto inGrid = [&](const Eigen::Vector3i& c) {
-    return (c.array() >= 0).all() && (c.array() < n.array()).all();
-  };
-  // The free centres within `resolution` of p (p itself clear): where a point joins the grid.
-  const auto near = [&](const Eigen::Vector3d& p) {
-    std::vector<Eigen::Vector3i> out;
-    const Eigen::Vector3i c0 = ((p - lo).cwiseQuotient(step)).array().floor().cast<int>();
-    for (int dz = -2; dz <= 2; ++dz)
-      for (int dy = -2; dy <= 2; ++dy)
-        for (int dx = -2; dx <= 2; ++dx) {
-          const Eigen::Vector3i c = c0 + Eigen::Vector3i(dx, dy, dz);
-          if (inGrid(c) && (centre(c) - p).norm() <= resolution && isFree(c)) out.push_back(c);
-        }
-    return out;
-  };
-  std::deque<Eigen::Vector3i> queue;
-  if (clear(scene.start))
-    for (const auto& c : near(scene.start)) {
-      visited[static_cast<std::size_t>(index(c))] = true;
-      queue.push_back(c);
-    }
-  while (!queue.empty()) {
-    const Eigen::Vector3i c = queue.front();
-    queue.pop_front();
-    for (int a = 0; a < 3; ++a)
-      for (int sgn = -1; sgn <= 1; sgn += 2) {
-        Eigen::Vector3i m = c;
-        m[a] += sgn;
-        if (!inGrid(m)) continue;
-        const std::size_t i = static_cast<std::size_t>(index(m));
-        if (visited[i] || !isFree(m)) continue;
-        visited[i] = true;
-        queue.push_back(m);
-      }
-  }
-  std::vector<bool> out;
-  for (const Eigen::Vector3d& g : scene.goals) {
-    bool reached = false;
-    if (clear(g))
-      for (const auto& c : near(g)) reached = reached || visited[static_cast<std::size_t>(index(c))];
-    out.push_back(reached);
-  }
-  return out;
 }
 
 namespace sim_detail {
