@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
 namespace glassnav {
 
@@ -89,29 +90,25 @@ double behindShare(const cv::Mat& mask, const cv::Rect& box, const cv::Mat& dept
   return total > 0 ? static_cast<double>(behind) / static_cast<double>(total) : 0.0;
 }
 
-}  // namespace
-
-std::vector<GlassInstance> DepthCueSegmenter::segment(const RgbdFrame& frame) {
-  checkDepthImage(frame.depth, intrinsics_, "DepthCueSegmenter");
-  if (frame.depth.type() == CV_16UC1 && !(std::isfinite(frame.depth_scale) && frame.depth_scale > 0))
-    fail("DepthCueSegmenter: frame depth_scale must be > 0 (got ", frame.depth_scale, ")");
-  ++stats_.frames;
+// Depth in metres as float, with out-of-range and non-finite depth invalid (0).
+cv::Mat metricDepth(const RgbdFrame& frame, const DepthCueConfig& c) {
   cv::Mat z;
   if (frame.depth.type() == CV_16UC1)
     frame.depth.convertTo(z, CV_32F, 1.0 / frame.depth_scale);
   else
     z = frame.depth.clone();
-  // Out of range and non-finite depth is invalid (0).
-  cv::Mat bad = (z < config_.min_depth) | (z > config_.max_depth) | (z != z);
+  cv::Mat bad = (z < c.min_depth) | (z > c.max_depth) | (z != z);
   z.setTo(0, bad);
+  return z;
+}
 
-  const DepthPieces pieces = splitDepth(z, config_.jump_threshold, config_.jump_threshold_rel,
-                                        config_.max_depth - config_.range_margin);
+// Per piece: whether enough of its boundary is nearer than it (a frame around it).
+std::vector<char> enclosedPieces(const DepthPieces& pieces, const DepthCueConfig& c) {
   const size_t n = pieces.pieces.size();
   std::vector<char> enclosed(n, 0);
   for (size_t i = 0; i < n; ++i) {
     const DepthPiece& p = pieces.pieces[i];
-    enclosed[i] = p.boundary > 0 && p.nearer >= config_.min_enclosure * p.boundary;
+    enclosed[i] = p.boundary > 0 && p.nearer >= c.min_enclosure * p.boundary;
   }
   // Invalid depth seen through glass (sky, out of range) also borders the far background behind the same
   // glass, which is not nearer: judged without its enclosed neighbours, it is enclosed by the frame.
@@ -126,22 +123,29 @@ std::vector<GlassInstance> DepthCueSegmenter::segment(const RgbdFrame& frame) {
   for (size_t i = 0; i < n; ++i) {
     const DepthPiece& p = pieces.pieces[i];
     if (enclosed[i] || !p.invalid || open_boundary[i] == 0) continue;
-    joined[i] = open_nearer[i] >= config_.min_enclosure * open_boundary[i] &&
-                open_nearer[i] >= config_.min_frame_evidence * p.boundary;
+    joined[i] = open_nearer[i] >= c.min_enclosure * open_boundary[i] &&
+                open_nearer[i] >= c.min_frame_evidence * p.boundary;
   }
-  enclosed.swap(joined);
+  return joined;
+}
+
+struct Region {
+  int pixels = 0;
+  long boundary = 0, nearer = 0;
+  cv::Rect box;
+};
+
+// Linked enclosed pieces form one region; region_of maps each piece to its region (-1 none).
+std::vector<Region> groupRegions(const DepthPieces& pieces, const std::vector<char>& enclosed,
+                                 std::vector<int>& region_of) {
+  const size_t n = pieces.pieces.size();
   UnionFindSmall groups(n);
   for (const auto& l : pieces.links)
     if (enclosed[static_cast<size_t>(l.a)] && enclosed[static_cast<size_t>(l.b)]) {
       const int ra = groups.find(l.a), rb = groups.find(l.b);
       if (ra != rb) groups.parent[static_cast<size_t>(std::max(ra, rb))] = std::min(ra, rb);
     }
-  struct Region {
-    int pixels = 0;
-    long boundary = 0, nearer = 0;
-    cv::Rect box;
-  };
-  std::vector<int> region_of(n, -1);
+  region_of.assign(n, -1);
   std::vector<Region> regions;
   for (size_t i = 0; i < n; ++i) {
     if (!enclosed[i]) continue;
@@ -158,6 +162,60 @@ std::vector<GlassInstance> DepthCueSegmenter::segment(const RgbdFrame& frame) {
     reg.nearer += pieces.pieces[i].nearer;
     reg.box |= pieces.pieces[i].box;
   }
+  return regions;
+}
+
+// Region r's mask (holes filled) and bounding box into inst.
+void regionMask(const Region& reg, int r, const DepthPieces& pieces, const std::vector<int>& region_of,
+                cv::Size size, GlassInstance& inst) {
+  inst.mask = cv::Mat::zeros(size, CV_8UC1);
+  for (int v = reg.box.y; v < reg.box.y + reg.box.height; ++v) {
+    const int* lab = pieces.labels.ptr<int>(v);
+    std::uint8_t* m = inst.mask.ptr<std::uint8_t>(v);
+    for (int u = reg.box.x; u < reg.box.x + reg.box.width; ++u)
+      if (region_of[static_cast<size_t>(lab[u])] == r) m[u] = 255;
+  }
+  // Fill holes: whatever the region surrounds is behind the same glass.
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(inst.mask(reg.box).clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE,
+                   reg.box.tl());
+  cv::drawContours(inst.mask, contours, -1, cv::Scalar(255), cv::FILLED);
+  inst.box = cv::boundingRect(inst.mask(reg.box)) + reg.box.tl();
+}
+
+// The candidate's confidence where its ring is a valid plane with enough of the region behind it;
+// nullopt where it is rejected.
+std::optional<double> candidateConfidence(const GlassInstance& inst, const Region& reg, const cv::Mat& z,
+                                          const DepthView& view, const PinholeIntrinsics& k,
+                                          const DepthCueConfig& c) {
+  const Ring ring = maskRing(inst.mask, inst.box, c.ring_width, view, k, {}, 3000);
+  const double valid_share =
+      ring.ring_pixels > 0 ? static_cast<double>(ring.valid_pixels) / ring.ring_pixels : 0.0;
+  if (valid_share < c.min_ring_valid || ring.points.size() < 3) return std::nullopt;
+  const PlaneFit fit = fitRingPlane(ring.points, c.ransac, c.inlier_threshold_quadratic);
+  if (!fit.ok() || fit.inlier_ratio < c.min_inlier_ratio) return std::nullopt;
+  Plane plane = fit.plane;
+  if (plane.offset < 0) plane = plane.flipped();
+  const double behind = behindShare(inst.mask, inst.box, z, plane, k, c.behind_margin);
+  if (behind < c.min_behind_share) return std::nullopt;
+  const double enclosure =
+      reg.boundary > 0 ? static_cast<double>(reg.nearer) / static_cast<double>(reg.boundary) : 0;
+  return (enclosure + fit.inlier_ratio + behind) / 3.0;
+}
+
+}  // namespace
+
+std::vector<GlassInstance> DepthCueSegmenter::segment(const RgbdFrame& frame) {
+  checkDepthImage(frame.depth, intrinsics_, "DepthCueSegmenter");
+  if (frame.depth.type() == CV_16UC1 && !(std::isfinite(frame.depth_scale) && frame.depth_scale > 0))
+    fail("DepthCueSegmenter: frame depth_scale must be > 0 (got ", frame.depth_scale, ")");
+  ++stats_.frames;
+  const cv::Mat z = metricDepth(frame, config_);
+  const DepthPieces pieces = splitDepth(z, config_.jump_threshold, config_.jump_threshold_rel,
+                                        config_.max_depth - config_.range_margin);
+  const std::vector<char> enclosed = enclosedPieces(pieces, config_);
+  std::vector<int> region_of;
+  const std::vector<Region> regions = groupRegions(pieces, enclosed, region_of);
 
   const DepthView view{z, 1.0, config_.min_depth, config_.max_depth};
   std::vector<GlassInstance> out;
@@ -165,42 +223,13 @@ std::vector<GlassInstance> DepthCueSegmenter::segment(const RgbdFrame& frame) {
     const Region& reg = regions[r];
     if (reg.pixels < config_.min_region_pixels) continue;  // noise-sized pieces are not candidates
     GlassInstance inst;
-    inst.mask = cv::Mat::zeros(z.size(), CV_8UC1);
-    for (int v = reg.box.y; v < reg.box.y + reg.box.height; ++v) {
-      const int* lab = pieces.labels.ptr<int>(v);
-      std::uint8_t* m = inst.mask.ptr<std::uint8_t>(v);
-      for (int u = reg.box.x; u < reg.box.x + reg.box.width; ++u)
-        if (region_of[static_cast<size_t>(lab[u])] == static_cast<int>(r)) m[u] = 255;
-    }
-    // Fill holes: whatever the region surrounds is behind the same glass.
-    std::vector<std::vector<cv::Point>> contours;
-    cv::findContours(inst.mask(reg.box).clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE,
-                     reg.box.tl());
-    cv::drawContours(inst.mask, contours, -1, cv::Scalar(255), cv::FILLED);
-    inst.box = cv::boundingRect(inst.mask(reg.box)) + reg.box.tl();
-
-    const Ring ring = maskRing(inst.mask, inst.box, config_.ring_width, view, intrinsics_, {}, 3000);
-    const double valid_share =
-        ring.ring_pixels > 0 ? static_cast<double>(ring.valid_pixels) / ring.ring_pixels : 0.0;
-    if (valid_share < config_.min_ring_valid || ring.points.size() < 3) {
+    regionMask(reg, static_cast<int>(r), pieces, region_of, z.size(), inst);
+    const std::optional<double> confidence = candidateConfidence(inst, reg, z, view, intrinsics_, config_);
+    if (!confidence) {
       ++stats_.rejected_candidates;
       continue;
     }
-    const PlaneFit fit = fitRingPlane(ring.points, config_.ransac, config_.inlier_threshold_quadratic);
-    if (!fit.ok() || fit.inlier_ratio < config_.min_inlier_ratio) {
-      ++stats_.rejected_candidates;
-      continue;
-    }
-    Plane plane = fit.plane;
-    if (plane.offset < 0) plane = plane.flipped();
-    const double behind = behindShare(inst.mask, inst.box, z, plane, intrinsics_, config_.behind_margin);
-    if (behind < config_.min_behind_share) {
-      ++stats_.rejected_candidates;
-      continue;
-    }
-    const double enclosure =
-        reg.boundary > 0 ? static_cast<double>(reg.nearer) / static_cast<double>(reg.boundary) : 0;
-    inst.confidence = (enclosure + fit.inlier_ratio + behind) / 3.0;
+    inst.confidence = *confidence;
     inst.label = static_cast<int>(out.size()) + 1;
     out.push_back(std::move(inst));
   }

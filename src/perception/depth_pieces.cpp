@@ -24,9 +24,8 @@ struct UnionFind {
   }
 };
 
-}  // namespace
-
-DepthPieces splitDepth(const cv::Mat& depth, double jump, double jump_rel, double far_limit) {
+// Unites 4-neighbours whose depths join: both invalid, or both valid within the jump threshold.
+UnionFind smoothComponents(const cv::Mat& depth, double jump, double jump_rel) {
   const int w = depth.cols, h = depth.rows;
   auto joins = [&](float a, float b) {
     if (a <= 0 || b <= 0) return a <= 0 && b <= 0;
@@ -42,7 +41,12 @@ DepthPieces splitDepth(const cv::Mat& depth, double jump, double jump_rel, doubl
       if (below && joins(row[u], below[u])) uf.unite(i, i + w);
     }
   }
-  DepthPieces out;
+  return uf;
+}
+
+// Numbers the components in raster order of their first pixel into out.labels and out.pieces.
+void labelPieces(const cv::Mat& depth, UnionFind& uf, DepthPieces& out) {
+  const int w = depth.cols, h = depth.rows;
   out.labels.create(h, w, CV_32SC1);
   std::vector<int> index(static_cast<size_t>(w * h), -1);
   for (int v = 0; v < h; ++v) {
@@ -64,9 +68,15 @@ DepthPieces splitDepth(const cv::Mat& depth, double jump, double jump_rel, doubl
       p.box |= cv::Rect(u, v, 1, 1);
     }
   }
-  // Boundary pairs: each side learns whether its neighbour is nearer.
+}
+
+// Boundary pairs: each side learns whether its neighbour is nearer.
+struct LinkCounter {
+  DepthPieces& out;
+  double jump, jump_rel, far_limit;
   std::unordered_map<std::uint64_t, size_t> link_of;
-  auto edge = [&](int a, int b, float za, float zb) {
+
+  void edge(int a, int b, float za, float zb) {
     if (a == b) return;
     if (a > b) std::swap(a, b), std::swap(za, zb);
     const std::uint64_t key = static_cast<std::uint64_t>(a) << 32 | static_cast<std::uint32_t>(b);
@@ -90,19 +100,33 @@ DepthPieces splitDepth(const cv::Mat& depth, double jump, double jump_rel, doubl
       DepthPiece& pb = out.pieces[static_cast<size_t>(b)];
       ++pb.boundary, pb.nearer += nearer;
     }
-  };
+  }
+};
+
+void linkPieces(const cv::Mat& depth, double jump, double jump_rel, double far_limit, DepthPieces& out) {
+  const int w = depth.cols, h = depth.rows;
+  LinkCounter links{out, jump, jump_rel, far_limit, {}};
   for (int v = 0; v < h; ++v) {
     const int* lab = out.labels.ptr<int>(v);
     const int* lab_below = v + 1 < h ? out.labels.ptr<int>(v + 1) : nullptr;
     const float* row = depth.ptr<float>(v);
     const float* below = v + 1 < h ? depth.ptr<float>(v + 1) : nullptr;
     for (int u = 0; u < w; ++u) {
-      if (u + 1 < w) edge(lab[u], lab[u + 1], row[u], row[u + 1]);
-      if (lab_below) edge(lab[u], lab_below[u], row[u], below[u]);
+      if (u + 1 < w) links.edge(lab[u], lab[u + 1], row[u], row[u + 1]);
+      if (lab_below) links.edge(lab[u], lab_below[u], row[u], below[u]);
     }
   }
   std::sort(out.links.begin(), out.links.end(),
             [](const PieceLink& x, const PieceLink& y) { return x.a < y.a || (x.a == y.a && x.b < y.b); });
+}
+
+}  // namespace
+
+DepthPieces splitDepth(const cv::Mat& depth, double jump, double jump_rel, double far_limit) {
+  UnionFind uf = smoothComponents(depth, jump, jump_rel);
+  DepthPieces out;
+  labelPieces(depth, uf, out);
+  linkPieces(depth, jump, jump_rel, far_limit, out);
   return out;
 }
 

@@ -10,6 +10,8 @@
 
 #include <cmath>
 #include <numeric>
+#include <optional>
+#include <string>
 
 namespace glassnav {
 
@@ -139,6 +141,155 @@ double supportSpread(const std::vector<Eigen::Vector3d>& points, const std::vect
   return std::sqrt(std::max(ev(1), 0.0));
 }
 
+void checkMasks(const cv::Mat& depth, const std::vector<GlassInstance>& instances) {
+  for (const auto& inst : instances) {
+    if (inst.mask.type() != CV_8UC1 || inst.mask.size() != depth.size())
+      fail("GlassDetector: mask of instance ", inst.label, " is ", inst.mask.cols, "x", inst.mask.rows,
+           " (OpenCV type ", inst.mask.type(), ") but the depth image is ", depth.cols, "x", depth.rows,
+           " (expected CV_8UC1 of that size)");
+  }
+}
+
+struct Rejection {
+  DetectionRejection reason;
+  std::string why;
+};
+
+// What a frame's instances share: its depth, pose and the config's derived values.
+struct DetectionContext {
+  const DepthView& view;
+  const PinholeIntrinsics& intrinsics;
+  const GlassDetectorConfig& config;
+  const Eigen::Isometry3d& T_world_camera;
+  const Eigen::Matrix3d& R;  // T_world_camera.linear()
+  double cos_grazing;
+};
+
+// The boundary ring's plane, with enough well-spread support.
+std::optional<Rejection> fitBoundaryPlane(const GlassInstance& inst, const cv::Rect& box,
+                                          const std::vector<const GlassInstance*>& others,
+                                          const DetectionContext& ctx, Ring& ring, PlaneFit& fit) {
+  const GlassDetectorConfig& c = ctx.config;
+  ring = maskRing(inst.mask, box, c.ring_width, ctx.view, ctx.intrinsics, others, c.max_boundary_points);
+  if (static_cast<int>(ring.points.size()) < c.min_boundary_points)
+    return Rejection{DetectionRejection::TooFewBoundaryPoints,
+                     detail::concat(ring.points.size(), " boundary points with valid depth of ",
+                                    ring.ring_pixels, " ring pixels (< ", c.min_boundary_points, ")")};
+  fit = fitRingPlane(ring.points, c.ransac, c.inlier_threshold_quadratic);
+  if (!fit.ok())
+    return Rejection{DetectionRejection::PlaneFitFailed, detail::concat("RANSAC: ", toString(fit.status))};
+  if (fit.inlier_ratio < c.min_inlier_ratio)
+    return Rejection{DetectionRejection::LowInlierRatio,
+                     detail::concat("inlier ratio ", fit.inlier_ratio, " (< ", c.min_inlier_ratio, ")")};
+  const double spread = supportSpread(ring.points, fit.inliers);
+  if (spread < c.min_support_spread)
+    return Rejection{DetectionRejection::NarrowSupport,
+                     detail::concat("inliers spread ", spread, " m across (< ", c.min_support_spread, ")")};
+  return std::nullopt;
+}
+
+// A solid surface (a wall in the mask) has its interior depth on the ring's plane; glass does not.
+std::optional<Rejection> checkInterior(const GlassInstance& inst, const cv::Rect& box, const Plane& plane_c,
+                                       const DetectionContext& ctx) {
+  const GlassDetectorConfig& c = ctx.config;
+  const InteriorDepth interior =
+      interiorOnPlane(inst.mask, box, ctx.view, ctx.intrinsics, plane_c, c.solid_plane_distance,
+                      c.inlier_threshold_quadratic, c.max_interior_points);
+  if (interior.valid >= c.min_interior_points && interior.share() >= c.max_on_plane_share)
+    return Rejection{DetectionRejection::SolidSurface,
+                     detail::concat(interior.on_plane, " of ", interior.valid,
+                                    " interior depth samples on the ring's plane (", interior.share(),
+                                    " >= ", c.max_on_plane_share, ")")};
+  return std::nullopt;
+}
+
+// The outline in the camera frame, on plane_c; false where a ray of the mask outline grazes the plane.
+bool cameraOutline(const GlassInstance& inst, const cv::Rect& box, const Ring& ring, const PlaneFit& fit,
+                   const Plane& plane_c, const DetectionContext& ctx,
+                   std::vector<Eigen::Vector3d>& outline_c) {
+  if (ctx.config.outline != OutlineSource::MaskOutline) {
+    for (int k : fit.inliers) outline_c.push_back(plane_c.project(ring.points[static_cast<size_t>(k)]));
+    return true;
+  }
+  for (const auto& px : maskOutlineHull(inst.mask, box)) {
+    const Eigen::Vector3d ray = pixelRay(ctx.intrinsics, px.x(), px.y());
+    const double denom = plane_c.normal.dot(ray);
+    // The normal points toward the camera, so a ray that meets the plane has denom < 0.
+    if (!(-denom >= ctx.cos_grazing * ray.norm())) return false;
+    outline_c.push_back(ray * (-plane_c.offset / denom));
+  }
+  return true;
+}
+
+// The world-frame surface of a camera-frame outline on plane_c: its convex hull in a frame centred on
+// the area centroid c_i.
+std::optional<Rejection> worldSurface(const std::vector<Eigen::Vector3d>& outline_c, const Plane& plane_c,
+                                      const DetectionContext& ctx, GlassSurface& s) {
+  const Eigen::Isometry3d& T_world_camera = ctx.T_world_camera;
+  const Eigen::Vector3d n_w = ctx.R * plane_c.normal;
+  const Eigen::Vector3d on_plane = T_world_camera * (-plane_c.offset * plane_c.normal);
+  Eigen::Vector3d hint = Eigen::Vector3d::Zero();
+  for (const auto& p : outline_c) hint += p;
+  hint = T_world_camera * (hint / static_cast<double>(std::max<size_t>(outline_c.size(), 1)));
+  PlaneFrame frame = PlaneFrame::fromPlane(Plane::fromPointNormal(on_plane, n_w), hint);
+  std::vector<Eigen::Vector2d> pts2;
+  pts2.reserve(outline_c.size());
+  for (const auto& p : outline_c) pts2.push_back(frame.to2d(T_world_camera * p));
+  Polygon2 polygon = convexHull(std::move(pts2));
+  const double a = area(polygon);
+  if (isDegenerate(polygon) || a < ctx.config.min_area)
+    return Rejection{DetectionRejection::DegeneratePolygon,
+                     detail::concat("polygon area ", a, " m^2 (< ", ctx.config.min_area, ")")};
+  // Re-centre the frame on the area centroid c_i, so that frame.origin == centroid.
+  const Eigen::Vector2d c2 = areaCentroid(polygon);
+  frame.origin = frame.to3d(c2);
+  for (auto& q : polygon) q -= c2;
+  s.centroid = frame.origin;
+  s.normal = frame.normal;
+  s.frame = frame;
+  s.polygon = std::move(polygon);
+  return std::nullopt;
+}
+
+// Instance i of a frame through every stage: its surface in s, or why it was rejected.
+std::optional<Rejection> detectInstance(const std::vector<GlassInstance>& instances, size_t i,
+                                        const DetectionContext& ctx, GlassSurface& s) {
+  const GlassInstance& inst = instances[i];
+  const GlassDetectorConfig& c = ctx.config;
+  if (!(inst.confidence >= c.confidence_threshold))
+    return Rejection{
+        DetectionRejection::LowConfidence,
+        detail::concat("confidence ", inst.confidence, " (< tau_s ", c.confidence_threshold, ")")};
+  // Trust the segmenter's box only when it lies in the image; otherwise measure it.
+  const cv::Rect image(0, 0, inst.mask.cols, inst.mask.rows);
+  cv::Rect box = inst.box;
+  if (box.area() == 0 || (box & image) != box) box = cv::boundingRect(inst.mask);
+  if (box.area() == 0 || cv::countNonZero(inst.mask(box)) == 0)
+    return Rejection{DetectionRejection::EmptyMask, "mask has no pixel"};
+  std::vector<const GlassInstance*> others;
+  for (size_t j = 0; j < instances.size(); ++j)
+    if (j != i) others.push_back(&instances[j]);
+  Ring ring;
+  PlaneFit fit;
+  if (auto why = fitBoundaryPlane(inst, box, others, ctx, ring, fit)) return why;
+  // Camera frame: the plane's normal toward the camera (at the origin), the side it is seen from.
+  Plane plane_c = fit.plane;
+  if (plane_c.offset < 0) plane_c = plane_c.flipped();
+  if (auto why = checkInterior(inst, box, plane_c, ctx)) return why;
+  std::vector<Eigen::Vector3d> outline_c;
+  if (!cameraOutline(inst, box, ring, fit, plane_c, ctx, outline_c))
+    return Rejection{
+        DetectionRejection::GrazingView,
+        detail::concat("outline ray more than ", c.max_view_angle, " rad from the plane normal")};
+  if (auto why = worldSurface(outline_c, plane_c, ctx, s)) return why;
+  s.cloud = samplePolygonCloud(s.frame, s.polygon, c.cloud_resolution);
+  s.support_points = static_cast<int>(fit.inliers.size());
+  s.observations = 1;
+  s.confidence = inst.confidence;
+  s.truncated = touchesBorder(inst.mask, box, c.border_margin);
+  return std::nullopt;
+}
+
 }  // namespace
 
 FrameDetections GlassDetector::detectScaled(const cv::Mat& depth, double depth_scale,
@@ -146,132 +297,22 @@ FrameDetections GlassDetector::detectScaled(const cv::Mat& depth, double depth_s
                                             const std::vector<GlassInstance>& instances) {
   checkPose(T_world_camera);
   checkDepthImage(depth, intrinsics_, "GlassDetector");
-  for (const auto& inst : instances) {
-    if (inst.mask.type() != CV_8UC1 || inst.mask.size() != depth.size())
-      fail("GlassDetector: mask of instance ", inst.label, " is ", inst.mask.cols, "x", inst.mask.rows,
-           " (OpenCV type ", inst.mask.type(), ") but the depth image is ", depth.cols, "x", depth.rows,
-           " (expected CV_8UC1 of that size)");
-  }
+  checkMasks(depth, instances);
   ++stats_.frames;
   const DepthView view{depth, depth_scale, config_.min_depth, config_.max_depth};
-  const cv::Rect image(0, 0, depth.cols, depth.rows);
   const Eigen::Matrix3d R = T_world_camera.linear();
-  const double cos_grazing = std::cos(config_.max_view_angle);
+  const DetectionContext ctx{view, intrinsics_, config_, T_world_camera, R, std::cos(config_.max_view_angle)};
 
   FrameDetections out;
   for (size_t i = 0; i < instances.size(); ++i) {
     const GlassInstance& inst = instances[i];
     ++stats_.instances;
-    auto reject = [&](DetectionRejection reason, std::string why) {
-      ++stats_.rejected[static_cast<size_t>(reason)];
-      out.rejected.push_back({inst.label, reason, std::move(why)});
-    };
-    if (!(inst.confidence >= config_.confidence_threshold)) {
-      reject(DetectionRejection::LowConfidence,
-             detail::concat("confidence ", inst.confidence, " (< tau_s ", config_.confidence_threshold, ")"));
-      continue;
-    }
-    // Trust the segmenter's box only when it lies in the image; otherwise measure it.
-    cv::Rect box = inst.box;
-    if (box.area() == 0 || (box & image) != box) box = cv::boundingRect(inst.mask);
-    if (box.area() == 0 || cv::countNonZero(inst.mask(box)) == 0) {
-      reject(DetectionRejection::EmptyMask, "mask has no pixel");
-      continue;
-    }
-    std::vector<const GlassInstance*> others;
-    for (size_t j = 0; j < instances.size(); ++j)
-      if (j != i) others.push_back(&instances[j]);
-    const Ring ring =
-        maskRing(inst.mask, box, config_.ring_width, view, intrinsics_, others, config_.max_boundary_points);
-    if (static_cast<int>(ring.points.size()) < config_.min_boundary_points) {
-      reject(DetectionRejection::TooFewBoundaryPoints,
-             detail::concat(ring.points.size(), " boundary points with valid depth of ", ring.ring_pixels,
-                            " ring pixels (< ", config_.min_boundary_points, ")"));
-      continue;
-    }
-    const PlaneFit fit = fitRingPlane(ring.points, config_.ransac, config_.inlier_threshold_quadratic);
-    if (!fit.ok()) {
-      reject(DetectionRejection::PlaneFitFailed, detail::concat("RANSAC: ", toString(fit.status)));
-      continue;
-    }
-    if (fit.inlier_ratio < config_.min_inlier_ratio) {
-      reject(DetectionRejection::LowInlierRatio,
-             detail::concat("inlier ratio ", fit.inlier_ratio, " (< ", config_.min_inlier_ratio, ")"));
-      continue;
-    }
-    const double spread = supportSpread(ring.points, fit.inliers);
-    if (spread < config_.min_support_spread) {
-      reject(DetectionRejection::NarrowSupport,
-             detail::concat("inliers spread ", spread, " m across (< ", config_.min_support_spread, ")"));
-      continue;
-    }
-    // Camera frame: the plane's normal toward the camera (at the origin), the side it is seen from.
-    Plane plane_c = fit.plane;
-    if (plane_c.offset < 0) plane_c = plane_c.flipped();
-    const InteriorDepth interior =
-        interiorOnPlane(inst.mask, box, view, intrinsics_, plane_c, config_.solid_plane_distance,
-                        config_.inlier_threshold_quadratic, config_.max_interior_points);
-    if (interior.valid >= config_.min_interior_points && interior.share() >= config_.max_on_plane_share) {
-      reject(DetectionRejection::SolidSurface,
-             detail::concat(interior.on_plane, " of ", interior.valid,
-                            " interior depth samples on the ring's plane (", interior.share(),
-                            " >= ", config_.max_on_plane_share, ")"));
-      continue;
-    }
-
-    std::vector<Eigen::Vector3d> outline_c;
-    bool grazing = false;
-    if (config_.outline == OutlineSource::MaskOutline) {
-      for (const auto& px : maskOutlineHull(inst.mask, box)) {
-        const Eigen::Vector3d ray = pixelRay(intrinsics_, px.x(), px.y());
-        const double denom = plane_c.normal.dot(ray);
-        // The normal points toward the camera, so a ray that meets the plane has denom < 0.
-        if (!(-denom >= cos_grazing * ray.norm())) {
-          grazing = true;
-          break;
-        }
-        outline_c.push_back(ray * (-plane_c.offset / denom));
-      }
-    } else {
-      for (int k : fit.inliers) outline_c.push_back(plane_c.project(ring.points[static_cast<size_t>(k)]));
-    }
-    if (grazing) {
-      reject(DetectionRejection::GrazingView,
-             detail::concat("outline ray more than ", config_.max_view_angle, " rad from the plane normal"));
-      continue;
-    }
-    // World frame.
-    const Eigen::Vector3d n_w = R * plane_c.normal;
-    const Eigen::Vector3d on_plane = T_world_camera * (-plane_c.offset * plane_c.normal);
-    Eigen::Vector3d hint = Eigen::Vector3d::Zero();
-    for (const auto& p : outline_c) hint += p;
-    hint = T_world_camera * (hint / static_cast<double>(std::max<size_t>(outline_c.size(), 1)));
-    PlaneFrame frame = PlaneFrame::fromPlane(Plane::fromPointNormal(on_plane, n_w), hint);
-    std::vector<Eigen::Vector2d> pts2;
-    pts2.reserve(outline_c.size());
-    for (const auto& p : outline_c) pts2.push_back(frame.to2d(T_world_camera * p));
-    Polygon2 polygon = convexHull(std::move(pts2));
-    const double a = area(polygon);
-    if (isDegenerate(polygon) || a < config_.min_area) {
-      reject(DetectionRejection::DegeneratePolygon,
-             detail::concat("polygon area ", a, " m^2 (< ", config_.min_area, ")"));
-      continue;
-    }
-    // Re-centre the frame on the area centroid c_i, so that frame.origin == centroid.
-    const Eigen::Vector2d c2 = areaCentroid(polygon);
-    frame.origin = frame.to3d(c2);
-    for (auto& q : polygon) q -= c2;
-
     GlassSurface s;
-    s.centroid = frame.origin;
-    s.normal = frame.normal;
-    s.frame = frame;
-    s.polygon = std::move(polygon);
-    s.cloud = samplePolygonCloud(s.frame, s.polygon, config_.cloud_resolution);
-    s.support_points = static_cast<int>(fit.inliers.size());
-    s.observations = 1;
-    s.confidence = inst.confidence;
-    s.truncated = touchesBorder(inst.mask, box, config_.border_margin);
+    if (std::optional<Rejection> why = detectInstance(instances, i, ctx, s)) {
+      ++stats_.rejected[static_cast<size_t>(why->reason)];
+      out.rejected.push_back({inst.label, why->reason, std::move(why->why)});
+      continue;
+    }
     ++stats_.accepted;
     if (s.truncated) ++stats_.truncated;
     out.surfaces.push_back(std::move(s));

@@ -85,14 +85,14 @@ double boxIou(const cv::Rect2d& a, const cv::Rect2d& b) {
   return uni > 0 ? inter / uni : 0.0;
 }
 
-}  // namespace
+// Tensor sizes of a YOLOv8-seg output pair.
+struct YoloLayout {
+  int n, nc, nm, mh, mw;  // anchors, classes, mask coefficients, prototype rows and columns
+};
 
-YoloSegDecoded decodeYoloSeg(const cv::Mat& output0_in, const cv::Mat& output1_in, const Letterbox& lb,
-                             const YoloSegConfig& config) {
-  config.validate();
-  // Raw indexing below needs continuous tensors (cv::dnn's are; views of them may not be).
-  const cv::Mat output0 = output0_in.isContinuous() ? output0_in : output0_in.clone();
-  const cv::Mat output1 = output1_in.isContinuous() ? output1_in : output1_in.clone();
+// The layout of output0 and output1 (continuous); throws glassnav::Error naming what does not fit.
+YoloLayout checkLayout(const cv::Mat& output0, const cv::Mat& output1, const Letterbox& lb,
+                       const YoloSegConfig& config) {
   const std::string expected = "expected output0 [1, 4+nc+nm, N] and output1 [1, nm, H/4, W/4], float";
   if (output0.type() != CV_32F || output1.type() != CV_32F || output0.dims != 3 || output1.dims != 4 ||
       output0.size[0] != 1 || output1.size[0] != 1)
@@ -110,28 +110,39 @@ YoloSegDecoded decodeYoloSeg(const cv::Mat& output0_in, const cv::Mat& output1_i
   if (config.glass_class_id >= nc)
     fail("YOLOv8-seg: glass_class_id ", config.glass_class_id, " but the model has ", nc, " classes");
   if (lb.input.width <= 0 || lb.original.width <= 0) fail("YOLOv8-seg: letterbox is not set");
+  return {n, nc, nm, mh, mw};
+}
 
-  YoloSegDecoded out;
-  const float* data = output0.ptr<float>();
-  auto at = [&](int row, int anchor) {
-    return static_cast<double>(data[static_cast<size_t>(row) * n + anchor]);
-  };
+// output0 row `row` at anchor `anchor`.
+double tensorAt(const float* data, const YoloLayout& l, int row, int anchor) {
+  return static_cast<double>(data[static_cast<size_t>(row) * l.n + anchor]);
+}
+
+// Anchors whose best class is glass at or above the threshold, with a box of positive area.
+std::vector<Candidate> glassCandidates(const float* data, const YoloLayout& l, const YoloSegConfig& config,
+                                       YoloSegDecoded& out) {
   std::vector<Candidate> cand;
-  for (int a = 0; a < n; ++a) {
-    const double s = at(4 + config.glass_class_id, a);
+  for (int a = 0; a < l.n; ++a) {
+    const double s = tensorAt(data, l, 4 + config.glass_class_id, a);
     if (!(s >= config.confidence_threshold)) continue;
     bool best = true;
-    for (int c = 0; c < nc && best; ++c)
-      if (c != config.glass_class_id && at(4 + c, a) > s) best = false;
+    for (int c = 0; c < l.nc && best; ++c)
+      if (c != config.glass_class_id && tensorAt(data, l, 4 + c, a) > s) best = false;
     if (!best) continue;
-    const double cx = at(0, a), cy = at(1, a), w = at(2, a), h = at(3, a);
+    const double cx = tensorAt(data, l, 0, a), cy = tensorAt(data, l, 1, a), w = tensorAt(data, l, 2, a),
+                 h = tensorAt(data, l, 3, a);
     if (!(std::isfinite(cx) && std::isfinite(cy) && w > 0 && h > 0 && std::isfinite(w) && std::isfinite(h))) {
       ++out.empty_masks;  // a box without area has no mask
       continue;
     }
     cand.push_back({cv::Rect2d(cx - w / 2, cy - h / 2, w, h), s, a});
   }
-  out.candidates = cand.size();
+  return cand;
+}
+
+// Greedy non-maximum suppression, best score first, up to max_detections.
+std::vector<Candidate> suppressOverlaps(std::vector<Candidate> cand, const YoloSegConfig& config,
+                                        YoloSegDecoded& out) {
   std::stable_sort(cand.begin(), cand.end(),
                    [](const Candidate& x, const Candidate& y) { return x.score > y.score; });
   std::vector<Candidate> kept;
@@ -144,32 +155,58 @@ YoloSegDecoded decodeYoloSeg(const cv::Mat& output0_in, const cv::Mat& output1_i
     else
       ++out.suppressed;
   }
+  return kept;
+}
 
-  // Prototypes as an nm × (mh·mw) matrix; each mask is one row-vector product.
-  const cv::Mat protos = output1.reshape(1, std::vector<int>{nm, mh * mw});
+// Candidate c's mask probability in the original image: prototypes (nm × mh·mw) times its
+// coefficients, a sigmoid, cropped to its box and mapped back through the letterbox.
+cv::Mat candidateMask(const float* data, const YoloLayout& l, const cv::Mat& protos, const Candidate& c,
+                      const Letterbox& lb) {
   const cv::Rect input_rect(0, 0, lb.input.width, lb.input.height);
   const cv::Rect inner(lb.pad_left, lb.pad_top, lb.resized_width, lb.resized_height);
+  cv::Mat coeff(1, l.nm, CV_32F);
+  for (int k = 0; k < l.nm; ++k)
+    coeff.at<float>(0, k) = static_cast<float>(tensorAt(data, l, 4 + l.nc + k, c.anchor));
+  cv::Mat logits = coeff * protos;
+  cv::Mat prob;
+  cv::exp(-logits.reshape(1, l.mh), prob);
+  prob = 1.0 / (1.0 + prob);
+  cv::Mat up;
+  cv::resize(prob, up, lb.input, 0, 0, cv::INTER_LINEAR);
+  // Crop to the box: zero outside it.
+  const cv::Rect box_px(
+      cv::Point(static_cast<int>(std::floor(c.box.x)), static_cast<int>(std::floor(c.box.y))),
+      cv::Point(static_cast<int>(std::ceil(c.box.x + c.box.width)),
+                static_cast<int>(std::ceil(c.box.y + c.box.height))));
+  cv::Mat cropped = cv::Mat::zeros(up.size(), CV_32F);
+  const cv::Rect keep_rect = box_px & input_rect & inner;
+  if (keep_rect.area() > 0) up(keep_rect).copyTo(cropped(keep_rect));
+  cv::Mat orig;
+  cv::resize(cropped(inner), orig, lb.original, 0, 0, cv::INTER_LINEAR);
+  return orig;
+}
+
+}  // namespace
+
+YoloSegDecoded decodeYoloSeg(const cv::Mat& output0_in, const cv::Mat& output1_in, const Letterbox& lb,
+                             const YoloSegConfig& config) {
+  config.validate();
+  // Raw indexing below needs continuous tensors (cv::dnn's are; views of them may not be).
+  const cv::Mat output0 = output0_in.isContinuous() ? output0_in : output0_in.clone();
+  const cv::Mat output1 = output1_in.isContinuous() ? output1_in : output1_in.clone();
+  const YoloLayout l = checkLayout(output0, output1, lb, config);
+
+  YoloSegDecoded out;
+  const float* data = output0.ptr<float>();
+  std::vector<Candidate> cand = glassCandidates(data, l, config, out);
+  out.candidates = cand.size();
+  const std::vector<Candidate> kept = suppressOverlaps(std::move(cand), config, out);
+
+  // Prototypes as an nm × (mh·mw) matrix; each mask is one row-vector product.
+  const cv::Mat protos = output1.reshape(1, std::vector<int>{l.nm, l.mh * l.mw});
   for (const auto& c : kept) {
-    cv::Mat coeff(1, nm, CV_32F);
-    for (int k = 0; k < nm; ++k) coeff.at<float>(0, k) = static_cast<float>(at(4 + nc + k, c.anchor));
-    cv::Mat logits = coeff * protos;
-    cv::Mat prob;
-    cv::exp(-logits.reshape(1, mh), prob);
-    prob = 1.0 / (1.0 + prob);
-    cv::Mat up;
-    cv::resize(prob, up, lb.input, 0, 0, cv::INTER_LINEAR);
-    // Crop to the box: zero outside it.
-    const cv::Rect box_px(
-        cv::Point(static_cast<int>(std::floor(c.box.x)), static_cast<int>(std::floor(c.box.y))),
-        cv::Point(static_cast<int>(std::ceil(c.box.x + c.box.width)),
-                  static_cast<int>(std::ceil(c.box.y + c.box.height))));
-    cv::Mat cropped = cv::Mat::zeros(up.size(), CV_32F);
-    const cv::Rect keep_rect = box_px & input_rect & inner;
-    if (keep_rect.area() > 0) up(keep_rect).copyTo(cropped(keep_rect));
-    cv::Mat orig;
-    cv::resize(cropped(inner), orig, lb.original, 0, 0, cv::INTER_LINEAR);
     GlassInstance inst;
-    inst.mask = orig > config.mask_threshold;
+    inst.mask = candidateMask(data, l, protos, c, lb) > config.mask_threshold;
     inst.box = cv::boundingRect(inst.mask);
     if (inst.box.area() == 0) {
       ++out.empty_masks;
