@@ -11,7 +11,7 @@ glassnav_add_library(surface_map
 
 find_package(octomap REQUIRED)
 glassnav_add_library(map
-  SOURCES volumetric_map.cpp volumetric_depth.cpp
+  SOURCES volumetric_map.cpp volumetric_depth.cpp volumetric_frame.cpp
   PARTS core polygon surface_map
   PUBLIC octomap
   FIND "octomap")

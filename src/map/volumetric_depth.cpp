@@ -46,6 +46,89 @@ void classify(VolumetricMap::Impl& m, const VolumetricMapConfig& c, const Eigen:
   ++st.used;
 }
 
+// The Amanatides–Woo state of a ray at its first voxel, as OcTree::computeRayKeys sets it up.
+struct RayWalk {
+  float length;  // |end − origin| [m]
+  int step[3];
+  double t_max[3], t_delta[3];
+};
+
+inline RayWalk startWalk(const octomap::OcTree& tree, const octomap::OcTreeKey& key_origin,
+                         const octomap::point3d& origin, const octomap::point3d& end) {
+  RayWalk w;
+  octomap::point3d direction = end - origin;
+  w.length = static_cast<float>(direction.norm());
+  direction /= w.length;
+  const double resolution = tree.getResolution();
+  for (unsigned i = 0; i < 3; ++i) {
+    w.step[i] = direction(i) > 0.0 ? 1 : direction(i) < 0.0 ? -1 : 0;
+    if (w.step[i] != 0) {
+      double border = tree.keyToCoord(key_origin[i]);
+      border += static_cast<float>(w.step[i] * resolution * 0.5);
+      w.t_max[i] = (border - origin(i)) / direction(i);
+      w.t_delta[i] = resolution / std::fabs(direction(i));
+    } else {
+      w.t_max[i] = w.t_delta[i] = std::numeric_limits<double>::max();
+    }
+  }
+  return w;
+}
+
+// OctoMap's choice of axis (the smallest t_max, ties to the later axis) without branches: the choice is
+// data-dependent and would mispredict on every other step of an oblique ray.
+inline unsigned nextAxis(const double (&t_max)[3]) {
+  const bool first = t_max[0] < t_max[1];
+  const unsigned d01 = first ? 0u : 1u;
+  const double m01 = first ? t_max[0] : t_max[1];
+  return m01 < t_max[2] ? d01 : 2u;
+}
+
+// The walk inside the cube of `cells`, from cell index i_origin to i_end. The cell index and the packed key
+// advance by constants per axis (keys stay inside the cube); t_max stays in registers (adding 0.0 leaves a
+// value unchanged), which keeps the step-to-step dependency off the stack.
+inline void walkIndexed(const RayWalk& w, unsigned dim, const octomap::OcTreeKey& key_origin, long i_origin,
+                        long i_end, LocalKeySet& cells) {
+  const std::array<long, 3> strides = cells.strides();
+  const long index_step[3] = {w.step[0] * strides[0], w.step[1] * strides[1], w.step[2] * strides[2]};
+  const std::uint64_t key_step[3] = {
+      static_cast<std::uint64_t>(static_cast<std::int64_t>(w.step[0])),
+      static_cast<std::uint64_t>(static_cast<std::int64_t>(w.step[1]) * 65536),
+      static_cast<std::uint64_t>(static_cast<std::int64_t>(w.step[2]) * 65536 * 65536)};
+  double tx = w.t_max[0], ty = w.t_max[1], tz = w.t_max[2];
+  const double dx = w.t_delta[0], dy = w.t_delta[1], dz = w.t_delta[2];
+  const float length = w.length;
+  long i = i_origin;
+  std::uint64_t packed = packKey(key_origin);
+  for (;;) {
+    i += index_step[dim];
+    packed += key_step[dim];
+    tx += dim == 0 ? dx : 0.0;
+    ty += dim == 1 ? dy : 0.0;
+    tz += dim == 2 ? dz : 0.0;
+    if (i == i_end) return;
+    const bool first = tx < ty;
+    const double m01 = first ? tx : ty;
+    const bool third = !(m01 < tz);
+    dim = third ? 2u : (first ? 0u : 1u);
+    if ((third ? tz : m01) > length) return;  // rounding missed key_end (OctoMap's dist_from_origin)
+    cells.insertPackedAt(i, packed);
+  }
+}
+
+// The walk by keys, for rays that leave the cube of `cells`.
+inline void walkKeys(RayWalk& w, unsigned dim, const octomap::OcTreeKey& key_origin,
+                     const octomap::OcTreeKey& key_end, LocalKeySet& cells) {
+  octomap::OcTreeKey current = key_origin;
+  for (;;) {
+    current[dim] = static_cast<octomap::key_type>(current[dim] + w.step[dim]);
+    w.t_max[dim] += w.t_delta[dim];
+    if (current == key_end) return;
+    dim = nextAxis(w.t_max);
+    if (w.t_max[dim] > w.length) return;
+    cells.insert(current);
+  }
+}
+
 // Inserts the voxels of OcTree::computeRayKeys(origin, end) into `cells`: the same Amanatides–Woo
 // traversal with the same float and double arithmetic, so the same voxels. Inside the cube of `cells`
 // (every ray of a frame) it steps a cell index along with the key.
@@ -56,74 +139,16 @@ void castRay(const octomap::OcTree& tree, const octomap::OcTreeKey& key_origin,
   // One voxel of margin: a traversal stays within a voxel of the box spanned by its two ends.
   const long i_origin = cells.index(key_origin, 1), i_end = cells.index(key_end, 1);
   const bool indexed = i_origin >= 0 && i_end >= 0;
-  const std::array<long, 3> strides = cells.strides();
   if (indexed)
     cells.insertAt(i_origin, key_origin);
   else
     cells.insert(key_origin);
-  octomap::point3d direction = end - origin;
-  const auto length = static_cast<float>(direction.norm());
-  direction /= length;
-  const double resolution = tree.getResolution();
-  int step[3];
-  double t_max[3], t_delta[3];
-  octomap::OcTreeKey current = key_origin;
-  for (unsigned i = 0; i < 3; ++i) {
-    step[i] = direction(i) > 0.0 ? 1 : direction(i) < 0.0 ? -1 : 0;
-    if (step[i] != 0) {
-      double border = tree.keyToCoord(current[i]);
-      border += static_cast<float>(step[i] * resolution * 0.5);
-      t_max[i] = (border - origin(i)) / direction(i);
-      t_delta[i] = resolution / std::fabs(direction(i));
-    } else {
-      t_max[i] = t_delta[i] = std::numeric_limits<double>::max();
-    }
-  }
-  // OctoMap's choice of axis (the smallest t_max, ties to the later axis) without branches: the choice is
-  // data-dependent and would mispredict on every other step of an oblique ray.
-  const auto argmin = [&t_max] {
-    const bool first = t_max[0] < t_max[1];
-    const unsigned d01 = first ? 0u : 1u;
-    const double m01 = first ? t_max[0] : t_max[1];
-    return m01 < t_max[2] ? d01 : 2u;
-  };
-  unsigned dim = argmin();
-  if (indexed) {
-    // The cell index and the packed key advance by constants per axis (keys stay inside the cube); t_max
-    // stays in registers (adding 0.0 leaves a value unchanged), which keeps the step-to-step dependency
-    // off the stack.
-    const long index_step[3] = {step[0] * strides[0], step[1] * strides[1], step[2] * strides[2]};
-    const std::uint64_t key_step[3] = {
-        static_cast<std::uint64_t>(static_cast<std::int64_t>(step[0])),
-        static_cast<std::uint64_t>(static_cast<std::int64_t>(step[1]) * 65536),
-        static_cast<std::uint64_t>(static_cast<std::int64_t>(step[2]) * 65536 * 65536)};
-    double tx = t_max[0], ty = t_max[1], tz = t_max[2];
-    const double dx = t_delta[0], dy = t_delta[1], dz = t_delta[2];
-    long i = i_origin;
-    std::uint64_t packed = packKey(key_origin);
-    for (;;) {
-      i += index_step[dim];
-      packed += key_step[dim];
-      tx += dim == 0 ? dx : 0.0;
-      ty += dim == 1 ? dy : 0.0;
-      tz += dim == 2 ? dz : 0.0;
-      if (i == i_end) return;
-      const bool first = tx < ty;
-      const double m01 = first ? tx : ty;
-      const bool third = !(m01 < tz);
-      dim = third ? 2u : (first ? 0u : 1u);
-      if ((third ? tz : m01) > length) return;  // rounding missed key_end (OctoMap's dist_from_origin)
-      cells.insertPackedAt(i, packed);
-    }
-  }
-  for (;;) {
-    current[dim] = static_cast<octomap::key_type>(current[dim] + step[dim]);
-    t_max[dim] += t_delta[dim];
-    if (current == key_end) return;
-    dim = argmin();
-    if (t_max[dim] > length) return;
-    cells.insert(current);
-  }
+  RayWalk w = startWalk(tree, key_origin, origin, end);
+  const unsigned dim = nextAxis(w.t_max);
+  if (indexed)
+    walkIndexed(w, dim, key_origin, i_origin, i_end, cells);
+  else
+    walkKeys(w, dim, key_origin, key_end, cells);
 }
 
 // Morton order with the tree's top level most significant: sorted keys are grouped by subtree at every
