@@ -186,27 +186,24 @@ std::string seedNote(const Args& a, const std::vector<BenchmarkCase>& cases, std
   return os.str();
 }
 
-int benchmark(const Args& a) {
-  std::vector<std::uint64_t> scene_seeds;
-  const std::vector<Scene> scenes = benchmarkScenes(a, scene_seeds);
-  BenchmarkConfig bc;
-  bc.runs = a.runs;
-  bc.threads = a.threads;
-  bc.seed = a.seed;
-  bc.simulator = baseConfig(a);
-  bc.validate();
-  // Goals per scene and run seed, identical for every method.
+// Goals per scene and run seed, identical for every method.
+std::vector<BenchmarkCase> benchmarkCases(const Args& a, const std::vector<Scene>& scenes,
+                                          const std::vector<std::uint64_t>& scene_seeds) {
   std::vector<BenchmarkCase> cases;
   for (std::size_t k = 0; k < scenes.size(); ++k)
     for (int i = 0; i < a.runs; ++i) {
       const std::uint64_t seed = a.seed + static_cast<std::uint64_t>(i);
       cases.push_back({withGoals(scenes[k], a.goals, scene_seeds[k] * 1000003ULL + seed), seed, static_cast<int>(k)});
     }
+  return cases;
+}
+
+// runBenchmark with a progress line per finished run (naming its scene where there are several).
+BenchmarkResult runWithProgress(const Args& a, const std::vector<BenchmarkCase>& cases,
+                                const BenchmarkConfig& bc, bool many) {
   const std::size_t total = bc.methods.size() * cases.size();
   tools::Progress progress("benchmark", total, a.quiet);
-  const double cpu_start = cpuSeconds();
   progress.update(0, "starting");
-  const bool many = scenes.size() > 1;
   const BenchmarkResult b = runBenchmark(cases, bc, [&](int done, int, const RunResult& last) {
     const auto reached =
         std::count_if(last.goals.begin(), last.goals.end(), [](const GoalResult& g) { return g.reached; });
@@ -218,49 +215,72 @@ int benchmark(const Args& a) {
     progress.update(static_cast<std::size_t>(done), line);
   });
   progress.finish();
-  const std::string table = sim_tool::markdownTable(b.summary), intervals = sim_tool::intervalTable(b.summary),
-                    ratios = sim_tool::ratioTable(b.ratios), seeds = seedNote(a, cases, scenes.size());
-  std::cout << table << "\n" << intervals << "\n" << ratios << "\n" << seeds;
+  return b;
+}
+
+// The texts of benchmark.md, also kept in results.json for docs/SIMULATION.md.
+struct BenchmarkText {
+  std::string title, table, intervals, ratios, seeds;
+  std::string time, stages;  // the wall and CPU time line, the time by stage
+};
+
+std::string timeLine(const BenchmarkResult& b, double cpu) {
   char line[200];
-  const double cpu = cpuSeconds() - cpu_start;
   std::snprintf(line, sizeof line,
                 "\n%zu runs in %.1f s wall, %.1f s CPU: %.0f simulated s, %.1f simulated s per wall s\n",
                 b.runs.size(), b.wall_time_s, cpu, b.sim_time_s,
                 b.wall_time_s > 0 ? b.sim_time_s / b.wall_time_s : 0.0);
+  return line;
+}
+
+std::string stageLine(const BenchmarkResult& b) {
   const RunTiming t = sim_tool::totalTiming(b.runs);
   char stages[300];
   std::snprintf(stages, sizeof stages,
                 "time by stage, summed over runs [s]: render %.1f, depth insertion %.1f, detection %.1f, "
                 "surface map %.1f, planning %.1f, navigator %.1f, other %.1f\n",
                 t.render, t.depth_insertion, t.detection, t.surface_map, t.planning, t.navigator, t.other);
-  std::cout << line << stages;
+  return stages;
+}
+
+// results.json (with the runs), summary.json (without) and benchmark.md under a.out.
+void writeBenchmarkFiles(const Args& a, const BenchmarkResult& b, std::size_t n_cases, double cpu,
+                         const BenchmarkText& text) {
   std::filesystem::create_directories(a.out);
   const std::filesystem::path dir(a.out);
-  const nlohmann::json protocol = {{"scenes", a.scenes.empty() ? nlohmann::json(a.scene) : nlohmann::json(a.scenes)},
-                                    {"scene_seed", a.scenes.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.scene_seed)},
-                                    {"held_out_scene_seed", kHeldOutSceneSeed},
-                                    {"goals", a.goals},
-                                    {"runs", a.runs},
-                                    {"seed", a.seed},
-                                    {"committed_safe", !a.no_committed_safe}};
-  const std::string title = many ? std::to_string(scenes.size()) + " random scenes" : b.scene;
+  const nlohmann::json protocol = {
+      {"scenes", a.scenes.empty() ? nlohmann::json(a.scene) : nlohmann::json(a.scenes)},
+      {"scene_seed", a.scenes.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.scene_seed)},
+      {"held_out_scene_seed", kHeldOutSceneSeed},
+      {"goals", a.goals},
+      {"runs", a.runs},
+      {"seed", a.seed},
+      {"committed_safe", !a.no_committed_safe}};
   for (const bool with_runs : {true, false}) {
     nlohmann::json results = sim_tool::benchmarkToJson(b, with_runs);
     results["cpu_time_s"] = cpu;
     results["protocol"] = protocol;
     // The tables as benchmark.md prints them: docs/SIMULATION.md is generated from them
     // (scripts/make_simulation_doc.py).
-    results["markdown"] = {{"title", title}, {"seeds", seeds}, {"table", table}, {"intervals", intervals},
-                           {"ratios", ratios}, {"time", std::string(line) + stages}};
+    results["markdown"] = {{"title", text.title},   {"seeds", text.seeds},
+                           {"table", text.table},   {"intervals", text.intervals},
+                           {"ratios", text.ratios}, {"time", text.time + text.stages}};
     sim_tool::writeText((dir / (with_runs ? "results.json" : "summary.json")).string(), results.dump(1) + "\n");
   }
-  sim_tool::writeText((dir / "benchmark.md").string(),
-                      "# " + title + ": " + std::to_string(cases.size()) + " runs per method\n\n" + seeds + "\n" +
-                          table + "\nMeans with 95 % confidence intervals (t interval over the runs):\n\n" + intervals +
-                          "\nRatios paired per goal (Σ proposed / Σ baseline over the goals both reached on the same "
-                          "scene, goals and seed; 95 % bootstrap interval over those cases), beside tab:sim:\n\n" +
-                          ratios + line + "\n" + stages);
-  // fig:sim: the first run of each method (on the first case).
+  sim_tool::writeText(
+      (dir / "benchmark.md").string(),
+      "# " + text.title + ": " + std::to_string(n_cases) + " runs per method\n\n" + text.seeds + "\n" +
+          text.table + "\nMeans with 95 % confidence intervals (t interval over the runs):\n\n" +
+          text.intervals +
+          "\nRatios paired per goal (Σ proposed / Σ baseline over the goals both reached on the same "
+          "scene, goals and seed; 95 % bootstrap interval over those cases), beside tab:sim:\n\n" +
+          text.ratios + text.time + "\n" + text.stages);
+}
+
+// fig:sim: the first run of each method (on the first case).
+void plotFirstRuns(const Args& a, const BenchmarkConfig& bc, const BenchmarkResult& b,
+                   const std::vector<BenchmarkCase>& cases) {
+  const std::filesystem::path dir(a.out);
   for (const BenchmarkMethod& m : bc.methods)
     for (std::size_t i = 0; i < b.runs.size(); ++i)
       if (b.runs[i].method == m.method && b.runs[i].policy == m.policy) {
@@ -268,6 +288,34 @@ int benchmark(const Args& a) {
                           (dir / (fileLabel(m) + ".png")).string());
         break;
       }
+}
+
+int benchmark(const Args& a) {
+  std::vector<std::uint64_t> scene_seeds;
+  const std::vector<Scene> scenes = benchmarkScenes(a, scene_seeds);
+  BenchmarkConfig bc;
+  bc.runs = a.runs;
+  bc.threads = a.threads;
+  bc.seed = a.seed;
+  bc.simulator = baseConfig(a);
+  bc.validate();
+  const std::vector<BenchmarkCase> cases = benchmarkCases(a, scenes, scene_seeds);
+  const double cpu_start = cpuSeconds();
+  const bool many = scenes.size() > 1;
+  const BenchmarkResult b = runWithProgress(a, cases, bc, many);
+  BenchmarkText text;
+  text.table = sim_tool::markdownTable(b.summary);
+  text.intervals = sim_tool::intervalTable(b.summary);
+  text.ratios = sim_tool::ratioTable(b.ratios);
+  text.seeds = seedNote(a, cases, scenes.size());
+  std::cout << text.table << "\n" << text.intervals << "\n" << text.ratios << "\n" << text.seeds;
+  const double cpu = cpuSeconds() - cpu_start;
+  text.time = timeLine(b, cpu);
+  text.stages = stageLine(b);
+  std::cout << text.time << text.stages;
+  text.title = many ? std::to_string(scenes.size()) + " random scenes" : b.scene;
+  writeBenchmarkFiles(a, b, cases.size(), cpu, text);
+  plotFirstRuns(a, bc, b, cases);
   for (const RunResult& r : b.runs)
     if (!r.error.empty())
       std::cerr << "glassnav-sim: " << toString(r.method) << " seed " << r.seed << " ended early: " << r.error

@@ -39,6 +39,78 @@ nlohmann::json surfaceJson(const SurfaceRecord& s) {
           {"pane_glass", s.pane_glass}};
 }
 
+nlohmann::json goalsJson(const RunResult& r) {
+  nlohmann::json goals = nlohmann::json::array();
+  for (const GoalResult& g : r.goals)
+    goals.push_back({{"goal", vec(g.goal)},
+                     {"reached", g.reached},
+                     {"status", toString(g.status)},
+                     {"duration_s", round3(g.duration)},
+                     {"path_length_m", round3(g.path_length)},
+                     {"contacts", g.contacts}});
+  return goals;
+}
+
+nlohmann::json touchesJson(const RunResult& r) {
+  nlohmann::json touches = nlohmann::json::array();
+  for (const TouchRecord& t : r.touches)
+    touches.push_back({{"surface", t.surface_id},
+                       {"outcome", toString(t.outcome)},
+                       {"point", vec(t.point)},
+                       {"time", round3(t.time)}});
+  return touches;
+}
+
+nlohmann::json contactLogJson(const RunResult& r) {
+  nlohmann::json contact_log = nlohmann::json::array();
+  for (const ContactRecord& c : r.contact_log)
+    contact_log.push_back({{"time", round3(c.time)},
+                           {"point", vec(c.point)},
+                           {"pane", c.pane},
+                           {"speed", round3(c.speed)},
+                           {"impact", c.impact}});
+  return contact_log;
+}
+
+nlohmann::json collisionLogJson(const RunResult& r) {
+  nlohmann::json collision_log = nlohmann::json::array();
+  for (const CollisionRecord& c : r.collision_log)
+    collision_log.push_back({{"time", round3(c.time)},
+                             {"position", vec(c.position)},
+                             {"kind", toString(c.kind)},
+                             {"index", c.index},
+                             {"speed", round3(c.speed)}});
+  return collision_log;
+}
+
+// [t, x, y, z, mode] per track point, and [t, mode, reason] per mode change: arrays keep them compact.
+nlohmann::json trackJson(const RunResult& r) {
+  nlohmann::json track = nlohmann::json::array();
+  for (const TrackPoint& p : r.track)
+    track.push_back({round3(p.t), round3(p.position.x()), round3(p.position.y()), round3(p.position.z()),
+                     toString(p.mode)});
+  return track;
+}
+
+nlohmann::json modeLogJson(const RunResult& r) {
+  nlohmann::json log = nlohmann::json::array();
+  for (const ModeChange& m : r.log) log.push_back({round3(m.t), toString(m.mode), m.reason});
+  return log;
+}
+
+nlohmann::json rejectedJson(const RunResult& r) {
+  nlohmann::json rejected = nlohmann::json::object();
+  for (std::size_t i = 0; i < kDetectionRejectionCount; ++i)
+    rejected[toString(static_cast<DetectionRejection>(i))] = r.rejected_detections[i];
+  return rejected;
+}
+
+nlohmann::json surfacesJson(const RunResult& r) {
+  nlohmann::json surfaces = nlohmann::json::array();
+  for (const SurfaceRecord& s : r.surfaces) surfaces.push_back(surfaceJson(s));
+  return surfaces;
+}
+
 }  // namespace
 
 nlohmann::json timingToJson(const RunTiming& t) {  // declared in output.hpp
@@ -49,45 +121,9 @@ nlohmann::json timingToJson(const RunTiming& t) {  // declared in output.hpp
 }
 
 nlohmann::json runToJson(const RunResult& r) {
-  nlohmann::json goals = nlohmann::json::array();
-  for (const GoalResult& g : r.goals)
-    goals.push_back({{"goal", vec(g.goal)},
-                     {"reached", g.reached},
-                     {"status", toString(g.status)},
-                     {"duration_s", round3(g.duration)},
-                     {"path_length_m", round3(g.path_length)},
-                     {"contacts", g.contacts}});
-  nlohmann::json touches = nlohmann::json::array();
-  for (const TouchRecord& t : r.touches)
-    touches.push_back({{"surface", t.surface_id},
-                       {"outcome", toString(t.outcome)},
-                       {"point", vec(t.point)},
-                       {"time", round3(t.time)}});
-  nlohmann::json surfaces = nlohmann::json::array();
-  for (const SurfaceRecord& s : r.surfaces) surfaces.push_back(surfaceJson(s));
-  nlohmann::json contact_log = nlohmann::json::array();
-  for (const ContactRecord& c : r.contact_log)
-    contact_log.push_back({{"time", round3(c.time)},
-                           {"point", vec(c.point)},
-                           {"pane", c.pane},
-                           {"speed", round3(c.speed)},
-                           {"impact", c.impact}});
-  nlohmann::json collision_log = nlohmann::json::array();
-  for (const CollisionRecord& c : r.collision_log)
-    collision_log.push_back({{"time", round3(c.time)},
-                             {"position", vec(c.position)},
-                             {"kind", toString(c.kind)},
-                             {"index", c.index},
-                             {"speed", round3(c.speed)}});
-  nlohmann::json track = nlohmann::json::array();
-  for (const TrackPoint& p : r.track)
-    track.push_back({round3(p.t), round3(p.position.x()), round3(p.position.y()), round3(p.position.z()),
-                     toString(p.mode)});
-  nlohmann::json rejected = nlohmann::json::object();
-  for (std::size_t i = 0; i < kDetectionRejectionCount; ++i)
-    rejected[toString(static_cast<DetectionRejection>(i))] = r.rejected_detections[i];
-  nlohmann::json log = nlohmann::json::array();
-  for (const ModeChange& m : r.log) log.push_back({round3(m.t), toString(m.mode), m.reason});
+  const nlohmann::json goals = goalsJson(r), touches = touchesJson(r), surfaces = surfacesJson(r);
+  const nlohmann::json contact_log = contactLogJson(r), collision_log = collisionLogJson(r);
+  const nlohmann::json track = trackJson(r), rejected = rejectedJson(r), log = modeLogJson(r);
   return {{"scene", r.scene},
           {"method", toString(r.method)},
           {"policy", r.policy ? nlohmann::json(toString(*r.policy)) : nlohmann::json(nullptr)},

@@ -102,41 +102,34 @@ void drawLegend(cv::Mat& img, int x, int y, const std::vector<LegendEntry>& entr
   }
 }
 
-}  // namespace
+std::vector<LegendEntry> legendEntries() {
+  return {{kWall, "wall / obstacle"},
+          {kGlassPane, "glass pane"},
+          {kOpeningPane, "opening (seen as glass)"},
+          {kConfirmed, "map: confirmed"},
+          {kInvalidated, "map: invalidated"},
+          {kPotential, "map: potential"},
+          {kUnresolved, "map: unresolved"},
+          {modeColour(NavigatorMode::Following), "track: following"},
+          {modeColour(NavigatorMode::Approaching), "track: approaching"},
+          {kTouch, "track: touching / touch"},
+          {modeColour(NavigatorMode::Returning), "track: returning"},
+          {kGoal, "goals"}};
+}
 
-void plotRun(const Scene& scene, const RunResult& run, const std::string& path) {
-  View v;
-  v.min = scene.bounds.min().head<2>();
-  const Eigen::Vector2d extent = scene.bounds.max().head<2>() - v.min;
-  v.scale = std::clamp(1100.0 / std::max(extent.x(), extent.y()), 20.0, 120.0);
-  const std::vector<LegendEntry> entries{{kWall, "wall / obstacle"},
-                                         {kGlassPane, "glass pane"},
-                                         {kOpeningPane, "opening (seen as glass)"},
-                                         {kConfirmed, "map: confirmed"},
-                                         {kInvalidated, "map: invalidated"},
-                                         {kPotential, "map: potential"},
-                                         {kUnresolved, "map: unresolved"},
-                                         {modeColour(NavigatorMode::Following), "track: following"},
-                                         {modeColour(NavigatorMode::Approaching), "track: approaching"},
-                                         {kTouch, "track: touching / touch"},
-                                         {modeColour(NavigatorMode::Returning), "track: returning"},
-                                         {kGoal, "goals"}};
+std::string runTitle(const RunResult& run) {
   std::string title = run.scene + "  " + toString(run.method);
   if (run.policy) title += std::string(" (") + toString(*run.policy) + ")";
   char stats[160];
   std::snprintf(stats, sizeof stats, "  seed %llu: %.1f s, %.1f m, %d contacts, %d collisions",
                 static_cast<unsigned long long>(run.seed), run.duration_s, run.path_length_m, run.contacts,
                 run.collisions);
-  title += stats;
-  // Everything drawn fits inside: the legend beside the map, the title line under it.
-  const int legend_width = legendWidth(entries);
-  const int map_width = static_cast<int>(extent.x() * v.scale) + 2 * v.margin;
-  const int legend_height = v.margin + 10 + kLegendRow * static_cast<int>(entries.size());
-  v.width = std::max(map_width + legend_width, v.margin + textWidth(title, kTitleFont) + kLegendPad);
-  v.height = std::max(static_cast<int>(extent.y() * v.scale) + 2 * v.margin, legend_height) + 20;
-  cv::Mat img(v.height, v.width, CV_8UC3, cv::Scalar(255, 255, 255));
+  return title + stats;
+}
 
-  // Boxes that reach into the flyable height (floors and ceilings do not).
+// The scene's boxes that reach into the flyable height (floors and ceilings do not), its bounds and its
+// panes: glass (true positives) and openings (false positives), as in fig:sim (a).
+void drawScene(cv::Mat& img, const View& v, const Scene& scene) {
   const double z_lo = scene.bounds.min().z() + 1e-6, z_hi = scene.bounds.max().z() - 1e-6;
   for (const SceneBox& b : scene.boxes) {
     if (b.max.z() <= z_lo || b.min.z() >= z_hi) continue;
@@ -148,13 +141,15 @@ void plotRun(const Scene& scene, const RunResult& run, const std::string& path) 
   }
   cv::rectangle(img, v.px({scene.bounds.min().x(), scene.bounds.max().y(), 0}),
                 v.px({scene.bounds.max().x(), scene.bounds.min().y(), 0}), kText, 1);
-  // Scene panes: glass (true positives) and openings (false positives), as in fig:sim (a).
   for (const ScenePane& p : scene.panes)
     drawOutline(img, outline(v, p.corners), p.glass ? kGlassPane : kOpeningPane, 7);
-  // The final glass map by state.
+}
+
+// The final glass map by state, the track by mode, contacts, collisions and touches.
+void drawRun(cv::Mat& img, const View& v, const RunResult& run) {
   for (const SurfaceRecord& s : run.surfaces)
     drawOutline(img, outline(v, s.surface.polygonWorld()), stateColour(s.surface.state), 2);
-  // Track, coloured by mode; touch segments last so that the return over the same line does not hide them.
+  // Touch segments last, so that the return over the same line does not hide them.
   for (int pass = 0; pass < 2; ++pass)
     for (std::size_t i = 1; i < run.track.size(); ++i)
       if ((run.track[i].mode == NavigatorMode::Touching) == (pass == 1))
@@ -168,6 +163,9 @@ void plotRun(const Scene& scene, const RunResult& run, const std::string& path) 
   for (const TouchRecord& t : run.touches)
     cv::circle(img, v.px(t.point), 6, kTouch, t.outcome == TouchOutcome::Confirmed ? cv::FILLED : 2,
                cv::LINE_AA);
+}
+
+void drawStartAndGoals(cv::Mat& img, const View& v, const Scene& scene) {
   cv::drawMarker(img, v.px(scene.start), kStart, cv::MARKER_SQUARE, 12, 3);
   for (std::size_t i = 0; i < scene.goals.size(); ++i) {
     const cv::Point g = v.px(scene.goals[i]);
@@ -175,7 +173,27 @@ void plotRun(const Scene& scene, const RunResult& run, const std::string& path) 
     cv::putText(img, std::to_string(i), g + cv::Point(7, -6), cv::FONT_HERSHEY_SIMPLEX, 0.45, kGoal, 1,
                 cv::LINE_AA);
   }
+}
 
+}  // namespace
+
+void plotRun(const Scene& scene, const RunResult& run, const std::string& path) {
+  View v;
+  v.min = scene.bounds.min().head<2>();
+  const Eigen::Vector2d extent = scene.bounds.max().head<2>() - v.min;
+  v.scale = std::clamp(1100.0 / std::max(extent.x(), extent.y()), 20.0, 120.0);
+  const std::vector<LegendEntry> entries = legendEntries();
+  const std::string title = runTitle(run);
+  // Everything drawn fits inside: the legend beside the map, the title line under it.
+  const int legend_width = legendWidth(entries);
+  const int map_width = static_cast<int>(extent.x() * v.scale) + 2 * v.margin;
+  const int legend_height = v.margin + 10 + kLegendRow * static_cast<int>(entries.size());
+  v.width = std::max(map_width + legend_width, v.margin + textWidth(title, kTitleFont) + kLegendPad);
+  v.height = std::max(static_cast<int>(extent.y() * v.scale) + 2 * v.margin, legend_height) + 20;
+  cv::Mat img(v.height, v.width, CV_8UC3, cv::Scalar(255, 255, 255));
+  drawScene(img, v, scene);
+  drawRun(img, v, run);
+  drawStartAndGoals(img, v, scene);
   cv::putText(img, title, {v.margin, v.height - 8}, cv::FONT_HERSHEY_SIMPLEX, kTitleFont, kText, 1,
               cv::LINE_AA);
   drawLegend(img, map_width + kLegendPad, v.margin + 10, entries);
