@@ -52,33 +52,126 @@ void progressBar(double fraction) {
                static_cast<int>(fraction * 100.0));
 }
 
-int run(const Args& a, bool modules_given) {
-  using namespace glassnav;
-  using namespace glassnav::contact_tool;
-  const auto start = std::chrono::steady_clock::now();
-  FlexDetectorConfig dc = a.detector;
-  dc.polarity = parsePolarity(a.polarity);
-  dc.reference_voltage = a.vref;
+using namespace glassnav;
+using namespace glassnav::contact_tool;
 
-  std::unique_ptr<ContactSensor> sensor;
-  ReplayContactSensor* replay = nullptr;
+// The replayed recording (replay set) or the serial ADC of the arguments.
+std::unique_ptr<ContactSensor> openSensor(const Args& a, bool modules_given,
+                                          std::chrono::steady_clock::time_point start,
+                                          ReplayContactSensor*& replay) {
   if (!a.replay.empty()) {
     auto r = std::make_unique<ReplayContactSensor>(a.replay);
     if (modules_given && r->modules() != a.modules)
       fail("--modules ", a.modules, " but ", a.replay, " has ", r->modules(), " modules");
     replay = r.get();
-    sensor = std::move(r);
-  } else {
-    SerialAdcConfig sc;
-    sc.port = a.port;
-    sc.baud = a.baud;
-    sc.protocol.modules = a.modules;
-    sc.protocol.adc_bits = a.adc_bits;
-    sc.protocol.reference_voltage = a.vref;
-    sc.reconnect_initial_backoff = a.backoff;
-    sc.reconnect_max_backoff = a.backoff_max;
-    sensor = std::make_unique<SerialAdcContactSensor>(sc, start);
+    return r;
   }
+  SerialAdcConfig sc;
+  sc.port = a.port;
+  sc.baud = a.baud;
+  sc.protocol.modules = a.modules;
+  sc.protocol.adc_bits = a.adc_bits;
+  sc.protocol.reference_voltage = a.vref;
+  sc.reconnect_initial_backoff = a.backoff;
+  sc.reconnect_max_backoff = a.backoff_max;
+  return std::make_unique<SerialAdcContactSensor>(sc, start);
+}
+
+// What the read loop has to hand: the sensor chain and the outputs of the run.
+struct Session {
+  const Args& a;
+  ContactSensor& sensor;
+  ReplayContactSensor* replay;  // null for a device
+  FlexContactDetector& detector;
+  ContactMonitor& monitor;
+  std::optional<ContactCsvWriter>& recorder;
+  PlotData& plot;
+  bool show_progress;
+};
+
+// Samples to the recording and the plot.
+void keepSamples(const Session& s, const std::vector<ContactSample>& samples) {
+  for (const auto& sample : samples) {
+    if (s.recorder) s.recorder->write(sample);
+    if (!s.a.plot.empty()) {
+      s.plot.t.push_back(sample.t);
+      for (std::size_t m = 0; m < sample.values.size(); ++m) s.plot.values[m].push_back(sample.values[m]);
+    }
+  }
+}
+
+// Polls until a signal, the end of the recording, --duration or a closed stdout.
+void readLoop(const Session& s) {
+  const Args& a = s.a;
+  LiveView view(stdout, a.json);
+  std::vector<ContactSample> samples;
+  std::vector<ContactEvent> events;
+  bool calibrated = false, warned_silent = false, any_sample = false;
+  double first_t = 0.0, last_flush = 0.0;
+  std::uint64_t reconnects_seen = 0;
+  while (!g_stop) {
+    samples.clear();
+    events.clear();
+    const ReadStatus status = s.monitor.poll(0.05, samples, events);
+    keepSamples(s, samples);
+    if (!samples.empty() && !any_sample) any_sample = true, first_t = samples.front().t;
+    if (!a.plot.empty()) s.plot.events.insert(s.plot.events.end(), events.begin(), events.end());
+    if (!calibrated && s.detector.calibrated()) {
+      calibrated = true;
+      s.plot.calibrated_at = s.sensor.now();
+      view.finish();
+      std::fputs(calibrationSummary(s.detector).c_str(), stderr);
+    }
+    if (!view.events(events)) break;
+    const double t = s.sensor.now();
+    if (!s.replay) view.status(s.detector, t);
+    if (status == ReadStatus::LinkLost) {
+      view.finish();
+      std::fprintf(stderr, "glassnav-contact: %s lost, retrying\n", a.port.c_str());
+    }
+    if (const auto reconnects = s.sensor.stats().reconnects; reconnects != reconnects_seen) {
+      reconnects_seen = reconnects;
+      view.finish();
+      std::fprintf(stderr, "glassnav-contact: %s open again\n", a.port.c_str());
+    }
+    if (!s.replay && !any_sample && !warned_silent && t > 2.0) {
+      warned_silent = true;
+      std::fprintf(stderr, "glassnav-contact: no sample from %s yet (check wiring, baud, protocol)\n",
+                   a.port.c_str());
+    }
+    if (s.show_progress) progressBar(s.replay->progress());
+    if (s.recorder && t - last_flush > 1.0) s.recorder->flush(), last_flush = t;
+    if (status == ReadStatus::EndOfStream) break;
+    if (a.duration > 0.0 && (s.replay ? any_sample && t - first_t >= a.duration : t >= a.duration)) break;
+  }
+  view.finish();
+}
+
+// The summary on stderr, the recording flushed, the plot written.
+void finishRun(const Session& s) {
+  const Args& a = s.a;
+  if (s.show_progress) std::fputs("\n", stderr);
+  if (s.recorder) s.recorder->flush();
+  if (g_stop) std::fputs("glassnav-contact: stopped by signal\n", stderr);
+  std::fputs(runSummary(s.sensor.stats(), s.detector).c_str(), stderr);
+  if (s.recorder)
+    std::fprintf(stderr, "glassnav-contact: recorded %llu samples to %s\n",
+                 static_cast<unsigned long long>(s.recorder->rows()), a.record.c_str());
+  if (!a.plot.empty()) {
+    for (int m = 0; m < s.detector.modules(); ++m) s.plot.modules.push_back(s.detector.state(m));
+    writePlot(s.plot, a.plot);
+    std::fprintf(stderr, "glassnav-contact: wrote %s\n", a.plot.c_str());
+  }
+}
+
+int run(const Args& a, bool modules_given) {
+  const auto start = std::chrono::steady_clock::now();
+  FlexDetectorConfig dc = a.detector;
+  dc.polarity = parsePolarity(a.polarity);
+  dc.reference_voltage = a.vref;
+
+  ReplayContactSensor* replay = nullptr;
+  std::unique_ptr<ContactSensor> sensor = openSensor(a, modules_given, start, replay);
   FlexContactDetector detector(sensor->modules(), dc);
   ContactMonitor monitor(*sensor, detector);
   std::optional<ContactCsvWriter> recorder;
@@ -92,67 +185,10 @@ int run(const Args& a, bool modules_given) {
                replay ? "replaying" : "reading", replay ? a.replay.c_str() : a.port.c_str(),
                sensor->modules(), dc.calibration_duration);
   installSignals();
-  const bool show_progress = replay && ::isatty(STDERR_FILENO);
-  LiveView view(stdout, a.json);
-  std::vector<ContactSample> samples;
-  std::vector<ContactEvent> events;
-  bool calibrated = false, warned_silent = false, any_sample = false;
-  double first_t = 0.0, last_flush = 0.0;
-  std::uint64_t reconnects_seen = 0;
-  while (!g_stop) {
-    samples.clear();
-    events.clear();
-    const ReadStatus status = monitor.poll(0.05, samples, events);
-    for (const auto& s : samples) {
-      if (recorder) recorder->write(s);
-      if (!a.plot.empty()) {
-        plot.t.push_back(s.t);
-        for (std::size_t m = 0; m < s.values.size(); ++m) plot.values[m].push_back(s.values[m]);
-      }
-    }
-    if (!samples.empty() && !any_sample) any_sample = true, first_t = samples.front().t;
-    if (!a.plot.empty()) plot.events.insert(plot.events.end(), events.begin(), events.end());
-    if (!calibrated && detector.calibrated()) {
-      calibrated = true;
-      plot.calibrated_at = sensor->now();
-      view.finish();
-      std::fputs(calibrationSummary(detector).c_str(), stderr);
-    }
-    if (!view.events(events)) break;
-    const double t = sensor->now();
-    if (!replay) view.status(detector, t);
-    if (status == ReadStatus::LinkLost) {
-      view.finish();
-      std::fprintf(stderr, "glassnav-contact: %s lost, retrying\n", a.port.c_str());
-    }
-    if (const auto reconnects = sensor->stats().reconnects; reconnects != reconnects_seen) {
-      reconnects_seen = reconnects;
-      view.finish();
-      std::fprintf(stderr, "glassnav-contact: %s open again\n", a.port.c_str());
-    }
-    if (!replay && !any_sample && !warned_silent && t > 2.0) {
-      warned_silent = true;
-      std::fprintf(stderr, "glassnav-contact: no sample from %s yet (check wiring, baud, protocol)\n",
-                   a.port.c_str());
-    }
-    if (show_progress) progressBar(replay->progress());
-    if (recorder && t - last_flush > 1.0) recorder->flush(), last_flush = t;
-    if (status == ReadStatus::EndOfStream) break;
-    if (a.duration > 0.0 && (replay ? any_sample && t - first_t >= a.duration : t >= a.duration)) break;
-  }
-  view.finish();
-  if (show_progress) std::fputs("\n", stderr);
-  if (recorder) recorder->flush();
-  if (g_stop) std::fputs("glassnav-contact: stopped by signal\n", stderr);
-  std::fputs(runSummary(sensor->stats(), detector).c_str(), stderr);
-  if (recorder)
-    std::fprintf(stderr, "glassnav-contact: recorded %llu samples to %s\n",
-                 static_cast<unsigned long long>(recorder->rows()), a.record.c_str());
-  if (!a.plot.empty()) {
-    for (int m = 0; m < detector.modules(); ++m) plot.modules.push_back(detector.state(m));
-    writePlot(plot, a.plot);
-    std::fprintf(stderr, "glassnav-contact: wrote %s\n", a.plot.c_str());
-  }
+  const Session session{a,       *sensor,  replay, detector,
+                        monitor, recorder, plot,   replay && ::isatty(STDERR_FILENO)};
+  readLoop(session);
+  finishRun(session);
   return 0;
 }
 
