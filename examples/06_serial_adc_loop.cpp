@@ -30,6 +30,7 @@
 #include <cstdlib>
 #include <deque>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -110,6 +111,115 @@ std::optional<VehicleState> latestState(Shared& s) {
   return state;
 }
 
+// What the control thread counts and reports.
+struct ControlTally {
+  std::vector<double> latency_ms;  // per frame, from its due time to the end of addFrame
+  long contacts = 0, releases = 0, faults = 0, without_pose = 0, commands = 0;
+  NavigatorMode mode = NavigatorMode::Idle;
+};
+
+// The frames the camera delivered since the last tick, into the navigator.
+void addFrames(Shared& shared, Navigator& nav, ControlTally& tally) {
+  std::deque<Shared::Due> frames;
+  {
+    const std::lock_guard<std::mutex> lock(shared.frames_mutex);
+    frames.swap(shared.frames);
+  }
+  for (Shared::Due& f : frames) {
+    nav.addFrame(f.frame, instancesFromLabels(f.frame.mask, f.frame.confidence));
+    tally.latency_ms.push_back(1e3 * (shared.now() - f.due));
+    std::printf("frame %3zu  t = %6.3f s  latency %6.1f ms\n", tally.latency_ms.size(), f.due,
+                tally.latency_ms.back());
+  }
+}
+
+// The contact events since the last tick, each with the body pose at its time. An event waits until the
+// pose history covers its time: the pose of a contact is where the body was when the module bent, which
+// the estimator reports a little later.
+void addContactEvents(Shared& shared, std::deque<ContactEvent>& pending, Navigator& nav,
+                      ControlTally& tally) {
+  {
+    const std::lock_guard<std::mutex> lock(shared.events_mutex);
+    pending.insert(pending.end(), shared.events.begin(), shared.events.end());
+    shared.events.clear();
+  }
+  while (!pending.empty()) {
+    const ContactEvent& e = pending.front();
+    bool wait = false, posed = false;
+    std::optional<Eigen::Isometry3d> T_world_body;
+    {
+      const std::lock_guard<std::mutex> lock(shared.poses_mutex);
+      T_world_body = shared.poses.at(e.t);
+      const auto newest = shared.poses.newest();
+      wait = !T_world_body && (!newest || *newest < e.t) && shared.now() - e.t < kMaxPoseWait;
+      if (!wait) posed = nav.addContactEvent(e, shared.poses);  // the pose at the event's time
+    }
+    if (wait) break;
+    tally.contacts += e.type == ContactEventType::Contact;
+    tally.releases += e.type == ContactEventType::Release;
+    tally.faults += e.type == ContactEventType::Fault;
+    if (!posed) {  // before the first pose, in a gap, or never covered: never a guessed pose
+      ++tally.without_pose;
+    } else {
+      std::printf("contact event: %s on module %d at t = %.3f s, body at (%.2f, %.2f, %.2f)\n",
+                  std::string(toString(e.type)).c_str(), e.module, e.t, T_world_body->translation().x(),
+                  T_world_body->translation().y(), T_world_body->translation().z());
+    }
+    pending.pop_front();
+  }
+}
+
+// The control thread at 100 Hz until the camera is done and every frame is handed over. The goal (if
+// any) is set once the first pose is known.
+ControlTally controlLoop(Shared& shared, Navigator& nav, const std::optional<Eigen::Vector3d>& goal) {
+  ControlTally tally;
+  std::deque<ContactEvent> pending;
+  bool goal_set = false;
+  const auto period = std::chrono::milliseconds(10);  // control at 100 Hz
+  for (auto tick = Clock::now();; tick += period) {
+    std::this_thread::sleep_until(tick);
+    addFrames(shared, nav, tally);
+    addContactEvents(shared, pending, nav, tally);
+    const double t = shared.now();
+    const std::optional<VehicleState> state = latestState(shared);
+    if (state) {
+      if (!goal_set && goal) {
+        nav.setGoal(*goal);
+        goal_set = true;
+      }
+      const NavigatorCommand cmd = nav.step(t, *state);
+      tally.commands += cmd.new_trajectory ? 1 : 0;
+      if (cmd.mode != tally.mode)
+        std::printf("t = %6.3f s  navigator: %s (%s)\n", t, toString(cmd.mode), cmd.reason.c_str());
+      tally.mode = cmd.mode;
+    }
+    if (shared.camera_done) {
+      const std::lock_guard<std::mutex> lock(shared.frames_mutex);
+      if (shared.frames.empty()) break;
+    }
+  }
+  return tally;
+}
+
+void printSummary(const ControlTally& tally, const Shared& shared, const SensorStats& st,
+                  const FlexContactDetector& flex, const Navigator& nav) {
+  std::vector<double> sorted = tally.latency_ms;
+  std::sort(sorted.begin(), sorted.end());
+  const double median = sorted.empty() ? 0.0 : sorted[sorted.size() / 2];
+  const double worst = sorted.empty() ? 0.0 : sorted.back();
+  std::printf("frames: %zu processed, %ld dropped; latency median %.1f ms, max %.1f ms\n",
+              tally.latency_ms.size(), shared.frames_dropped, median, worst);
+  std::printf("adc: %ld samples, %llu skipped lines, %llu disconnects; detector %s\n", shared.samples,
+              static_cast<unsigned long long>(st.skipped.total()),
+              static_cast<unsigned long long>(st.disconnects),
+              flex.calibrated() ? "calibrated" : "NOT calibrated");
+  std::printf("contact events: %ld contact, %ld release, %ld fault, %ld without a pose\n", tally.contacts,
+              tally.releases, tally.faults, tally.without_pose);
+  std::printf("navigator: %zu surfaces, %ld new trajectories, %d unexpected contacts, final mode %s\n",
+              nav.surfaces().surfaces().size(), tally.commands, nav.stats().unexpected_contacts,
+              toString(tally.mode));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -131,94 +241,16 @@ int main(int argc, char** argv) {
     SerialAdcContactSensor sensor(adc, shared.epoch);  // stamps in the example's time base
     FlexContactDetector flex(geometry.modules());
     ContactMonitor monitor(sensor, flex);
+    std::optional<Eigen::Vector3d> goal;
+    if (argc == 6) goal = Eigen::Vector3d(std::atof(argv[3]), std::atof(argv[4]), std::atof(argv[5]));
 
     std::thread contact(contactThread, std::ref(monitor), std::ref(shared));
     std::thread camera(cameraThread, std::ref(reader), config.planning.touch.T_body_camera, std::ref(shared));
-
-    std::vector<double> latency_ms;
-    std::deque<ContactEvent> pending;
-    long contacts = 0, releases = 0, faults = 0, without_pose = 0, commands = 0;
-    NavigatorMode mode = NavigatorMode::Idle;
-    bool goal_set = false;
-    const auto period = std::chrono::milliseconds(10);  // control at 100 Hz
-    for (auto tick = Clock::now();; tick += period) {
-      std::this_thread::sleep_until(tick);
-      std::deque<Shared::Due> frames;
-      {
-        const std::lock_guard<std::mutex> lock(shared.frames_mutex);
-        frames.swap(shared.frames);
-      }
-      for (Shared::Due& f : frames) {
-        nav.addFrame(f.frame, instancesFromLabels(f.frame.mask, f.frame.confidence));
-        latency_ms.push_back(1e3 * (shared.now() - f.due));
-        std::printf("frame %3zu  t = %6.3f s  latency %6.1f ms\n", latency_ms.size(), f.due, latency_ms.back());
-      }
-      {
-        const std::lock_guard<std::mutex> lock(shared.events_mutex);
-        pending.insert(pending.end(), shared.events.begin(), shared.events.end());
-        shared.events.clear();
-      }
-      // An event waits until the pose history covers its time: the pose of a contact is where the body
-      // was when the module bent, which the estimator reports a little later.
-      while (!pending.empty()) {
-        const ContactEvent& e = pending.front();
-        bool wait = false, posed = false;
-        std::optional<Eigen::Isometry3d> T_world_body;
-        {
-          const std::lock_guard<std::mutex> lock(shared.poses_mutex);
-          T_world_body = shared.poses.at(e.t);
-          const auto newest = shared.poses.newest();
-          wait = !T_world_body && (!newest || *newest < e.t) && shared.now() - e.t < kMaxPoseWait;
-          if (!wait) posed = nav.addContactEvent(e, shared.poses);  // the pose at the event's time
-        }
-        if (wait) break;
-        contacts += e.type == ContactEventType::Contact;
-        releases += e.type == ContactEventType::Release;
-        faults += e.type == ContactEventType::Fault;
-        if (!posed) {  // before the first pose, in a gap, or never covered: never a guessed pose
-          ++without_pose;
-        } else {
-          std::printf("contact event: %s on module %d at t = %.3f s, body at (%.2f, %.2f, %.2f)\n",
-                      std::string(toString(e.type)).c_str(), e.module, e.t, T_world_body->translation().x(),
-                      T_world_body->translation().y(), T_world_body->translation().z());
-        }
-        pending.pop_front();
-      }
-      const double t = shared.now();
-      const std::optional<VehicleState> state = latestState(shared);
-      if (state) {
-        if (!goal_set && argc == 6) {
-          nav.setGoal(Eigen::Vector3d(std::atof(argv[3]), std::atof(argv[4]), std::atof(argv[5])));
-          goal_set = true;
-        }
-        const NavigatorCommand cmd = nav.step(t, *state);
-        commands += cmd.new_trajectory ? 1 : 0;
-        if (cmd.mode != mode) std::printf("t = %6.3f s  navigator: %s (%s)\n", t, toString(cmd.mode), cmd.reason.c_str());
-        mode = cmd.mode;
-      }
-      if (shared.camera_done) {
-        const std::lock_guard<std::mutex> lock(shared.frames_mutex);
-        if (shared.frames.empty()) break;
-      }
-    }
+    const ControlTally tally = controlLoop(shared, nav, goal);
     shared.stop = true;
     camera.join();
     contact.join();
-
-    std::vector<double> sorted = latency_ms;
-    std::sort(sorted.begin(), sorted.end());
-    const double median = sorted.empty() ? 0.0 : sorted[sorted.size() / 2];
-    const double worst = sorted.empty() ? 0.0 : sorted.back();
-    const SensorStats st = sensor.stats();
-    std::printf("frames: %zu processed, %ld dropped; latency median %.1f ms, max %.1f ms\n", latency_ms.size(),
-                shared.frames_dropped, median, worst);
-    std::printf("adc: %ld samples, %llu skipped lines, %llu disconnects; detector %s\n", shared.samples,
-                static_cast<unsigned long long>(st.skipped.total()), static_cast<unsigned long long>(st.disconnects),
-                flex.calibrated() ? "calibrated" : "NOT calibrated");
-    std::printf("contact events: %ld contact, %ld release, %ld fault, %ld without a pose\n", contacts, releases,
-                faults, without_pose);
-    std::printf("navigator: %zu surfaces, %ld new trajectories, %d unexpected contacts, final mode %s\n",
-                nav.surfaces().surfaces().size(), commands, nav.stats().unexpected_contacts, toString(mode));
+    printSummary(tally, shared, sensor.stats(), flex, nav);
     return 0;
   } catch (const glassnav::Error& e) {
     std::fprintf(stderr, "06_serial_adc_loop: %s\n", e.what());
