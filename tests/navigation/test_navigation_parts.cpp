@@ -2,8 +2,11 @@
 // a whole RGB-D frame through addFrame.
 #include "glassnav/navigation/stop.hpp"
 #include "nav_fixtures.hpp"
+#include "validation.hpp"
 
 #include <catch2/catch.hpp>
+
+#include <utility>
 
 #include <opencv2/core.hpp>
 
@@ -254,14 +257,7 @@ namespace {
 // The message of NavigatorConfig::validate after `mutate`, or "valid".
 template <typename F>
 std::string validation(F&& mutate) {
-  NavigatorConfig c;
-  mutate(c);
-  try {
-    c.validate();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "valid";
+  return glassnav::test::validation<NavigatorConfig>(std::forward<F>(mutate));
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include "glassnav/sim/contact_based.hpp"
 #include "glassnav/sim/simulator.hpp"
 
+#include "validation.hpp"
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -189,21 +190,7 @@ TEST_CASE("ContactBasedConfig::validate and input errors name the value", "[cont
   CHECK_THROWS_AS(cb.addBumperContact(0.0, {0, INFINITY, 0}), Error);
 }
 
-namespace {
-
-template <typename Config, typename F>
-std::string validation(F&& mutate) {
-  Config c;
-  mutate(c);
-  try {
-    c.validate();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "valid";
-}
-
-}  // namespace
+using glassnav::test::validation;
 
 TEST_CASE("ContactBasedConfig: the shared block and the bumper are checked across fields",
           "[contact-based]") {
