@@ -27,6 +27,10 @@ void CommittedSafetyConfig::validate() const {
           "CommittedSafetyConfig.look_around_spacing", look_around_spacing, "must be in (0, 10] m");
   require(std::isfinite(max_heading_error) && max_heading_error >= 0 && max_heading_error <= M_PI,
           "CommittedSafetyConfig.max_heading_error", max_heading_error, "must be in [0, pi] rad");
+  require(std::isfinite(heading_min_distance) && heading_min_distance > 0,
+          "CommittedSafetyConfig.heading_min_distance", heading_min_distance, "must be finite and > 0 m");
+  require(std::isfinite(heading_sample_interval) && heading_sample_interval > 0,
+          "CommittedSafetyConfig.heading_sample_interval", heading_sample_interval, "must be finite and > 0 s");
   require(std::isfinite(view_fraction) && view_fraction > 0 && view_fraction <= 1,
           "CommittedSafetyConfig.view_fraction", view_fraction, "must be in (0, 1]");
   require(std::isfinite(look_back_step) && look_back_step > 0 && look_back_step <= 1.0,
@@ -368,15 +372,20 @@ MinSnapTrajectory turnOnSpot(const Eigen::Vector3d& position, double start_yaw, 
     fail("turnOnSpot: position, start yaw and angle must be finite (got angle ", angle, " rad)");
   const TurnProfile turn(angle, limits);
   MinSnapTrajectory out({holdSegment(position, std::max(turn.duration, 1e-3))});
-  // Sampled finely enough that the unwrapped profile never skips the way round.
-  sampleYaw(out, std::min(yaw_interval, 0.1), [&](double t) { return start_yaw + turn(std::min(t, turn.duration)); });
+  // Sampled finely enough that the unwrapped profile never skips the way round: at most a quarter turn
+  // between samples at the largest yaw rate.
+  sampleYaw(out, std::min(yaw_interval, 0.5 * M_PI / limits.max_yaw_rate), [&](double t) { return start_yaw + turn(std::min(t, turn.duration)); });
   return out;
 }
 
-std::optional<double> firstHeading(const MinSnapTrajectory& trajectory, double min_distance) {
+std::optional<double> firstHeading(const MinSnapTrajectory& trajectory, double min_distance,
+                                   double sample_interval) {
+  if (!(std::isfinite(min_distance) && min_distance > 0 && std::isfinite(sample_interval) && sample_interval > 0))
+    fail("firstHeading: min_distance (", min_distance, " m) and sample_interval (", sample_interval,
+         " s) must be finite and > 0");
   if (trajectory.empty()) return std::nullopt;
   const Eigen::Vector3d p0 = trajectory.position(0.0);
-  const double dt = 0.02;
+  const double dt = sample_interval;
   for (double t = dt;; t += dt) {
     const double ts = std::min(t, trajectory.duration());
     const Eigen::Vector3d d = trajectory.position(ts) - p0;

@@ -68,6 +68,7 @@ void FlightConfig::validate(const std::string& owner) const {
   planning.validate();
   motion_tuning.validate();
   volumetric.validate();
+  step_out.validate();
   // Stepping out of the map's clearance (stepOutTarget), the committed-safe rule's observed sphere and the
   // tracking margin all take the map's sphere to be at least the body's.
   requireRelation(volumetric.collision_radius >= planning.vehicle_radius, name("volumetric.collision_radius"),
@@ -100,6 +101,8 @@ void NavigatorConfig::validate() const {
           "must be finite and >= 0 m");
   require(std::isfinite(re_approach_distance) && re_approach_distance > 0 && re_approach_distance <= 2.0,
           "NavigatorConfig.re_approach_distance", re_approach_distance, "must be in (0, 2] m");
+  require(std::isfinite(re_approach_within_cells) && re_approach_within_cells > 0,
+          "NavigatorConfig.re_approach_within_cells", re_approach_within_cells, "must be finite and > 0 cells");
   require(std::isfinite(ready_tolerance) && ready_tolerance > 0, "NavigatorConfig.ready_tolerance",
           ready_tolerance, "must be finite and > 0 m");
   FlightConfig::validate("NavigatorConfig");

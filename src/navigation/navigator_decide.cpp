@@ -45,7 +45,7 @@ bool Navigator::Impl::stepOut(double t, const VehicleState& state, const Obstacl
   const double body = config.planning.vehicle_radius + 0.5 * vmap.config().resolution;
   if (voxelClearance(vmap, state.position, body + vmap.config().resolution) < body) return false;
   const std::optional<Eigen::Vector3d> best =
-      planning.stepOutTarget(blocked, state.position, config.planning.vehicle_radius);
+      planning.stepOutTarget(blocked, state.position, config.planning.vehicle_radius, config.step_out);
   if (!best) return false;
   const double d = (*best - state.position).norm();
   TrajectoryResult out = generateTrajectory({state.position, *best}, {}, {}, config.planning.limits,

@@ -119,7 +119,8 @@ bool Navigator::Impl::commit(double t, const VehicleState& state, MinSnapTraject
   std::string note;
   // Look before moving: from rest, face the direction of travel before leaving.
   if (state.velocity.norm() < config.rest_speed && new_mode != NavigatorMode::Touching) {
-    const auto heading = firstHeading(candidate);
+    const auto heading =
+        firstHeading(candidate, config.safety.heading_min_distance, config.safety.heading_sample_interval);
     if (heading && std::abs(wrapAngle(*heading - state.yaw)) > config.safety.max_heading_error) {
       candidate.setYaw(planYaw(candidate, *heading, 0.0, final_yaw, config.planning));
       candidate = turnFirst(candidate, state.yaw, config.planning.limits, config.planning.yaw_sample_interval);
@@ -162,7 +163,8 @@ ReplanResult Navigator::Impl::planApproach(const TouchAction& action, const Obst
   arrive.velocity = tc.arrive_at_rest ? Eigen::Vector3d::Zero() : action.touch_velocity;
   arrive.yaw = action.yaw;
   ReplanResult r = planTo(obstacles, state, action.ready_position, arrive);
-  if (r.ok() || (state.position - action.ready_position).norm() > 2.0 * config.planning.search.resolution ||
+  if (r.ok() || (state.position - action.ready_position).norm() >
+                   config.re_approach_within_cells * config.planning.search.resolution ||
       state.velocity.norm() > config.rest_speed)
     return r;
   // Already at the ready pose (e.g. back from an aborted touch): back off along n and come again, so

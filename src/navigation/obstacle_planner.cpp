@@ -46,8 +46,9 @@ StopPlan ObstaclePlanner::planStop(const ObstacleSet& obstacles, const VehicleSt
 
 std::optional<Eigen::Vector3d> ObstaclePlanner::stepOutTarget(const ObstacleSet& obstacles,
                                                               const Eigen::Vector3d& position,
-                                                              double vehicle_radius) {
-  return glassnav::stepOutTarget(map_, checker(obstacles), position, vehicle_radius);
+                                                              double vehicle_radius,
+                                                              const StepOutConfig& config) {
+  return glassnav::stepOutTarget(map_, checker(obstacles), position, vehicle_radius, config);
 }
 
 }  // namespace glassnav

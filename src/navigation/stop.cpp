@@ -56,12 +56,12 @@ StopPlan planStop(const VehicleState& state, const PlanningConfig& config, const
   const double braking = speed * speed / (2.0 * limits.max_acceleration);
   std::optional<StopPlan> fallback;
   double fallback_excess = std::numeric_limits<double>::infinity();
-  for (const double factor : {1.5, 2.0, 3.0, 4.0}) {
+  for (const double factor : config.braking.distance_factors) {
     const double distance = std::max(factor * braking, 1e-3);
     const Eigen::Vector3d stop = state.position + distance * direction;
     // A constant deceleration would take 2d/v; a smooth polynomial needs somewhat longer.
-    for (const double stretch : {1.0, 1.3, 1.7, 2.2}) {
-      const double duration = std::max(0.05, stretch * 2.0 * distance / speed);
+    for (const double stretch : config.braking.duration_stretches) {
+      const double duration = std::max(config.braking.min_duration, stretch * 2.0 * distance / speed);
       StopPlan candidate;
       candidate.trajectory = MinSnapTrajectory::solve({state.position, stop}, {duration}, start, {});
       candidate.trajectory.setYaw(YawProfile::constant(wrapAngle(state.yaw), duration));
@@ -122,13 +122,22 @@ double voxelClearance(const VolumetricMap& map, const Eigen::Vector3d& p, double
   return best;
 }
 
+void StepOutConfig::validate() const {
+  require(std::isfinite(reach_voxels) && reach_voxels > 0, "StepOutConfig.reach_voxels", reach_voxels,
+          "must be finite and > 0 voxels");
+  require(std::isfinite(step_voxels) && step_voxels > 0 && step_voxels <= reach_voxels, "StepOutConfig.step_voxels",
+          step_voxels, "must be finite, > 0 and <= reach_voxels");
+}
+
 std::optional<Eigen::Vector3d> stepOutTarget(const VolumetricMap& map, const CollisionChecker& free,
-                                             const Eigen::Vector3d& position, double vehicle_radius) {
+                                             const Eigen::Vector3d& position, double vehicle_radius,
+                                             const StepOutConfig& config) {
+  config.validate();
   const double res = map.config().resolution;
   const double body = vehicle_radius + 0.5 * res;
-  const double reach = map.config().collision_radius + 2.0 * res;
+  const double reach = map.config().collision_radius + config.reach_voxels * res;
   if (voxelClearance(map, position, body + res) < body) return std::nullopt;  // really too close
-  const double step = 0.5 * res;
+  const double step = config.step_voxels * res;
   const int steps = static_cast<int>(std::floor(reach / step + 1e-9));
   std::optional<Eigen::Vector3d> best;
   int best_s = 0;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <string>
 
 namespace glassnav {
 
@@ -231,6 +232,118 @@ TrajectoryResult solveWithDurations(const std::vector<Eigen::Vector3d>& waypoint
   return r;
 }
 
+namespace {
+
+// Message for a start or end state beyond the limits; empty when both are within them.
+std::string endpointViolation(const EndpointDerivatives& start, const EndpointDerivatives& end,
+                              const DynamicLimits& limits, double tol) {
+  for (const auto* e : {&start, &end}) {
+    const char* which = e == &start ? "start" : "end";
+    if (e->velocity.norm() > limits.max_velocity * tol ||
+        e->acceleration.norm() > limits.max_acceleration * tol)
+      return detail::concat(which, " state exceeds the limits (|v| = ", e->velocity.norm(),
+                            " m/s, |a| = ", e->acceleration.norm(), " m/s^2)");
+  }
+  return {};
+}
+
+// Consecutive waypoints closer than 1 µm are merged: a zero-length leg has no sensible duration and
+// would force a stop-and-go that slows the whole trajectory down. `input_leg` gets the input leg of
+// each merged leg.
+std::vector<Eigen::Vector3d> mergeCoincident(const std::vector<Eigen::Vector3d>& waypoints,
+                                             std::vector<int>* input_leg) {
+  std::vector<Eigen::Vector3d> merged{waypoints.front()};
+  for (size_t i = 1; i < waypoints.size(); ++i)
+    if ((waypoints[i] - merged.back()).norm() > 1e-6) {
+      merged.push_back(waypoints[i]);
+      input_leg->push_back(static_cast<int>(i - 1));
+    }
+  if (merged.size() == 1) {  // all the same point: a hover of the shortest duration
+    merged.push_back(waypoints.back());
+    input_leg->push_back(0);
+  }
+  return merged;
+}
+
+// Sampled check and time scaling: the smallest uniform scale s of the durations whose trajectory
+// meets the limits. For rest-to-rest problems the first prediction is exact (v ∝ 1/s, a ∝ 1/s²);
+// with moving ends the scale is bracketed and bisected (geometrically) to within 0.5 %.
+class TimeScaler {
+ public:
+  struct Trial {
+    MinSnapTrajectory traj;
+    Peaks peaks;  // sampled with refined maxima, kept for the result
+    double alpha = 0.0;
+  };
+
+  TimeScaler(const TrajectoryResult& r, const std::vector<double>& durations, const EndpointDerivatives& start,
+             const EndpointDerivatives& end, const DynamicLimits& limits, const TimeAllocationConfig& config,
+             double tol)
+      : r_(r), durations_(durations), start_(start), end_(end), limits_(limits), config_(config), tol_(tol) {}
+
+  // The fastest feasible trial found within the iteration budget, if any.
+  std::optional<Trial> search() {
+    const Trial unit = evaluate(1.0);
+    record(1.0, unit);
+    // A hair above the prediction so that round-off cannot leave it just above the limit.
+    const double predicted = unit.alpha * (1 + 1e-6);
+    if (std::abs(predicted - 1.0) > 1e-6) record(predicted, evaluate(predicted));
+    const int budget = config_.max_scaling_iterations;
+    while (hi_ == 0.0 && iterations_ < budget) {
+      const double s = std::max(2.0 * std::max(lo_, 1.0), lo_ * unit.alpha);
+      record(s, evaluate(s));
+    }
+    if (hi_ > 0.0 && lo_ == 0.0) {
+      // Feasible everywhere seen: look for a faster one below (moving ends can make the prediction short).
+      for (double s = hi_ * 0.5; lo_ == 0.0 && iterations_ < budget && best_->alpha < 0.995; s *= 0.5)
+        record(s, evaluate(s));
+    }
+    while (hi_ > 0.0 && lo_ > 0.0 && hi_ / lo_ > 1.005 && best_->alpha < 0.995 && iterations_ < budget) {
+      const double s = std::sqrt(lo_ * hi_);
+      record(s, evaluate(s));
+    }
+    return std::move(best_);
+  }
+
+  int iterations() const { return iterations_; }
+
+ private:
+  Trial evaluate(double scale) {
+    std::vector<double> d = durations_;
+    for (double& x : d) x = std::max(config_.min_segment_duration, x * scale);
+    Trial t{MinSnapTrajectory::solve(r_.waypoints, d, start_, end_), {}, 0.0};
+    ++iterations_;
+    t.peaks = {t.traj.maxVelocity(config_.check_interval), t.traj.maxAcceleration(config_.check_interval)};
+    t.alpha = std::max({t.peaks.velocity / limits_.max_velocity,
+                        std::sqrt(t.peaks.acceleration / limits_.max_acceleration), 1e-9});
+    return t;
+  }
+
+  void record(double scale, Trial t) {
+    if (t.alpha <= tol_) {
+      if (hi_ == 0.0 || scale < hi_) {
+        hi_ = scale;
+        best_ = std::move(t);
+      }
+    } else {
+      lo_ = std::max(lo_, scale);
+    }
+  }
+
+  const TrajectoryResult& r_;
+  const std::vector<double>& durations_;
+  const EndpointDerivatives& start_;
+  const EndpointDerivatives& end_;
+  const DynamicLimits& limits_;
+  const TimeAllocationConfig& config_;
+  const double tol_;
+  int iterations_ = 0;
+  double lo_ = 0.0, hi_ = 0.0;  // largest infeasible and smallest feasible scale seen (0: none yet)
+  std::optional<Trial> best_;
+};
+
+}  // namespace
+
 TrajectoryResult generateTrajectory(const std::vector<Eigen::Vector3d>& waypoints,
                                     const EndpointDerivatives& start, const EndpointDerivatives& end,
                                     const DynamicLimits& limits, const TimeAllocationConfig& config) {
@@ -239,28 +352,10 @@ TrajectoryResult generateTrajectory(const std::vector<Eigen::Vector3d>& waypoint
   checkInput(waypoints, start, end);
   TrajectoryResult r;
   const double tol = 1 + 1e-9;
-  for (const auto* e : {&start, &end}) {
-    const char* which = e == &start ? "start" : "end";
-    if (e->velocity.norm() > limits.max_velocity * tol ||
-        e->acceleration.norm() > limits.max_acceleration * tol) {
-      r.message = detail::concat(which, " state exceeds the limits (|v| = ", e->velocity.norm(),
-                                 " m/s, |a| = ", e->acceleration.norm(), " m/s^2)");
-      return r;
-    }
-  }
-  // Consecutive waypoints closer than 1 µm are merged: a zero-length leg has no sensible duration and
-  // would force a stop-and-go that slows the whole trajectory down.
-  std::vector<Eigen::Vector3d> merged{waypoints.front()};
+  r.message = endpointViolation(start, end, limits, tol);
+  if (!r.message.empty()) return r;
   std::vector<int> input_leg;  // input leg index of each merged leg
-  for (size_t i = 1; i < waypoints.size(); ++i)
-    if ((waypoints[i] - merged.back()).norm() > 1e-6) {
-      merged.push_back(waypoints[i]);
-      input_leg.push_back(static_cast<int>(i - 1));
-    }
-  if (merged.size() == 1) {  // all the same point: a hover of the shortest duration
-    merged.push_back(waypoints.back());
-    input_leg.push_back(0);
-  }
+  const std::vector<Eigen::Vector3d> merged = mergeCoincident(waypoints, &input_leg);
   r.waypoints = splitLongLegs(merged, config.max_segment_length, &r.leg_of_segment);
   for (int& leg : r.leg_of_segment) leg = input_leg[static_cast<size_t>(leg)];
   // The trapezoid runs at a fraction of a_m: a smooth polynomial speeding up averages well below its
@@ -274,55 +369,9 @@ TrajectoryResult generateTrajectory(const std::vector<Eigen::Vector3d>& waypoint
   if (config.refine && durations.size() > 1)
     r.evaluations = refine(r.waypoints, r.leg_of_segment, durations, start, end, limits, config);
 
-  // Sampled check and time scaling: the smallest uniform scale s of the durations whose trajectory
-  // meets the limits. For rest-to-rest problems the first prediction is exact (v ∝ 1/s, a ∝ 1/s²);
-  // with moving ends the scale is bracketed and bisected (geometrically) to within 0.5 %.
-  struct Trial {
-    MinSnapTrajectory traj;
-    Peaks peaks;  // sampled with refined maxima, kept for the result
-    double alpha = 0.0;
-  };
-  auto evaluate = [&](double scale) {
-    std::vector<double> d = durations;
-    for (double& x : d) x = std::max(config.min_segment_duration, x * scale);
-    Trial t{MinSnapTrajectory::solve(r.waypoints, d, start, end), {}, 0.0};
-    ++r.scaling_iterations;
-    t.peaks = {t.traj.maxVelocity(config.check_interval), t.traj.maxAcceleration(config.check_interval)};
-    t.alpha = std::max({t.peaks.velocity / limits.max_velocity,
-                        std::sqrt(t.peaks.acceleration / limits.max_acceleration), 1e-9});
-    return t;
-  };
-  const Trial unit = evaluate(1.0);
-  double lo = 0.0, hi = 0.0;  // largest infeasible and smallest feasible scale seen (0: none yet)
-  std::optional<Trial> best;
-  auto record = [&](double scale, Trial t) {
-    if (t.alpha <= tol) {
-      if (hi == 0.0 || scale < hi) {
-        hi = scale;
-        best = std::move(t);
-      }
-    } else {
-      lo = std::max(lo, scale);
-    }
-  };
-  record(1.0, unit);
-  // A hair above the prediction so that round-off cannot leave it just above the limit.
-  const double predicted = unit.alpha * (1 + 1e-6);
-  if (std::abs(predicted - 1.0) > 1e-6) record(predicted, evaluate(predicted));
-  const int budget = config.max_scaling_iterations;
-  while (hi == 0.0 && r.scaling_iterations < budget) {
-    const double s = std::max(2.0 * std::max(lo, 1.0), lo * unit.alpha);
-    record(s, evaluate(s));
-  }
-  if (hi > 0.0 && lo == 0.0) {
-    // Feasible everywhere seen: look for a faster one below (moving ends can make the prediction short).
-    for (double s = hi * 0.5; lo == 0.0 && r.scaling_iterations < budget && best->alpha < 0.995; s *= 0.5)
-      record(s, evaluate(s));
-  }
-  while (hi > 0.0 && lo > 0.0 && hi / lo > 1.005 && best->alpha < 0.995 && r.scaling_iterations < budget) {
-    const double s = std::sqrt(lo * hi);
-    record(s, evaluate(s));
-  }
+  TimeScaler scaler(r, durations, start, end, limits, config, tol);
+  std::optional<TimeScaler::Trial> best = scaler.search();
+  r.scaling_iterations = scaler.iterations();
   if (!best) {
     r.message = detail::concat("time scaling found no duration scale meeting the limits in ",
                                r.scaling_iterations, " trials");

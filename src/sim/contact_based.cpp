@@ -90,7 +90,7 @@ struct ContactBasedNavigator::Impl {
     // Backed off (or braked) to rest inside the map's clearance of a mark: step out as the navigator
     // does, else no plan could ever start here again.
     if (r.status == PlanStatus::StartBlocked && state.velocity.norm() <= config.rest_speed) {
-      if (const auto out = stepOutTarget(map, map, state.position, config.planning.vehicle_radius)) {
+      if (const auto out = stepOutTarget(map, map, state.position, config.planning.vehicle_radius, config.step_out)) {
         TrajectoryResult step = generateTrajectory({state.position, *out}, {}, {}, config.planning.limits,
                                                    config.planning.time_allocation);
         if (step.ok()) {

@@ -191,6 +191,17 @@ TEST_CASE("turnFirst turns on the spot within the yaw limits, then flies the tra
   CHECK((turned.position(t_turn + 1.0) - t.position(1.0)).norm() < 1e-9);
   CHECK(firstHeading(t).value() == Approx(0.0));
   CHECK_FALSE(firstHeading(MinSnapTrajectory::constantVelocity({0, 0, 0}, {0, 0, 0.5}, 2.0)));
+  // A hook: along +y for 0.1 m, then along +x. The heading is where the plan first gets min_distance
+  // away; a coarse sampling only sees it later.
+  MinSnapTrajectory up = MinSnapTrajectory::constantVelocity({0, 0, 0}, {0, 0.1, 0}, 1.0);
+  const MinSnapTrajectory across = MinSnapTrajectory::constantVelocity({0, 0.1, 0}, {1, 0, 0}, 3.0);
+  std::vector<PolynomialSegment> pieces = up.segments();
+  pieces.insert(pieces.end(), across.segments().begin(), across.segments().end());
+  const MinSnapTrajectory hook(pieces);
+  CHECK(firstHeading(hook, 0.05, 0.01).value() == Approx(M_PI / 2));
+  CHECK(std::abs(firstHeading(hook, 0.05, 2.0).value() - std::atan2(0.1, 1.0)) < 1e-6);
+  CHECK_THROWS_AS(firstHeading(hook, 0.1, 0.0), Error);
+  CHECK_THROWS_AS(firstHeading(hook, 0.0, 0.02), Error);
 }
 
 TEST_CASE("turnOnSpot turns a full circle in place within the yaw limits") {

@@ -351,3 +351,65 @@ TEST_CASE("NavigatorConfig: the FlightConfig block reaches the motion planner wh
   flight.goal_tolerance = 0;
   CHECK_THROWS_WITH(flight.validate(), "FlightConfig.goal_tolerance must be finite and > 0 m (got 0)");
 }
+
+TEST_CASE("planStop flies planning.braking's distances; the tuning constants are validated with their values") {
+  PlanningConfig config;
+  VehicleState s;
+  s.velocity = {1, 0, 0};
+  const double braking = 1.0 / (2 * config.limits.max_acceleration);  // v²/(2 a_m) at 1 m/s
+  // The defaults: the first distance within the limits, 1.5 or 2 braking distances.
+  const StopPlan first = planStop(s, config, nullptr);
+  REQUIRE(first.within_limits);
+  const double d0 = first.stop_position.x() / braking;
+  CHECK((d0 == Approx(1.5) || d0 == Approx(2.0)));
+  // Only far stops allowed: the stop lies where the config says.
+  config.braking.distance_factors = {5.0, 6.0, 7.0, 8.0};
+  const StopPlan far = planStop(s, config, nullptr);
+  CHECK(far.within_limits);
+  CHECK(far.stop_position.x() / braking == Approx(5.0));
+  // Validation names the field and value.
+  config.braking.distance_factors = {2.0, 1.5, 3.0, 4.0};
+  CHECK_THROWS_WITH(config.validate(), "BrakingConfig.distance_factors must be finite, >= 1 and increasing (got 1.5)");
+  config = PlanningConfig{};
+  config.braking.duration_stretches[0] = 0.5;
+  CHECK_THROWS_WITH(config.validate(), Catch::StartsWith("BrakingConfig.duration_stretches"));
+  config = PlanningConfig{};
+  config.braking.min_duration = 0;
+  CHECK_THROWS_WITH(config.validate(), "BrakingConfig.min_duration must be finite and > 0 s (got 0)");
+  CHECK(validation([](NavigatorConfig& c) { c.step_out.step_voxels = 3.0; })
+            .find("StepOutConfig.step_voxels") == 0);
+  CHECK(validation([](NavigatorConfig& c) { c.re_approach_within_cells = 0; })
+            .find("NavigatorConfig.re_approach_within_cells") == 0);
+  CHECK(validation([](NavigatorConfig& c) { c.safety.heading_sample_interval = -1; })
+            .find("CommittedSafetyConfig.heading_sample_interval") == 0);
+}
+
+TEST_CASE("stepOutTarget marches in StepOutConfig's steps, within its reach") {
+  VolumetricMapConfig mc;
+  mc.collision_radius = 0.35;
+  VolumetricMap map(mc);
+  // A wall in the voxels at x = 0.45: a vehicle at x = 0.12 is clear of its own 0.25 m sphere (+ res/2)
+  // but inside the map's 0.35 m clearance (+ res/2) of the wall's voxel centres.
+  std::vector<Eigen::Vector3d> wall;
+  for (double y = -1.975; y < 2; y += 0.05)
+    for (double z = -1.975; z < 2; z += 0.05) wall.emplace_back(0.45, y, z);
+  map.insertGlassPoints(wall);
+  const Eigen::Vector3d p(0.12, 0.02, 0.03);
+  REQUIRE_FALSE(map.isFree(p));
+  for (const double step_voxels : {0.5, 1.5}) {
+    CAPTURE(step_voxels);
+    StepOutConfig c;
+    c.step_voxels = step_voxels;
+    const auto out = stepOutTarget(map, map, p, 0.25, c);
+    REQUIRE(out);
+    CHECK(map.isFree(*out));
+    CHECK(out->x() < p.x());  // away from the wall
+    const double d = (*out - p).norm();
+    CHECK(d <= mc.collision_radius + c.reach_voxels * mc.resolution + 1e-9);
+    const double steps = d / (step_voxels * mc.resolution);
+    CHECK(steps == Approx(std::round(steps)).margin(1e-9));
+  }
+  StepOutConfig bad;
+  bad.step_voxels = 0;
+  CHECK_THROWS_WITH(stepOutTarget(map, map, p, 0.25, bad), Catch::StartsWith("StepOutConfig.step_voxels"));
+}

@@ -46,78 +46,100 @@ std::string stem(const std::string& rgb_file) {
   return std::filesystem::path(rgb_file).stem().string();
 }
 
-int run(const Args& a) {
-  using namespace glassnav;
-  TumSequenceReader reader(a.sequence);
-  const PinholeIntrinsics& K = reader.camera().intrinsics;
-  auto segmenter = makeSegmenter(a, K);
-  // One owner for the map resolution: withGeometry writes it into the detector's cloud spacing, the
-  // surface map's tolerance and the voxel size (the navigator's defaults of these parts otherwise).
-  VehicleGeometry geometry;
-  geometry.resolution = a.resolution;
-  const NavigatorConfig parts = NavigatorConfig{}.withGeometry(geometry);
-  GlassDetectorConfig dc = parts.detector;
-  dc.confidence_threshold = a.confidence;
-  GlassDetector detector(K, dc);
-  GlassSurfaceMap map(parts.surfaces);
-  VolumetricMap volume(parts.volumetric);
+// The replayed parts. One owner for the map resolution: withGeometry writes it into the detector's cloud
+// spacing, the surface map's tolerance and the voxel size (the navigator's defaults of these parts otherwise).
+struct Pipeline {
+  static glassnav::NavigatorConfig parts(const Args& a) {
+    glassnav::VehicleGeometry geometry;
+    geometry.resolution = a.resolution;
+    glassnav::NavigatorConfig c = glassnav::NavigatorConfig{}.withGeometry(geometry);
+    c.detector.confidence_threshold = a.confidence;
+    return c;
+  }
+  Pipeline(const Args& a, const glassnav::PinholeIntrinsics& K)
+      : config(parts(a)), detector(K, config.detector), map(config.surfaces), volume(config.volumetric) {}
 
-  const std::filesystem::path out(a.out);
-  std::filesystem::create_directories(out);
-  if (a.overlays) std::filesystem::create_directories(out / "overlays");
-  if (a.instances) std::filesystem::create_directories(out / "instances");
+  glassnav::NavigatorConfig config;
+  glassnav::GlassDetector detector;
+  glassnav::GlassSurfaceMap map;
+  glassnav::VolumetricMap volume;
+};
 
-  tools::Progress progress("replay", reader.size(), a.quiet, tools::Progress::tenth(reader.size()));
+struct ReplayCounts {
   std::size_t done = 0, invalid_frames = 0;
   std::string first_invalid;
+};
+
+ReplayCounts replayFrames(const Args& a, glassnav::TumSequenceReader& reader, glassnav::GlassSegmenter& segmenter,
+                          Pipeline& p, const std::filesystem::path& out) {
+  using namespace glassnav;
+  const PinholeIntrinsics& K = reader.camera().intrinsics;
+  tools::Progress progress("replay", reader.size(), a.quiet, tools::Progress::tenth(reader.size()));
+  ReplayCounts c;
   while (auto frame = reader.next()) {
     try {
-      const auto instances = segmenter->segment(*frame);
+      const auto instances = segmenter.segment(*frame);
       if (a.instances) replay::writeInstances(out / "instances", stem(frame->rgb_file), instances);
-      const auto found = detector.detect(*frame, instances);
-      map.integrate(found.surfaces);
+      const auto found = p.detector.detect(*frame, instances);
+      p.map.integrate(found.surfaces);
       const cv::Mat& d = frame->depth;
-      volume.insertDepth(DepthImageView::fromU16(d.ptr<std::uint16_t>(), d.cols, d.rows, frame->depth_scale),
-                         K, *frame->T_world_camera);
+      p.volume.insertDepth(DepthImageView::fromU16(d.ptr<std::uint16_t>(), d.cols, d.rows, frame->depth_scale),
+                           K, *frame->T_world_camera);
       if (a.overlays)
         replay::writeOverlay(out / "overlays" / (stem(frame->rgb_file) + ".png"), *frame, instances, found,
-                             map.surfaces(), K);
+                             p.map.surfaces(), K);
     } catch (const Error& e) {
       // A frame the reader accepted but the pipeline cannot use (e.g. a pose that is not a rotation).
-      if (invalid_frames++ == 0) first_invalid = e.what();
+      if (c.invalid_frames++ == 0) c.first_invalid = e.what();
     }
-    ++done;
-    progress.update(done + reader.report().skippedTotal(),
-                    "replay: " + std::to_string(done) + " frames used");
+    ++c.done;
+    progress.update(c.done + reader.report().skippedTotal(), "replay: " + std::to_string(c.done) + " frames used");
   }
-  progress.update(reader.size(), "replay: " + std::to_string(done) + " frames used");
+  progress.update(reader.size(), "replay: " + std::to_string(c.done) + " frames used");
   progress.finish();
+  return c;
+}
 
-  for (const auto& s : map.surfaces())
-    if (s.state == SurfaceState::Confirmed) volume.insertConfirmedGlass(s);
-  replay::writeSurfacesJson(out / "surfaces.json", map.surfaces());
-  replay::writeGlassPly(out / "glass.ply", map.surfaces());
-  volume.save((out / "map.bt").string());
-
-  const auto& st = detector.stats();
+std::string summaryLine(const glassnav::TumSequenceReader& reader, const ReplayCounts& c,
+                        const glassnav::GlassSegmenter& segmenter, const Pipeline& p) {
+  using namespace glassnav;
+  const auto& st = p.detector.stats();
   std::ostringstream line;
-  line << "frames: " << (done - invalid_frames) << " used, "
-       << reader.report().skippedTotal() + invalid_frames << " skipped";
+  line << "frames: " << (c.done - c.invalid_frames) << " used, "
+       << reader.report().skippedTotal() + c.invalid_frames << " skipped";
   for (std::size_t r = 0; r < kSkipReasonCount; ++r)
     if (reader.report().skipped_by_reason[r])
       line << " (" << reader.report().skipped_by_reason[r] << " " << toString(static_cast<SkipReason>(r))
            << ")";
-  if (invalid_frames) line << " (" << invalid_frames << " invalid: " << first_invalid << ")";
-  line << "; detections (" << segmenter->name() << "): " << st.accepted << " accepted, " << st.rejectedTotal()
+  if (c.invalid_frames) line << " (" << c.invalid_frames << " invalid: " << c.first_invalid << ")";
+  line << "; detections (" << segmenter.name() << "): " << st.accepted << " accepted, " << st.rejectedTotal()
        << " rejected";
   for (std::size_t r = 0; r < kDetectionRejectionCount; ++r)
     if (st.rejected[r])
       line << " (" << st.rejected[r] << " " << toString(static_cast<DetectionRejection>(r)) << ")";
-  line << "; surfaces: " << map.size();
+  line << "; surfaces: " << p.map.size();
   for (auto s : {SurfaceState::Potential, SurfaceState::Confirmed, SurfaceState::Invalidated,
                  SurfaceState::Unresolved})
-    if (!map.withState(s).empty()) line << " (" << map.withState(s).size() << " " << toString(s) << ")";
-  std::cout << line.str() << std::endl;
+    if (!p.map.withState(s).empty()) line << " (" << p.map.withState(s).size() << " " << toString(s) << ")";
+  return line.str();
+}
+
+int run(const Args& a) {
+  using namespace glassnav;
+  TumSequenceReader reader(a.sequence);
+  auto segmenter = makeSegmenter(a, reader.camera().intrinsics);
+  Pipeline p(a, reader.camera().intrinsics);
+  const std::filesystem::path out(a.out);
+  std::filesystem::create_directories(out);
+  if (a.overlays) std::filesystem::create_directories(out / "overlays");
+  if (a.instances) std::filesystem::create_directories(out / "instances");
+  const ReplayCounts counts = replayFrames(a, reader, *segmenter, p, out);
+  for (const auto& s : p.map.surfaces())
+    if (s.state == SurfaceState::Confirmed) p.volume.insertConfirmedGlass(s);
+  replay::writeSurfacesJson(out / "surfaces.json", p.map.surfaces());
+  replay::writeGlassPly(out / "glass.ply", p.map.surfaces());
+  p.volume.save((out / "map.bt").string());
+  std::cout << summaryLine(reader, counts, *segmenter, p) << std::endl;
   return 0;
 }
 

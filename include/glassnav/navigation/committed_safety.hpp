@@ -39,6 +39,11 @@ struct CommittedSafetyConfig {
   /// first, so that the camera faces the direction of travel before the vehicle moves (look before
   /// moving) [rad].
   double max_heading_error = 0.35;
+  /// The direction of travel is where the plan first gets this far horizontally from its start: beyond
+  /// a voxel, so that a plan's small initial wobble does not set it [m] ...
+  double heading_min_distance = 0.1;
+  /// ... sampled this often: 2 cm at 1 m/s, fine against that distance [s].
+  double heading_sample_interval = 0.02;
   /// The take-off site is assumed clear within a vertical cylinder round the first position: this
   /// horizontal radius [m] ...
   double initial_free_radius = 0.5;
@@ -165,7 +170,8 @@ MinSnapTrajectory turnFirst(const MinSnapTrajectory& trajectory, double start_ya
                             double yaw_interval = 0.01);
 
 /// Direction of first travel of `trajectory` in the horizontal plane [rad], or nullopt when it never
-/// moves `min_distance` [m] horizontally from its start.
-std::optional<double> firstHeading(const MinSnapTrajectory& trajectory, double min_distance = 0.1);
+/// moves `min_distance` [m] horizontally from its start; sampled every `sample_interval` [s].
+std::optional<double> firstHeading(const MinSnapTrajectory& trajectory, double min_distance = 0.1,
+                                   double sample_interval = 0.02);
 
 }  // namespace glassnav

@@ -6,6 +6,7 @@
 /// and both validate it the same way.
 
 #include "glassnav/map/volumetric_map.hpp"
+#include "glassnav/navigation/stop.hpp"
 #include "glassnav/planning/motion_planner.hpp"
 #include "glassnav/planning/planning_config.hpp"
 #include "glassnav/planning/vehicle_geometry.hpp"
@@ -36,6 +37,8 @@ struct FlightConfig {
   MotionPlannerTuning motion_tuning;
   /// Octree, collision radius (the body sphere plus the map's clearance, VehicleGeometry), bounds.
   VolumetricMapConfig volumetric;
+  /// How a vehicle braked to rest inside the map's clearance steps out of it (stepOutTarget).
+  StepOutConfig step_out;
 
   /// Writes `geometry` into the copies this block holds: planning.vehicle_radius = body_radius,
   /// volumetric.collision_radius = collisionRadius(), volumetric.resolution and planning.search.resolution

@@ -93,6 +93,9 @@ struct NavigatorConfig : FlightConfig {
   /// An approach that starts at its ready pose at rest (back from an aborted touch) backs off this far
   /// along n and comes again, so that the touch still starts at v_touch: the ramp needs room [m].
   double re_approach_distance = 0.3;
+  /// ... when its planned approach failed within this many search cells of the ready pose: start and
+  /// goal then share A*'s cell or its neighbour, where no path can be searched [cells].
+  double re_approach_within_cells = 2.0;
   /// The executor's duty at the first contact of a touch (NavigatorCommand::contact_stop_distance): stop
   /// within this distance of the pose at the contact and hold. The flex modules reach 0.10 m past the
   /// 0.25 m safety sphere (ContactGeometryConfig tips at 0.35 m); stopping within half of that keeps the

@@ -52,7 +52,7 @@ class ObstaclePlanner {
                     double rest_speed, double check_step);
   /// stepOutTarget of the map against `obstacles`.
   std::optional<Eigen::Vector3d> stepOutTarget(const ObstacleSet& obstacles, const Eigen::Vector3d& position,
-                                               double vehicle_radius);
+                                               double vehicle_radius, const StepOutConfig& config);
 
   /// MotionPlanner::plannable: the state clipped to what the planner accepts.
   VehicleState plannable(const VehicleState& state) const { return planner_.plannable(state); }

@@ -27,8 +27,9 @@ struct StopPlan {
 };
 
 /// Brings the vehicle to rest from `state`: below `rest_speed` [m/s] a hold where it is; otherwise one
-/// closed-form minimum-snap braking segment along the direction of travel, ending at rest, over 1.5, 2,
-/// 3 or 4 times v²/(2·a_m) in 1 to 2.2 times the constant-deceleration time. The first candidate within
+/// closed-form minimum-snap braking segment along the direction of travel, ending at rest, over
+/// config.braking's distances and durations (by default 1.5, 2, 3 or 4 times v²/(2·a_m) in 1 to 2.2 times
+/// the constant-deceleration time). The first candidate within
 /// v_m and a_m whose samples every `check_step` [m] are free in `checker` (when given) is taken, else
 /// the first within the limits, else the one exceeding them least (within_limits false). Holds the
 /// stop position afterwards at the current yaw. Bounded work: at most 16 candidate segments.
@@ -46,14 +47,27 @@ StopPlan brakeToRest(const VehicleState& state, const CollisionChecker& checker,
 /// `limit` [m] (returned when nothing is nearer).
 double voxelClearance(const VolumetricMap& map, const Eigen::Vector3d& p, double limit);
 
+/// How stepOutTarget searches.
+struct StepOutConfig {
+  /// How far beyond the map's collision radius a step out may go: the map's clearance round voxel
+  /// centres is collision_radius + res/2, so two voxels leave it from anywhere the body fits [voxels].
+  double reach_voxels = 2.0;
+  /// The march step outward: half a voxel finds the nearest way out without skipping a voxel [voxels].
+  double step_voxels = 0.5;
+
+  /// Throws glassnav::Error naming the field and its value.
+  void validate() const;
+};
+
 /// Where a vehicle at rest inside the map's clearance but physically clear steps out to, so that a plan
 /// can start again. The map's clearance (collision_radius + res/2 round voxel centres) is wider than the
 /// vehicle's sphere: braked to rest in it late, the vehicle is not in danger, yet no plan starts there.
-/// Along each of the 26 lattice directions it marches outward in half voxels, up to collision_radius +
-/// 2 voxels, while the sphere of `vehicle_radius` + res/2 stays clear of mapped voxels; the first point
+/// Along each of the 26 lattice directions it marches outward in steps of `config.step_voxels`, up to
+/// collision_radius + `config.reach_voxels`, while the sphere of `vehicle_radius` + res/2 stays clear of mapped voxels; the first point
 /// `free` accepts is that direction's candidate; the nearest wins, ties by clearance. Nothing when the
 /// vehicle is really too close (inside that sphere) or no direction leads out.
 std::optional<Eigen::Vector3d> stepOutTarget(const VolumetricMap& map, const CollisionChecker& free,
-                                             const Eigen::Vector3d& position, double vehicle_radius);
+                                             const Eigen::Vector3d& position, double vehicle_radius,
+                                             const StepOutConfig& config = StepOutConfig{});
 
 }  // namespace glassnav

@@ -7,6 +7,8 @@
 
 #include <Eigen/Geometry>
 
+#include <array>
+
 namespace glassnav {
 
 /// Why planning failed, or Ok. Planning outcomes are results, never exceptions.
@@ -116,6 +118,22 @@ struct TouchActionConfig {
   void validate() const;
 };
 
+/// Braking to rest along the direction of travel (planStop): closed-form minimum-snap candidates, tried
+/// nearest and quickest first, at most distance_factors × duration_stretches of them (bounded work).
+struct BrakingConfig {
+  /// Braking distances tried, as multiples of the constant-deceleration distance v²/(2·a_m): a smooth
+  /// polynomial needs more room than bang-bang braking, so 1 never meets a_m; beyond 4 the stop is
+  /// so far that a planned stop serves better [-] (increasing, >= 1).
+  std::array<double, 4> distance_factors{1.5, 2.0, 3.0, 4.0};
+  /// Durations tried per distance, as multiples of the constant-deceleration time 2d/v: longer ones
+  /// lower the peak deceleration of the polynomial [-] (increasing, >= 1).
+  std::array<double, 4> duration_stretches{1.0, 1.3, 1.7, 2.2};
+  /// The shortest braking segment: a start barely above rest still gets a well-conditioned solve [s].
+  double min_duration = 0.05;
+
+  void validate() const;
+};
+
 /// The one configuration of the planning module.
 struct PlanningConfig {
   DynamicLimits limits;                  ///< v_m, a_m, ξ̇_m, ξ̈_m
@@ -128,6 +146,7 @@ struct PlanningConfig {
   double safety_sample_interval = 0.02;  ///< sampling interval of the safety check [s]
   double yaw_sample_interval = 0.01;     ///< sampling interval of planned yaw profiles [s]
   double heading_min_speed = 0.05;       ///< below this speed the travel direction is undefined [m/s]
+  BrakingConfig braking;                 ///< see BrakingConfig (planStop); last, so aggregate initialisers keep their order
 
   void validate() const;
 };
