@@ -14,10 +14,6 @@ namespace glassnav {
 
 namespace {
 
-octomap::point3d toOcto(const Eigen::Vector3d& p) {
-  return octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
-}
-
 // Sorts one reading (a world point observed from `origin` at ray length `range`) into hits or clipped
 // ends, counting what it skips.
 void classify(VolumetricMap::Impl& m, const VolumetricMapConfig& c, const Eigen::Vector3d& origin,

@@ -16,6 +16,10 @@
 
 namespace glassnav {
 
+inline octomap::point3d toOcto(const Eigen::Vector3d& p) {
+  return octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+}
+
 /// Open-addressing set of packed keys that remembers its insertion order, so that clearing costs the
 /// number of keys inserted, not the table size. Reused frame after frame.
 class FlatKeySet {

@@ -14,10 +14,6 @@ bool probability(double p) {
   return std::isfinite(p) && p > 0.0 && p < 1.0;
 }
 
-octomap::point3d toOcto(const Eigen::Vector3d& p) {
-  return octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
-}
-
 }  // namespace
 
 const char* toString(VoxelState state) {

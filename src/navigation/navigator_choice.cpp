@@ -17,10 +17,6 @@ double durationOf(const ReplanResult& r) {
   return r.ok() ? r.trajectory.duration() : kInf;
 }
 
-std::string describe(const ReplanResult& r) {
-  return r.message.empty() ? std::string(toString(r.status))
-                           : std::string(toString(r.status)) + " (" + r.message + ")";
-}
 
 }  // namespace
 

@@ -8,15 +8,6 @@
 
 namespace glassnav {
 
-namespace {
-
-std::string describe(const ReplanResult& r) {
-  return r.message.empty() ? std::string(toString(r.status))
-                           : std::string(toString(r.status)) + " (" + r.message + ")";
-}
-
-}  // namespace
-
 void Navigator::Impl::markUnreachable(int id) {
   unreachable[id] = smap.surface(id).centroid;
   if (unreachable_ever.insert(id).second) ++stats.unreachable_surfaces;

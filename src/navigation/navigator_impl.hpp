@@ -25,9 +25,16 @@
 #include <map>
 #include <memory>
 #include <set>
+#include <string>
 #include <vector>
 
 namespace glassnav {
+
+/// A plan's status, and its message where it has one: the reasons the navigator reports.
+inline std::string describe(const ReplanResult& r) {
+  return r.message.empty() ? std::string(toString(r.status))
+                           : std::string(toString(r.status)) + " (" + r.message + ")";
+}
 
 struct Navigator::Impl {
   Impl(PinholeIntrinsics intrinsics, NavigatorConfig config, NavigatorParts parts);

@@ -19,8 +19,8 @@ using glassnav::test::rectangle;
 
 namespace {
 
-const Eigen::Vector3d kPoint(3, 0, 1.2);
-const Eigen::Vector3d kNormal(-1, 0, 0);
+const Eigen::Vector3d kFaultPoint(3, 0, 1.2);
+const Eigen::Vector3d kFaultNormal(-1, 0, 0);
 
 // Every surface: finite, unit normal, non-degenerate polygon with few vertices, cloud on its plane.
 void checkMapIsSane(const GlassSurfaceMap& map, std::size_t max_vertices = 64) {
@@ -48,8 +48,8 @@ TEST_CASE("map faults: 50 noisy detections of one pane per frame fuse into one b
   for (int frame = 0; frame < 20; ++frame) {
     std::vector<GlassSurface> dets;
     for (int k = 0; k < 50; ++k) {
-      const Eigen::Vector3d n = (kNormal + Eigen::Vector3d(0, noise(rng), noise(rng))).normalized();
-      const Eigen::Vector3d c = kPoint + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+      const Eigen::Vector3d n = (kFaultNormal + Eigen::Vector3d(0, noise(rng), noise(rng))).normalized();
+      const Eigen::Vector3d c = kFaultPoint + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
       dets.push_back(detection(c, n,
                                rectangle(-0.5 + noise(rng), -0.6 + noise(rng), 0.5 + noise(rng), 0.6 + noise(rng))));
     }
@@ -59,8 +59,8 @@ TEST_CASE("map faults: 50 noisy detections of one pane per frame fuse into one b
   checkMapIsSane(map, 32);
   const auto& s = map.surface(0);
   CHECK(s.observations == 1000);
-  CHECK((s.centroid - kPoint).norm() < 0.03);
-  CHECK(unsignedAngle(s.normal, kNormal) < 0.02);
+  CHECK((s.centroid - kFaultPoint).norm() < 0.03);
+  CHECK(unsignedAngle(s.normal, kFaultNormal) < 0.02);
   // The union of 1000 noisy views grows only by the noise: 1.2 m² plus a few centimetres around.
   CHECK(s.area() > 1.2);
   CHECK(s.area() < 1.45);
@@ -98,16 +98,16 @@ TEST_CASE("map faults: a pose jump makes one displaced surface and leaves the tr
     // Frames 10 and 20: the pose jumped, so the detection lands 2 m along the wall and 0.3 rad rotated.
     if (frame == 10 || frame == 20) {
       const Eigen::Vector3d n(-std::cos(0.3), std::sin(0.3), 0);
-      map.integrate(detection(kPoint + Eigen::Vector3d(0, 2, 0), n, pane));
+      map.integrate(detection(kFaultPoint + Eigen::Vector3d(0, 2, 0), n, pane));
     } else {
-      map.integrate(detection(kPoint, kNormal, pane));
+      map.integrate(detection(kFaultPoint, kFaultNormal, pane));
     }
   }
   REQUIRE(map.size() == 2);  // both jumps landed on the same spot: one spurious surface, fused
   checkMapIsSane(map);
   const auto& truth = map.surface(0);
   CHECK(truth.observations == 28);
-  CHECK((truth.centroid - kPoint).norm() < 1e-9);
+  CHECK((truth.centroid - kFaultPoint).norm() < 1e-9);
   CHECK(truth.area() == Approx(1.2));
   CHECK(map.surface(1).observations == 2);
 }
@@ -121,16 +121,16 @@ TEST_CASE("map faults: panes stacked along their normal keep a sane plane") {
     INFO("gap " << gap << " m");
     GlassSurfaceMap map;
     const Polygon2 sq = rectangle(-0.15, -0.15, 0.15, 0.15);
-    map.integrate(detection(kPoint, kNormal, sq));
-    const auto r = map.integrate(detection(kPoint - gap * kNormal, kNormal, sq));
+    map.integrate(detection(kFaultPoint, kFaultNormal, sq));
+    const auto r = map.integrate(detection(kFaultPoint - gap * kFaultNormal, kFaultNormal, sq));
     REQUIRE(map.size() == 1);
     CHECK(r.kind == AssociationKind::Updated);
     const auto& s = map.surface(0);
-    CHECK(unsignedAngle(s.normal, kNormal) < 1e-6);
+    CHECK(unsignedAngle(s.normal, kFaultNormal) < 1e-6);
     CHECK(s.area() == Approx(0.09).epsilon(1e-6));
     checkMapIsSane(map);
     // ... and the surface keeps working afterwards.
-    map.integrate(detection(kPoint, kNormal, sq));
+    map.integrate(detection(kFaultPoint, kFaultNormal, sq));
     CHECK(map.size() == 1);
     CHECK(map.surface(0).observations == 3);
     checkMapIsSane(map);
@@ -140,8 +140,8 @@ TEST_CASE("map faults: panes stacked along their normal keep a sane plane") {
 TEST_CASE("map faults: coincident centroids") {
   SECTION("perpendicular normals: two surfaces") {
     GlassSurfaceMap map;
-    map.integrate(detection(kPoint, kNormal, rectangle(-0.5, -0.6, 0.5, 0.6)));
-    const auto r = map.integrate(detection(kPoint, Eigen::Vector3d(0, 1, 0), rectangle(-0.5, -0.6, 0.5, 0.6)));
+    map.integrate(detection(kFaultPoint, kFaultNormal, rectangle(-0.5, -0.6, 0.5, 0.6)));
+    const auto r = map.integrate(detection(kFaultPoint, Eigen::Vector3d(0, 1, 0), rectangle(-0.5, -0.6, 0.5, 0.6)));
     CHECK(r.kind == AssociationKind::Created);
     CHECK(r.candidates == 0);
     CHECK(map.size() == 2);
@@ -149,19 +149,19 @@ TEST_CASE("map faults: coincident centroids") {
   }
   SECTION("a wide and a tall outline on one plane unite into the cross") {
     GlassSurfaceMap map;
-    map.integrate(detection(kPoint, kNormal, rectangle(-1, -0.5, 1, 0.5)));
-    const auto r = map.integrate(detection(kPoint, kNormal, rectangle(-0.5, -1, 0.5, 1)));
+    map.integrate(detection(kFaultPoint, kFaultNormal, rectangle(-1, -0.5, 1, 0.5)));
+    const auto r = map.integrate(detection(kFaultPoint, kFaultNormal, rectangle(-0.5, -1, 0.5, 1)));
     CHECK(r.kind == AssociationKind::Updated);
     CHECK(r.iou == Approx(1.0 / 3.0));
     REQUIRE(map.size() == 1);
     CHECK(map.surface(0).area() == Approx(3.0));
-    CHECK((map.surface(0).centroid - kPoint).norm() < 1e-9);
+    CHECK((map.surface(0).centroid - kFaultPoint).norm() < 1e-9);
     checkMapIsSane(map);
   }
   SECTION("a small outline inside a large one with the same centre: IoU below τ_i, a new surface") {
     GlassSurfaceMap map;
-    map.integrate(detection(kPoint, kNormal, rectangle(-1, -1, 1, 1)));
-    const auto r = map.integrate(detection(kPoint, kNormal, rectangle(-0.2, -0.2, 0.2, 0.2)));
+    map.integrate(detection(kFaultPoint, kFaultNormal, rectangle(-1, -1, 1, 1)));
+    const auto r = map.integrate(detection(kFaultPoint, kFaultNormal, rectangle(-0.2, -0.2, 0.2, 0.2)));
     CHECK(r.iou == 0.0);
     CHECK(r.kind == AssociationKind::Created);
     checkMapIsSane(map);
@@ -171,30 +171,30 @@ TEST_CASE("map faults: coincident centroids") {
 TEST_CASE("map faults: flipped normals are the same surface, the first sign is kept") {
   std::mt19937_64 rng(9);
   GlassSurfaceMap map;
-  map.integrate(detection(kPoint, kNormal, rectangle(-0.5, -0.6, 0.5, 0.6)));
+  map.integrate(detection(kFaultPoint, kFaultNormal, rectangle(-0.5, -0.6, 0.5, 0.6)));
   for (int k = 0; k < 20; ++k) {
     const bool flip = rng() % 2 == 0;
-    const auto r = map.integrate(detection(kPoint, flip ? -kNormal : kNormal, rectangle(-0.5, -0.6, 0.5, 0.6)));
+    const auto r = map.integrate(detection(kFaultPoint, flip ? -kFaultNormal : kFaultNormal, rectangle(-0.5, -0.6, 0.5, 0.6)));
     CHECK(r.id == 0);
     CHECK(r.iou == Approx(1.0));
   }
   REQUIRE(map.size() == 1);
-  CHECK(map.surface(0).normal.dot(kNormal) == Approx(1.0));
+  CHECK(map.surface(0).normal.dot(kFaultNormal) == Approx(1.0));
   CHECK(map.surface(0).area() == Approx(1.2));
-  CHECK((map.surface(0).centroid - kPoint).norm() < 1e-9);
+  CHECK((map.surface(0).centroid - kFaultPoint).norm() < 1e-9);
 }
 
 TEST_CASE("map faults: a detection seen edge-on to a surface is a different surface") {
   GlassSurfaceMap map;
-  map.integrate(detection(kPoint, kNormal, rectangle(-0.5, -0.6, 0.5, 0.6)));
+  map.integrate(detection(kFaultPoint, kFaultNormal, rectangle(-0.5, -0.6, 0.5, 0.6)));
   // Normal exactly in the first surface's plane: on its plane, the detection is a segment.
-  const auto r = map.integrate(detection(kPoint, Eigen::Vector3d(0, 0, 1), rectangle(-0.5, -0.5, 0.5, 0.5)));
+  const auto r = map.integrate(detection(kFaultPoint, Eigen::Vector3d(0, 0, 1), rectangle(-0.5, -0.5, 0.5, 0.5)));
   CHECK(r.kind == AssociationKind::Created);
   // Just inside the normal gate (0.64 rad), the projection is a valid, foreshortened polygon.
   const Eigen::Vector3d n(-std::cos(0.64), std::sin(0.64), 0);
   GlassSurfaceMap tilted;
-  tilted.integrate(detection(kPoint, kNormal, rectangle(-0.5, -0.6, 0.5, 0.6)));
-  const auto t = tilted.integrate(detection(kPoint, n, rectangle(-0.5, -0.6, 0.5, 0.6)));
+  tilted.integrate(detection(kFaultPoint, kFaultNormal, rectangle(-0.5, -0.6, 0.5, 0.6)));
+  const auto t = tilted.integrate(detection(kFaultPoint, n, rectangle(-0.5, -0.6, 0.5, 0.6)));
   CHECK(t.kind == AssociationKind::Updated);
   CHECK(t.iou == Approx(std::cos(0.64)).epsilon(0.02));
   checkMapIsSane(map);
@@ -203,15 +203,15 @@ TEST_CASE("map faults: a detection seen edge-on to a surface is a different surf
 
 TEST_CASE("map faults: thin and tiny detections stay finite, non-finite ones change nothing") {
   GlassSurfaceMap map;
-  map.integrate(detection(kPoint, kNormal, rectangle(-0.5, -0.6, 0.5, 0.6)));
+  map.integrate(detection(kFaultPoint, kFaultNormal, rectangle(-0.5, -0.6, 0.5, 0.6)));
   // A 1 mm strip (truncated) inside the pane, and a 1 mm² speck.
-  map.integrate(detection(kPoint, kNormal, rectangle(0.499, -0.6, 0.5, 0.6), true));
-  map.integrate(detection(kPoint + Eigen::Vector3d(0, 3, 0), kNormal, rectangle(0, 0, 1e-3, 1e-3)));
+  map.integrate(detection(kFaultPoint, kFaultNormal, rectangle(0.499, -0.6, 0.5, 0.6), true));
+  map.integrate(detection(kFaultPoint + Eigen::Vector3d(0, 3, 0), kFaultNormal, rectangle(0, 0, 1e-3, 1e-3)));
   checkMapIsSane(map);
   CHECK(map.size() == 2);
   const std::size_t before = map.stats().integrated;
   for (int field = 0; field < 4; ++field) {
-    GlassSurface bad = detection(kPoint, kNormal, rectangle(-0.5, -0.6, 0.5, 0.6));
+    GlassSurface bad = detection(kFaultPoint, kFaultNormal, rectangle(-0.5, -0.6, 0.5, 0.6));
     if (field == 0) bad.normal = Eigen::Vector3d::Zero();
     if (field == 1) bad.frame.u.x() = INFINITY;
     if (field == 2) bad.polygon[1].y() = NAN;

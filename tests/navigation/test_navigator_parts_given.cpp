@@ -10,12 +10,12 @@ using namespace glassnav::test;
 
 namespace {
 
-const AxisAlignedBox kHall{Eigen::Vector3d(-1, -3, 0), Eigen::Vector3d(9, 3, 2.4)};
+const AxisAlignedBox kGivenHall{Eigen::Vector3d(-1, -3, 0), Eigen::Vector3d(9, 3, 2.4)};
 
 }  // namespace
 
 TEST_CASE("the navigator plans in the caller's map and sees the caller's writes") {
-  NavigatorConfig config = testConfig(kHall);
+  NavigatorConfig config = testConfig(kGivenHall);
   VolumetricMapConfig mc = config.volumetric;
   mc.resolution = 0.05;  // the caller's map brings its own config
   auto map = std::make_shared<VolumetricMap>(mc);
@@ -56,7 +56,7 @@ TEST_CASE("the navigator plans in the caller's map and sees the caller's writes"
 }
 
 TEST_CASE("the caller's detector is used, and must match the intrinsics") {
-  NavigatorConfig config = testConfig(kHall);
+  NavigatorConfig config = testConfig(kGivenHall);
   GlassDetectorConfig dc;
   dc.min_depth = 0.35;
   auto detector = std::make_shared<GlassDetector>(testIntrinsics(), dc);

@@ -12,8 +12,8 @@ using namespace glassnav::test;
 
 namespace {
 
-const Eigen::Vector3d kStart(0, 0, 1.2), kGoal(6, 0, 1.2);
-const AxisAlignedBox kHall{Eigen::Vector3d(-1, -3, 0), Eigen::Vector3d(9, 3, 2.4)};
+const Eigen::Vector3d kPolicyStart(0, 0, 1.2), kPolicyGoal(6, 0, 1.2);
+const AxisAlignedBox kPolicyHall{Eigen::Vector3d(-1, -3, 0), Eigen::Vector3d(9, 3, 2.4)};
 // A hall whose wall at x = 3 has a window (y, z ∈ [−1, 1] × [0.2, 2.2]) and, far away, a gap at y > 10.5.
 const AxisAlignedBox kLongHall{Eigen::Vector3d(-1, -1.2, 0), Eigen::Vector3d(9, 12, 2.4)};
 GlassSurface windowPane(double confidence = 0.9) {
@@ -51,11 +51,11 @@ TEST_CASE("Smart flies a short detour instead of touching; Paper touches") {
   const GlassSurface small = paneAtX(3.0, -0.4, 0.4, 0.8, 1.6);
   for (const TouchPolicy policy : {TouchPolicy::Smart, TouchPolicy::Paper}) {
     CAPTURE(toString(policy));
-    Navigator nav(testIntrinsics(), testConfig(kHall, policy));
+    Navigator nav(testIntrinsics(), testConfig(kPolicyHall, policy));
     nav.addDetections({small});
-    Flight f(nav, kStart);
+    Flight f(nav, kPolicyStart);
     f.glass = {small};
-    nav.setGoal(kGoal);
+    nav.setGoal(kPolicyGoal);
     REQUIRE(f.runToEnd(90.0));
     CHECK(f.command.mode == NavigatorMode::Reached);
     if (policy == TouchPolicy::Smart) {
@@ -81,8 +81,8 @@ TEST_CASE("Smart touches when the detour is long") {
   Navigator nav(testIntrinsics(), testConfig(kLongHall, TouchPolicy::Smart));
   buildWindowWall(nav);
   nav.addDetections({windowPane()});
-  Flight f(nav, kStart);  // the window is open
-  nav.setGoal(kGoal);
+  Flight f(nav, kPolicyStart);  // the window is open
+  nav.setGoal(kPolicyGoal);
   REQUIRE(f.runToEnd(120.0));
   CHECK(f.command.mode == NavigatorMode::Reached);
   REQUIRE(nav.stats().smart_decisions.size() == 1);
@@ -103,8 +103,8 @@ TEST_CASE("Smart weighted by P(glass): a likely pane is not worth touching when 
     Navigator nav(testIntrinsics(), config);
     buildWindowWall(nav);
     nav.addDetections({windowPane(confidence)});
-    Flight f(nav, kStart);
-    nav.setGoal(kGoal);
+    Flight f(nav, kPolicyStart);
+    nav.setGoal(kPolicyGoal);
     f.once();
     REQUIRE(nav.stats().smart_decisions.size() == 1);
     const SmartDecision& d = nav.stats().smart_decisions[0];
@@ -120,10 +120,10 @@ TEST_CASE("Smart weighted by P(glass): a likely pane is not worth touching when 
 
 TEST_CASE("NoContact never touches: around a pane, or hover when panes close the way") {
   SECTION("around") {
-    Navigator nav(testIntrinsics(), testConfig(kHall, TouchPolicy::NoContact));
+    Navigator nav(testIntrinsics(), testConfig(kPolicyHall, TouchPolicy::NoContact));
     nav.addDetections({windowPane()});
-    Flight f(nav, kStart);
-    nav.setGoal(kGoal);
+    Flight f(nav, kPolicyStart);
+    nav.setGoal(kPolicyGoal);
     REQUIRE(f.runToEnd(60.0));
     CHECK(f.command.mode == NavigatorMode::Reached);
     CHECK_FALSE(f.visited(NavigatorMode::Approaching));
@@ -135,13 +135,13 @@ TEST_CASE("NoContact never touches: around a pane, or hover when panes close the
     Navigator nav(testIntrinsics(), testConfig(kLongHall, TouchPolicy::NoContact));
     buildWindowWall(nav);
     nav.addDetections({windowPane(), paneAtX(3.0, 10.5, 12.2, -0.2, 2.6)});
-    Flight f(nav, kStart);
-    nav.setGoal(kGoal);
+    Flight f(nav, kPolicyStart);
+    nav.setGoal(kPolicyGoal);
     f.once();
     CHECK(f.command.mode == NavigatorMode::Hovering);
     CHECK(f.command.reason.find("no feasible path") != std::string::npos);
     REQUIRE(f.runToEnd(10.0));
-    CHECK((f.state.position - kStart).norm() < 1e-9);
+    CHECK((f.state.position - kPolicyStart).norm() < 1e-9);
     CHECK(nav.stats().touches_started == 0);
   }
 }
@@ -151,7 +151,7 @@ TEST_CASE("a ready pose outside the bounds makes the surface an obstacle") {
   Navigator nav(testIntrinsics(), testConfig(bounds));
   nav.addDetections({paneAtX(0.7, -0.4, 0.4, 0.8, 1.6)});
   Flight f(nav, Eigen::Vector3d(0.2, 0, 1.2));
-  nav.setGoal(kGoal);
+  nav.setGoal(kPolicyGoal);
   f.once();
   INFO(f.command.reason);
   CHECK(f.command.mode == NavigatorMode::Following);
@@ -164,9 +164,9 @@ TEST_CASE("a ready pose outside the bounds makes the surface an obstacle") {
 }
 
 TEST_CASE("new depth in the way triggers a replan around it") {
-  Navigator nav(testIntrinsics(), testConfig(kHall));
-  Flight f(nav, kStart);
-  nav.setGoal(kGoal);
+  Navigator nav(testIntrinsics(), testConfig(kPolicyHall));
+  Flight f(nav, kPolicyStart);
+  nav.setGoal(kPolicyGoal);
   f.once();
   REQUIRE(f.command.mode == NavigatorMode::Following);
   const Eigen::Isometry3d T = cameraLookingAlongX(Eigen::Vector3d(0.1, 0, 1.2));
@@ -185,7 +185,7 @@ TEST_CASE("new depth in the way triggers a replan around it") {
 TEST_CASE("no path while moving: brake within a_m, then hover at rest") {
   const AxisAlignedBox corridor{Eigen::Vector3d(-1, -1.2, 0), Eigen::Vector3d(9, 1.2, 2.4)};
   Navigator nav(testIntrinsics(), testConfig(corridor));
-  Flight f(nav, kStart);
+  Flight f(nav, kPolicyStart);
   nav.setGoal(Eigen::Vector3d(8, 0, 1.2));
   REQUIRE(f.runUntil([](const Flight& g) { return g.state.velocity.norm() > 0.8; }, 10.0));
   const double x = f.state.position.x();
@@ -205,12 +205,12 @@ TEST_CASE("no path while moving: brake within a_m, then hover at rest") {
 }
 
 TEST_CASE("a surface seen min_observations times crosses the trajectory: replan, approach") {
-  NavigatorConfig config = testConfig(kHall);
+  NavigatorConfig config = testConfig(kPolicyHall);
   config.min_observations = 2;
   Navigator nav(testIntrinsics(), config);
-  Flight f(nav, kStart);
+  Flight f(nav, kPolicyStart);
   nav.addDetections({windowPane()});
-  nav.setGoal(kGoal);
+  nav.setGoal(kPolicyGoal);
   f.once();
   CHECK(f.command.mode == NavigatorMode::Following);  // seen once: not acted on yet
   f.once();
@@ -226,7 +226,7 @@ TEST_CASE("a surface seen late, close ahead at speed: no false unreachable, the 
   for (const double gap : {1.2, 1.6, 2.5, 4.0}) {
     CAPTURE(gap);
     Navigator nav(testIntrinsics(), testConfig(corridor));
-    Flight f(nav, kStart);
+    Flight f(nav, kPolicyStart);
     nav.setGoal({10, 0, 1.2});
     REQUIRE(f.runUntil([](const Flight& g) { return g.state.velocity.norm() > 0.95; }, 10.0));
     const double x = f.state.position.x() + gap;

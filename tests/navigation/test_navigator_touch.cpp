@@ -13,7 +13,7 @@ namespace {
 
 // A corridor 2.4 m wide and 2.4 m high along x; a pane at x = 3 closes it completely.
 const AxisAlignedBox kCorridor{Eigen::Vector3d(-1, -1.2, 0), Eigen::Vector3d(9, 1.2, 2.4)};
-const Eigen::Vector3d kStart(0, 0, 1.2), kGoal(6, 0, 1.2);
+const Eigen::Vector3d kTouchStart(0, 0, 1.2), kTouchGoal(6, 0, 1.2);
 GlassSurface closingPane() {
   return paneAtX(3.0, -1.4, 1.4, -0.2, 2.6);
 }
@@ -34,8 +34,8 @@ TEST_CASE("touch poses and speeds follow subsec:touch_action") {
     Navigator nav(testIntrinsics(), testConfig(kCorridor, policy));
     const GlassSurface pane = closingPane();
     nav.addDetections({pane});
-    Flight f(nav, kStart);
-    nav.setGoal(kGoal);
+    Flight f(nav, kTouchStart);
+    nav.setGoal(kTouchGoal);
     const auto& tc = nav.config().planning.touch;
     REQUIRE(f.runUntil([](const Flight& g) { return g.command.mode == NavigatorMode::Touching; }, 30.0));
     REQUIRE(nav.currentTouch());
@@ -69,9 +69,9 @@ TEST_CASE("glass closing the way: confirmed, no path, the vehicle stops and hove
   Navigator nav(testIntrinsics(), testConfig(kCorridor));
   const GlassSurface pane = closingPane();
   nav.addDetections({pane});
-  Flight f(nav, kStart);
+  Flight f(nav, kTouchStart);
   f.glass = {pane};
-  nav.setGoal(kGoal);
+  nav.setGoal(kTouchGoal);
   REQUIRE(f.runToEnd(60.0));
   INFO(f.command.reason);
   CHECK(f.command.mode == NavigatorMode::Hovering);
@@ -94,8 +94,8 @@ TEST_CASE("glass closing the way: confirmed, no path, the vehicle stops and hove
 TEST_CASE("a sensor fault during the touch aborts it; after recovery the surface is touched again") {
   Navigator nav(testIntrinsics(), testConfig(kCorridor));
   nav.addDetections({closingPane()});
-  Flight f(nav, kStart);  // an opening: only a touch can tell
-  nav.setGoal(kGoal);
+  Flight f(nav, kTouchStart);  // an opening: only a touch can tell
+  nav.setGoal(kTouchGoal);
   REQUIRE(f.runUntil([](const Flight& g) { return g.command.mode == NavigatorMode::Touching; }, 30.0));
   const TouchAction a = *nav.currentTouch();
   f.runUntil([](const Flight&) { return false; }, 1.0);  // a little into the touch
@@ -127,8 +127,8 @@ TEST_CASE("a sensor fault during the touch aborts it; after recovery the surface
 TEST_CASE("a fault during the approach: no touch, hover until recovery") {
   Navigator nav(testIntrinsics(), testConfig(kCorridor));
   nav.addDetections({closingPane()});
-  Flight f(nav, kStart);
-  nav.setGoal(kGoal);
+  Flight f(nav, kTouchStart);
+  nav.setGoal(kTouchGoal);
   f.once();
   REQUIRE(f.command.mode == NavigatorMode::Approaching);
   nav.addContactEvent(event(ContactEventType::Fault, f.t, 0), f.bodyPose());
@@ -142,8 +142,8 @@ TEST_CASE("a fault during the approach: no touch, hover until recovery") {
 
 TEST_CASE("a contact outside a touch marks an obstacle; release events are counted") {
   Navigator nav(testIntrinsics(), testConfig(kCorridor));
-  Flight f(nav, kStart);
-  nav.setGoal(kGoal);
+  Flight f(nav, kTouchStart);
+  nav.setGoal(kTouchGoal);
   f.once();
   REQUIRE(f.command.mode == NavigatorMode::Following);
   const long before = static_cast<long>(nav.volumetricMap().glassVoxelCount());
@@ -160,8 +160,8 @@ TEST_CASE("a contact outside a touch marks an obstacle; release events are count
 TEST_CASE("after a contact the command holds the contact pose and returns, never toward the pane") {
   Navigator nav(testIntrinsics(), testConfig(kCorridor));
   nav.addDetections({closingPane()});
-  Flight f(nav, kStart);
-  nav.setGoal(kGoal);
+  Flight f(nav, kTouchStart);
+  nav.setGoal(kTouchGoal);
   REQUIRE(f.runUntil([](const Flight& g) { return g.command.mode == NavigatorMode::Touching; }, 30.0));
   // While touching the command states the executor's duty at the first contact.
   CHECK(f.command.touching);
@@ -203,8 +203,8 @@ TEST_CASE("addContactEvent with a pose history: the pose at the event's time, or
   CHECK_FALSE(nav.addContactEvent(event(ContactEventType::Contact, 1.2), poses));  // after the newest pose
   CHECK_FALSE(nav.addContactEvent(event(ContactEventType::Contact, 0.5), poses));  // before the oldest
   CHECK(nav.stats().events_without_pose == 2);
-  Flight f(nav, kStart);
-  nav.setGoal(kGoal);
+  Flight f(nav, kTouchStart);
+  nav.setGoal(kTouchGoal);
   const long before = static_cast<long>(nav.volumetricMap().glassVoxelCount());
   f.once();
   CHECK(nav.stats().unexpected_contacts == 1);

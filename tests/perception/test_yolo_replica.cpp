@@ -43,7 +43,7 @@ std::vector<float> readFloats(const std::filesystem::path& file, std::size_t cou
   return v;
 }
 
-double maskIou(const cv::Mat& a, const cv::Mat& b) {
+double replicaMaskIou(const cv::Mat& a, const cv::Mat& b) {
   const double inter = cv::countNonZero(a & b), uni = cv::countNonZero(a | b);
   return uni > 0 ? inter / uni : 1.0;
 }
@@ -108,7 +108,7 @@ TEST_CASE("YOLOv8n-seg replicas: every opset and class count equals the numpy fo
         for (std::size_t k = 0; k < truth.size(); ++k) {
           const cv::Mat want =
               cv::imread((kDir / truth[k].at("mask").get<std::string>()).string(), cv::IMREAD_GRAYSCALE);
-          worst_iou = std::min(worst_iou, maskIou(d.instances[k].mask, want > 0));
+          worst_iou = std::min(worst_iou, replicaMaskIou(d.instances[k].mask, want > 0));
           worst_score =
               std::max(worst_score, std::abs(d.instances[k].confidence - truth[k].at("score").get<double>()));
         }

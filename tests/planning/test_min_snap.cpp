@@ -173,6 +173,36 @@ TEST_CASE(
   CHECK(quartic.dot(h * quartic) == Approx(576.0));
 }
 
+TEST_CASE("MinSnapTrajectory: the unit Hermite tables are the inverse of the end map and its snap cost") {
+  // Recomputed as the library once did at run time: the end map A (rows: derivatives 0..3 at τ = 0,
+  // then at τ = 1), its FullPivLU inverse, and H = A⁻ᵀ Q A⁻¹ symmetrised.
+  Eigen::Matrix<double, 8, 8> a = Eigen::Matrix<double, 8, 8>::Zero();
+  Eigen::Matrix<double, 8, 8> q = Eigen::Matrix<double, 8, 8>::Zero();
+  auto falling = [](int n, int k) {
+    double f = 1.0;
+    for (int i = 0; i < k; ++i) f *= n - i;
+    return f;
+  };
+  for (int k = 0; k < 4; ++k)
+    for (int n = k; n < 8; ++n) {
+      a(k, n) = n == k ? falling(n, k) : 0.0;  // at τ = 0 only the τ^k term survives
+      a(4 + k, n) = falling(n, k);             // at τ = 1 every power is 1
+    }
+  for (int i = 4; i < 8; ++i)
+    for (int j = 4; j < 8; ++j) q(i, j) = falling(i, 4) * falling(j, 4) / (i + j - 7);
+  const Eigen::Matrix<double, 8, 8> inv = a.fullPivLu().inverse();
+  const Eigen::Matrix<double, 8, 8> r = inv.transpose() * q * inv;
+  const Eigen::Matrix<double, 8, 8> h = 0.5 * (r + r.transpose());
+  // Bit-identical on x86-64 with SSE2 (where the tables were taken); elsewhere round-off may differ.
+  CHECK((detail::unitHermiteInverse() - inv).cwiseAbs().maxCoeff() <= 1e-12 * inv.cwiseAbs().maxCoeff());
+  CHECK((detail::unitHermiteSnapCost() - h).cwiseAbs().maxCoeff() <= 1e-12 * h.cwiseAbs().maxCoeff());
+  CHECK((a * detail::unitHermiteInverse() - Eigen::Matrix<double, 8, 8>::Identity()).norm() < 1e-9);
+#if defined(__x86_64__) && !defined(__FMA__)
+  CHECK(detail::unitHermiteInverse() == inv);
+  CHECK(detail::unitHermiteSnapCost() == h);
+#endif
+}
+
 TEST_CASE("MinSnapTrajectory: evaluation, locate and sampling") {
   PolynomialSegment a, b;
   a.duration = 1;

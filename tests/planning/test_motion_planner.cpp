@@ -17,14 +17,14 @@ using glassnav::test::wallWorld;
 
 namespace {
 
-MotionPlannerConfig testConfig() {
+MotionPlannerConfig motionTestConfig() {
   MotionPlannerConfig c;
   c.planning.search.resolution = 0.2;  // coarser grid keeps the tests quick
   c.planning.search.region_margin = 20;
   return c;
 }
 
-void requireCollisionFree(const CollisionChecker& world, const MinSnapTrajectory& traj) {
+void requireFlownFree(const CollisionChecker& world, const MinSnapTrajectory& traj) {
   for (double t = 0; t <= traj.duration(); t += 0.01) {
     INFO("t = " << t);
     REQUIRE(world.isFree(traj.position(t)));
@@ -48,7 +48,7 @@ VehicleState movingAt(const Eigen::Vector3d& p, const Eigen::Vector3d& v) {
 
 TEST_CASE("MotionPlanner: a goal inside the bounds margin is planned without the margin") {
   const BoxWorld world({Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(10, 4, 3)});
-  const MotionPlannerConfig config = testConfig();
+  const MotionPlannerConfig config = motionTestConfig();
   REQUIRE(config.bounds_margin == Approx(0.1));
   VehicleState start;
   start.position = {1, 2, 1.5};
@@ -64,7 +64,7 @@ TEST_CASE("MotionPlanner: a goal inside the bounds margin is planned without the
   const ReplanResult r = planner.planTo(start, goal);
   REQUIRE(r.ok());
   CHECK((r.trajectory.position(r.trajectory.duration()) - goal).norm() < 1e-8);
-  requireCollisionFree(world, r.trajectory);
+  requireFlownFree(world, r.trajectory);
   // The margin is off again after the plan: the checker offers the whole box.
   CHECK(planner.replanner().checker().bounds().max.x() == 10.0);
 
@@ -102,7 +102,7 @@ TEST_CASE("BoundsMarginChecker shrinks the finite bounds only and keeps the base
 
 TEST_CASE("MotionPlanner: a moving start keeps its velocity, leads along it and reaches the target") {
   const BoxWorld world = wallWorld();
-  const MotionPlannerConfig config = testConfig();
+  const MotionPlannerConfig config = motionTestConfig();
   MotionPlanner planner(world, config);
   const VehicleState start = movingAt({5, 10, 1.5}, {0, 0.8, 0});  // across the wall's direction
   const Eigen::Vector3d target(15, 10, 1.5);                       // behind the wall
@@ -118,7 +118,7 @@ TEST_CASE("MotionPlanner: a moving start keeps its velocity, leads along it and 
   CHECK(std::any_of(r.waypoints.begin(), r.waypoints.end(),
                     [&](const Eigen::Vector3d& w) { return (w - lead_point).norm() < 1e-9; }));
   CHECK(closestApproach(r.trajectory, lead_point) < 1e-3);
-  requireCollisionFree(world, r.trajectory);
+  requireFlownFree(world, r.trajectory);
   CHECK_FALSE(planner.firstCollision(r.trajectory));
   const DynamicLimits& limits = config.planning.limits;
   CHECK(r.trajectory.maxVelocity(0.005) <= limits.max_velocity * (1 + 1e-6));
@@ -132,12 +132,12 @@ TEST_CASE("MotionPlanner: a moving start keeps its velocity, leads along it and 
   CHECK((m.trajectory.velocity(0.0) - start.velocity).norm() < 1e-6);
   CHECK((m.trajectory.position(m.trajectory.duration()) - target).norm() < 1e-8);
   CHECK((m.trajectory.velocity(m.trajectory.duration()) - arrive.velocity).norm() < 1e-6);
-  requireCollisionFree(world, m.trajectory);
+  requireFlownFree(world, m.trajectory);
 }
 
 TEST_CASE("MotionPlanner: at rest it plans as the replanner over the margin does") {
   const BoxWorld world = wallWorld();
-  const MotionPlannerConfig config = testConfig();
+  const MotionPlannerConfig config = motionTestConfig();
   MotionPlanner planner(world, config);
   BoundsMarginChecker margin(world);
   margin.setMargin(config.bounds_margin);
@@ -154,7 +154,7 @@ TEST_CASE("MotionPlanner: at rest it plans as the replanner over the margin does
 
 TEST_CASE("MotionPlanner: a planned stop from speed ends at rest at its target") {
   const BoxWorld world = wallWorld();
-  MotionPlanner planner(world, testConfig());
+  MotionPlanner planner(world, motionTestConfig());
   const VehicleState start = movingAt({5, 10, 1.5}, {0.8, 0, 0});
   const Eigen::Vector3d stop(6.5, 10, 1.5);
   const ReplanResult r = planner.planStopAt(start, stop);
@@ -162,12 +162,12 @@ TEST_CASE("MotionPlanner: a planned stop from speed ends at rest at its target")
   CHECK((r.trajectory.velocity(0.0) - start.velocity).norm() < 1e-6);
   CHECK((r.trajectory.position(r.trajectory.duration()) - stop).norm() < 1e-8);
   CHECK(r.trajectory.velocity(r.trajectory.duration()).norm() < 1e-6);
-  requireCollisionFree(world, r.trajectory);
+  requireFlownFree(world, r.trajectory);
 }
 
 TEST_CASE("MotionPlanner: plannable clips the state to the limits") {
   const BoxWorld world = wallWorld();
-  MotionPlanner planner(world, testConfig());
+  MotionPlanner planner(world, motionTestConfig());
   VehicleState s = movingAt({5, 10, 1.5}, {1.5, 0, 0});
   s.acceleration = {0, 2.0, 0};
   s.yaw = 3 * M_PI;
@@ -180,7 +180,7 @@ TEST_CASE("MotionPlanner: plannable clips the state to the limits") {
   CHECK(std::abs(p.yaw) == Approx(M_PI));
   CHECK(p.position == s.position);
   // The fraction is MotionPlannerConfig::state_limit_fraction.
-  MotionPlannerConfig c = testConfig();
+  MotionPlannerConfig c = motionTestConfig();
   c.state_limit_fraction = 0.5;
   MotionPlanner half(world, c);
   const VehicleState h = half.plannable(s);
