@@ -38,6 +38,7 @@ StopPlan planStop(const VehicleState& state, const PlanningConfig& config, const
   if (!state.position.allFinite() || !state.velocity.allFinite() || !state.acceleration.allFinite() ||
       !std::isfinite(state.yaw))
     fail("planStop: vehicle state must be finite");
+  config.braking.validate();  // every candidate must be well-posed, or no fallback would be left
   StopPlan plan;
   const double speed = state.velocity.norm();
   if (speed < rest_speed) {

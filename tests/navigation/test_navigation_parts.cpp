@@ -413,3 +413,11 @@ TEST_CASE("stepOutTarget marches in StepOutConfig's steps, within its reach") {
   bad.step_voxels = 0;
   CHECK_THROWS_WITH(stepOutTarget(map, map, p, 0.25, bad), Catch::StartsWith("StepOutConfig.step_voxels"));
 }
+
+TEST_CASE("planStop refuses a braking config it could not fly (no candidate would be left)") {
+  PlanningConfig config;
+  config.braking.distance_factors[0] = std::nan("");
+  VehicleState s;
+  s.velocity = {1, 0, 0};
+  CHECK_THROWS_WITH(planStop(s, config, nullptr), Catch::StartsWith("BrakingConfig.distance_factors"));
+}
