@@ -102,7 +102,8 @@ void NavigatorConfig::validate() const {
   require(std::isfinite(re_approach_distance) && re_approach_distance > 0 && re_approach_distance <= 2.0,
           "NavigatorConfig.re_approach_distance", re_approach_distance, "must be in (0, 2] m");
   require(std::isfinite(re_approach_within_cells) && re_approach_within_cells > 0,
-          "NavigatorConfig.re_approach_within_cells", re_approach_within_cells, "must be finite and > 0 cells");
+          "NavigatorConfig.re_approach_within_cells", re_approach_within_cells,
+          "must be finite and > 0 cells");
   require(std::isfinite(ready_tolerance) && ready_tolerance > 0, "NavigatorConfig.ready_tolerance",
           ready_tolerance, "must be finite and > 0 m");
   FlightConfig::validate("NavigatorConfig");

@@ -126,8 +126,8 @@ double voxelClearance(const VolumetricMap& map, const Eigen::Vector3d& p, double
 void StepOutConfig::validate() const {
   require(std::isfinite(reach_voxels) && reach_voxels > 0, "StepOutConfig.reach_voxels", reach_voxels,
           "must be finite and > 0 voxels");
-  require(std::isfinite(step_voxels) && step_voxels > 0 && step_voxels <= reach_voxels, "StepOutConfig.step_voxels",
-          step_voxels, "must be finite, > 0 and <= reach_voxels");
+  require(std::isfinite(step_voxels) && step_voxels > 0 && step_voxels <= reach_voxels,
+          "StepOutConfig.step_voxels", step_voxels, "must be finite, > 0 and <= reach_voxels");
 }
 
 std::optional<Eigen::Vector3d> stepOutTarget(const VolumetricMap& map, const CollisionChecker& free,

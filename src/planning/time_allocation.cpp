@@ -276,9 +276,9 @@ class TimeScaler {
     double alpha = 0.0;
   };
 
-  TimeScaler(const TrajectoryResult& r, const std::vector<double>& durations, const EndpointDerivatives& start,
-             const EndpointDerivatives& end, const DynamicLimits& limits, const TimeAllocationConfig& config,
-             double tol)
+  TimeScaler(const TrajectoryResult& r, const std::vector<double>& durations,
+             const EndpointDerivatives& start, const EndpointDerivatives& end, const DynamicLimits& limits,
+             const TimeAllocationConfig& config, double tol)
       : r_(r), durations_(durations), start_(start), end_(end), limits_(limits), config_(config), tol_(tol) {}
 
   // The fastest feasible trial found within the iteration budget, if any.

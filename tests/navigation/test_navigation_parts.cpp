@@ -352,7 +352,8 @@ TEST_CASE("NavigatorConfig: the FlightConfig block reaches the motion planner wh
   CHECK_THROWS_WITH(flight.validate(), "FlightConfig.goal_tolerance must be finite and > 0 m (got 0)");
 }
 
-TEST_CASE("planStop flies planning.braking's distances; the tuning constants are validated with their values") {
+TEST_CASE(
+    "planStop flies planning.braking's distances; the tuning constants are validated with their values") {
   PlanningConfig config;
   VehicleState s;
   s.velocity = {1, 0, 0};
@@ -369,19 +370,23 @@ TEST_CASE("planStop flies planning.braking's distances; the tuning constants are
   CHECK(far.stop_position.x() / braking == Approx(5.0));
   // Validation names the field and value.
   config.braking.distance_factors = {2.0, 1.5, 3.0, 4.0};
-  CHECK_THROWS_WITH(config.validate(), "BrakingConfig.distance_factors must be finite, >= 1 and increasing (got 1.5)");
+  CHECK_THROWS_WITH(config.validate(),
+                    "BrakingConfig.distance_factors must be finite, >= 1 and increasing (got 1.5)");
   config = PlanningConfig{};
   config.braking.duration_stretches[0] = 0.5;
   CHECK_THROWS_WITH(config.validate(), Catch::StartsWith("BrakingConfig.duration_stretches"));
   config = PlanningConfig{};
   config.braking.min_duration = 0;
   CHECK_THROWS_WITH(config.validate(), "BrakingConfig.min_duration must be finite and > 0 s (got 0)");
-  CHECK(validation([](NavigatorConfig& c) { c.step_out.step_voxels = 3.0; })
-            .find("StepOutConfig.step_voxels") == 0);
-  CHECK(validation([](NavigatorConfig& c) { c.re_approach_within_cells = 0; })
-            .find("NavigatorConfig.re_approach_within_cells") == 0);
-  CHECK(validation([](NavigatorConfig& c) { c.safety.heading_sample_interval = -1; })
-            .find("CommittedSafetyConfig.heading_sample_interval") == 0);
+  CHECK(validation([](NavigatorConfig& c) {
+          c.step_out.step_voxels = 3.0;
+        }).find("StepOutConfig.step_voxels") == 0);
+  CHECK(validation([](NavigatorConfig& c) {
+          c.re_approach_within_cells = 0;
+        }).find("NavigatorConfig.re_approach_within_cells") == 0);
+  CHECK(validation([](NavigatorConfig& c) {
+          c.safety.heading_sample_interval = -1;
+        }).find("CommittedSafetyConfig.heading_sample_interval") == 0);
 }
 
 TEST_CASE("stepOutTarget marches in StepOutConfig's steps, within its reach") {

@@ -60,19 +60,22 @@ std::optional<Planned> reportFailure(glassnav::PlanStatus status, const std::str
   return std::nullopt;
 }
 
-Planned planFixed(const Args& a, const glassnav::WaypointsRequest& req, const glassnav::PlanningConfig& config,
-                  const glassnav::EndpointDerivatives& start, const glassnav::EndpointDerivatives& end) {
+Planned planFixed(const Args& a, const glassnav::WaypointsRequest& req,
+                  const glassnav::PlanningConfig& config, const glassnav::EndpointDerivatives& start,
+                  const glassnav::EndpointDerivatives& end) {
   using namespace glassnav;
   if (!a.map.empty())
     fail(a.waypoints,
          ": /durations: fixed durations cannot be combined with --map (the search changes the waypoints)");
-  const TrajectoryResult r = solveWithDurations(req.waypoints, *req.durations, start, end, config.limits, a.interval);
-  return {r.trajectory, r.within_limits ? "within limits" : "EXCEEDS the limits (fixed durations are not scaled)"};
+  const TrajectoryResult r =
+      solveWithDurations(req.waypoints, *req.durations, start, end, config.limits, a.interval);
+  return {r.trajectory,
+          r.within_limits ? "within limits" : "EXCEEDS the limits (fixed durations are not scaled)"};
 }
 
 std::optional<Planned> planInMap(const Args& a, const glassnav::WaypointsRequest& req,
-                                 const glassnav::PlanningConfig& config, const glassnav::VehicleGeometry& geometry,
-                                 double start_yaw) {
+                                 const glassnav::PlanningConfig& config,
+                                 const glassnav::VehicleGeometry& geometry, double start_yaw) {
   using namespace glassnav;
   VolumetricMapConfig mc;
   mc.collision_radius = geometry.collisionRadius();
@@ -87,18 +90,19 @@ std::optional<Planned> planInMap(const Args& a, const glassnav::WaypointsRequest
   s.yaw = start_yaw;
   GoalOptions goal;
   goal.velocity = req.end_velocity;
-  const ReplanResult r =
-      planner.planThrough(s, std::vector<Eigen::Vector3d>(req.waypoints.begin() + 1, req.waypoints.end()), goal);
+  const ReplanResult r = planner.planThrough(
+      s, std::vector<Eigen::Vector3d>(req.waypoints.begin() + 1, req.waypoints.end()), goal);
   if (!r.ok()) return reportFailure(r.status, r.message);
-  return Planned{r.trajectory, detail::concat("collision-free in ", a.map, " (", r.expansions, " A* expansions, ",
-                                              r.insertions, " waypoints inserted)")};
+  return Planned{r.trajectory, detail::concat("collision-free in ", a.map, " (", r.expansions,
+                                              " A* expansions, ", r.insertions, " waypoints inserted)")};
 }
 
 std::optional<Planned> planFree(const glassnav::WaypointsRequest& req, const glassnav::PlanningConfig& config,
-                                const glassnav::EndpointDerivatives& start, const glassnav::EndpointDerivatives& end,
-                                double start_yaw) {
+                                const glassnav::EndpointDerivatives& start,
+                                const glassnav::EndpointDerivatives& end, double start_yaw) {
   using namespace glassnav;
-  const TrajectoryResult r = generateTrajectory(req.waypoints, start, end, config.limits, config.time_allocation);
+  const TrajectoryResult r =
+      generateTrajectory(req.waypoints, start, end, config.limits, config.time_allocation);
   if (!r.ok()) return reportFailure(r.status, r.message);
   Planned p{r.trajectory, detail::concat("within limits (", r.evaluations, " NLopt evaluations)")};
   p.trajectory.setYaw(planYaw(p.trajectory, start_yaw, 0.0, std::nullopt, config));

@@ -47,7 +47,8 @@ std::string stem(const std::string& rgb_file) {
 }
 
 // The replayed parts. One owner for the map resolution: withGeometry writes it into the detector's cloud
-// spacing, the surface map's tolerance and the voxel size (the navigator's defaults of these parts otherwise).
+// spacing, the surface map's tolerance and the voxel size (the navigator's defaults of these parts
+// otherwise).
 struct Pipeline {
   static glassnav::NavigatorConfig parts(const Args& a) {
     glassnav::VehicleGeometry geometry;
@@ -70,8 +71,9 @@ struct ReplayCounts {
   std::string first_invalid;
 };
 
-ReplayCounts replayFrames(const Args& a, glassnav::TumSequenceReader& reader, glassnav::GlassSegmenter& segmenter,
-                          Pipeline& p, const std::filesystem::path& out) {
+ReplayCounts replayFrames(const Args& a, glassnav::TumSequenceReader& reader,
+                          glassnav::GlassSegmenter& segmenter, Pipeline& p,
+                          const std::filesystem::path& out) {
   using namespace glassnav;
   const PinholeIntrinsics& K = reader.camera().intrinsics;
   tools::Progress progress("replay", reader.size(), a.quiet, tools::Progress::tenth(reader.size()));
@@ -83,8 +85,9 @@ ReplayCounts replayFrames(const Args& a, glassnav::TumSequenceReader& reader, gl
       const auto found = p.detector.detect(*frame, instances);
       p.map.integrate(found.surfaces);
       const cv::Mat& d = frame->depth;
-      p.volume.insertDepth(DepthImageView::fromU16(d.ptr<std::uint16_t>(), d.cols, d.rows, frame->depth_scale),
-                           K, *frame->T_world_camera);
+      p.volume.insertDepth(
+          DepthImageView::fromU16(d.ptr<std::uint16_t>(), d.cols, d.rows, frame->depth_scale), K,
+          *frame->T_world_camera);
       if (a.overlays)
         replay::writeOverlay(out / "overlays" / (stem(frame->rgb_file) + ".png"), *frame, instances, found,
                              p.map.surfaces(), K);
@@ -93,7 +96,8 @@ ReplayCounts replayFrames(const Args& a, glassnav::TumSequenceReader& reader, gl
       if (c.invalid_frames++ == 0) c.first_invalid = e.what();
     }
     ++c.done;
-    progress.update(c.done + reader.report().skippedTotal(), "replay: " + std::to_string(c.done) + " frames used");
+    progress.update(c.done + reader.report().skippedTotal(),
+                    "replay: " + std::to_string(c.done) + " frames used");
   }
   progress.update(reader.size(), "replay: " + std::to_string(c.done) + " frames used");
   progress.finish();

@@ -63,9 +63,9 @@ struct StepOutConfig {
 /// can start again. The map's clearance (collision_radius + res/2 round voxel centres) is wider than the
 /// vehicle's sphere: braked to rest in it late, the vehicle is not in danger, yet no plan starts there.
 /// Along each of the 26 lattice directions it marches outward in steps of `config.step_voxels`, up to
-/// collision_radius + `config.reach_voxels`, while the sphere of `vehicle_radius` + res/2 stays clear of mapped voxels; the first point
-/// `free` accepts is that direction's candidate; the nearest wins, ties by clearance. Nothing when the
-/// vehicle is really too close (inside that sphere) or no direction leads out.
+/// collision_radius + `config.reach_voxels`, while the sphere of `vehicle_radius` + res/2 stays clear of
+/// mapped voxels; the first point `free` accepts is that direction's candidate; the nearest wins, ties by
+/// clearance. Nothing when the vehicle is really too close (inside that sphere) or no direction leads out.
 std::optional<Eigen::Vector3d> stepOutTarget(const VolumetricMap& map, const CollisionChecker& free,
                                              const Eigen::Vector3d& position, double vehicle_radius,
                                              const StepOutConfig& config = StepOutConfig{});

@@ -146,7 +146,7 @@ struct PlanningConfig {
   double safety_sample_interval = 0.02;  ///< sampling interval of the safety check [s]
   double yaw_sample_interval = 0.01;     ///< sampling interval of planned yaw profiles [s]
   double heading_min_speed = 0.05;       ///< below this speed the travel direction is undefined [m/s]
-  BrakingConfig braking;                 ///< see BrakingConfig (planStop); last, so aggregate initialisers keep their order
+  BrakingConfig braking;  ///< see BrakingConfig (planStop); last, so aggregate initialisers keep their order
 
   void validate() const;
 };

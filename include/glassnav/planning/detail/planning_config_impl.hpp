@@ -126,14 +126,16 @@ inline void TouchActionConfig::validate() const {
 
 inline void BrakingConfig::validate() const {
   for (const auto* list : {&distance_factors, &duration_stretches}) {
-    const char* name = list == &distance_factors ? "BrakingConfig.distance_factors" : "BrakingConfig.duration_stretches";
+    const char* name =
+        list == &distance_factors ? "BrakingConfig.distance_factors" : "BrakingConfig.duration_stretches";
     for (std::size_t i = 0; i < list->size(); ++i) {
       const double v = (*list)[i];
       require(std::isfinite(v) && v >= 1.0 && (i == 0 || v > (*list)[i - 1]), name, v,
               "must be finite, >= 1 and increasing");
     }
   }
-  require(detail::positive(min_duration), "BrakingConfig.min_duration", min_duration, "must be finite and > 0 s");
+  require(detail::positive(min_duration), "BrakingConfig.min_duration", min_duration,
+          "must be finite and > 0 s");
 }
 
 inline void PlanningConfig::validate() const {
