@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace glassnav::sim_detail {
 
@@ -50,33 +51,10 @@ Footprint footprint(const std::vector<Eigen::Vector3d>& pc, const std::array<int
   return f;
 }
 
-// Compressed per-tile lists of item indices, in the order items are added (nearest first).
-struct TileBins {
-  int tiles_x = 0, tiles_y = 0;
-  std::vector<int> start, items;
-  void build(const std::vector<Footprint>& fp, const std::vector<int>& order, int w, int h) {
-    tiles_x = (w + kTile - 1) / kTile;
-    tiles_y = (h + kTile - 1) / kTile;
-    start.assign(static_cast<std::size_t>(tiles_x * tiles_y + 1), 0);
-    for (int pass = 0; pass < 2; ++pass) {
-      std::vector<int> fill(start.begin(), start.end() - 1);
-      for (int i : order) {
-        const Footprint& f = fp[static_cast<std::size_t>(i)];
-        for (int ty = f.v0 / kTile; ty <= f.v1 / kTile; ++ty)
-          for (int tx = f.u0 / kTile; tx <= f.u1 / kTile; ++tx) {
-            const auto tile = static_cast<std::size_t>(ty * tiles_x + tx);
-            if (pass == 0)
-              ++start[tile + 1];
-            else
-              items[static_cast<std::size_t>(fill[tile]++)] = i;
-          }
-      }
-      if (pass == 0) {
-        for (std::size_t t = 1; t < start.size(); ++t) start[t] += start[t - 1];
-        items.assign(static_cast<std::size_t>(start.back()), 0);
-      }
-    }
-  }
+// Camera-frame vertices of every item of one kind (solids or panes), item i at [begin[i], begin[i + 1]).
+struct CameraVertices {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<std::size_t> begin{0};
 };
 
 struct FrameSolid {                             // a solid relative to the camera origin, for this frame
@@ -98,13 +76,17 @@ struct FramePane {
 template <typename T, typename GetVerts, typename GetEdges>
 std::vector<int> binItems(const std::vector<T>& items, GetVerts verts, GetEdges edges,
                           const Eigen::Matrix3d& Rt, const Eigen::Vector3d& o, const PinholeIntrinsics& K,
-                          std::vector<Footprint>& fp) {
+                          std::vector<Footprint>& fp, CameraVertices& cv) {
   fp.assign(items.size(), Footprint{});
+  cv.points.clear();
+  cv.begin.assign(1, 0);
   std::vector<Eigen::Vector3d> pc;
   std::vector<int> order;
   for (std::size_t i = 0; i < items.size(); ++i) {
     pc.clear();
     for (const auto& v : verts(items[i])) pc.push_back(Rt * (v - o));
+    cv.points.insert(cv.points.end(), pc.begin(), pc.end());
+    cv.begin.push_back(cv.points.size());
     const auto [e, n] = edges(items[i]);
     fp[i] = footprint(pc, e, n, K);
     if (fp[i].visible) order.push_back(static_cast<int>(i));
@@ -117,7 +99,8 @@ std::vector<int> binItems(const std::vector<T>& items, GetVerts verts, GetEdges 
 
 // Panes are bounded by their vertex ring: edge k joins vertex k to k + 1.
 std::vector<int> binPanes(const std::vector<PanePrimitive>& panes, const Eigen::Matrix3d& Rt,
-                          const Eigen::Vector3d& o, const PinholeIntrinsics& K, std::vector<Footprint>& pfp) {
+                          const Eigen::Vector3d& o, const PinholeIntrinsics& K, std::vector<Footprint>& pfp,
+                          CameraVertices& cv) {
   std::vector<std::vector<std::array<int, 2>>> rings(panes.size());
   for (std::size_t i = 0; i < panes.size(); ++i) {
     const int n = static_cast<int>(panes[i].vertices.size());
@@ -129,7 +112,7 @@ std::vector<int> binPanes(const std::vector<PanePrimitive>& panes, const Eigen::
         const auto& r = rings[static_cast<std::size_t>(&p - panes.data())];
         return std::make_pair(r.data(), r.size());
       },
-      Rt, o, K, pfp);
+      Rt, o, K, pfp, cv);
 }
 
 // The solids relative to camera origin o, with their faces shaded for this frame's lights.
@@ -180,9 +163,11 @@ struct SolidHit {
   int face;               // axis-aligned: 2·axis + (d[axis] < 0); general: face index; −1 inside
 };
 
-// The nearest of a tile's ns solids `sl` (nearest first) along direction d. Called once per pixel:
-// the helpers below are single-use, so the compiler inlines them into the tile loop.
-inline SolidHit nearestSolid(const FrameSolid* fs, const int* sl, int ns, const Eigen::Vector3d& d) {
+// The nearest of a tile's ns solids `sl` along direction d; zl[k] is a lower bound of solid sl[k]'s depth
+// in the tile, ascending, so the loop stops at the first solid that cannot be nearer. Called once per
+// pixel: the helpers below are single-use, so the compiler inlines them into the tile loop.
+inline SolidHit nearestSolid(const FrameSolid* fs, const int* sl, const double* zl, int ns,
+                             const Eigen::Vector3d& d) {
   const double inf = std::numeric_limits<double>::infinity();
   // Inverse direction once per pixel; a zero component becomes a huge finite one, so the slab
   // test still gives the right answer for rays parallel to a face.
@@ -192,8 +177,8 @@ inline SolidHit nearestSolid(const FrameSolid* fs, const int* sl, int ns, const 
   const FrameSolid* hit = nullptr;
   int hit_face = -1;
   for (int k = 0; k < ns; ++k) {
+    if (zl[k] >= best) break;
     const FrameSolid& f = fs[static_cast<std::size_t>(sl[k])];
-    if (f.zmin >= best) break;
     if (f.axis_aligned) {
       double tn = -inf, tf = inf;
       int axis = -1;
@@ -236,19 +221,125 @@ inline SolidHit nearestSolid(const FrameSolid* fs, const int* sl, int ns, const 
   return {best, hit, hit_face};
 }
 
+// The cone of the pixel rays of one tile: camera-frame points q with xa·q.z ≤ q.x ≤ xb·q.z and
+// ya·q.z ≤ q.y ≤ yb·q.z, spanned by the rays of its outermost pixel centres (every pixel ray of the tile
+// lies inside it).
+struct TileCone {
+  double xa, xb, ya, yb;
+  TileCone(int tx, int ty, const PinholeIntrinsics& K)
+      : xa((tx * kTile - K.cx) / K.fx),
+        xb((std::min(K.width - 1, tx * kTile + kTile - 1) - K.cx) / K.fx),
+        ya((ty * kTile - K.cy) / K.fy),
+        yb((std::min(K.height - 1, ty * kTile + kTile - 1) - K.cy) / K.fy) {}
+  double side(int j, const Eigen::Vector3d& q) const {  // >= 0 inside plane j [m]
+    switch (j) {
+      case 0:
+        return q.x() - xa * q.z();
+      case 1:
+        return xb * q.z() - q.x();
+      case 2:
+        return q.y() - ya * q.z();
+      default:
+        return yb * q.z() - q.y();
+    }
+  }
+  bool contains(const Eigen::Vector3d& q) const {  // with a tolerance that errs toward inside
+    const double tol = 1e-9 * (1.0 + q.cwiseAbs().sum());
+    for (int j = 0; j < 4; ++j)
+      if (side(j, q) < -tol) return false;
+    return true;
+  }
+};
+
+// A lower bound of the depth at which a pixel ray of the tile can meet the solid (camera-frame vertices
+// pc, edges kBoxEdges), +inf when none can. The least depth of solid ∩ cone lies at a vertex of that
+// polytope: a vertex of the solid inside the cone, an edge of the solid crossing a plane of the cone, or
+// an edge ray of the cone (a corner pixel's ray) entering the solid. Footprint::zmin bounds the whole
+// image; this bound per tile lets a pixel skip solids hidden behind a nearer one in its tile.
+double tileDepthBound(const FrameSolid* fs, int i, const Eigen::Vector3d* pc, const TileCone& cone,
+                      const Eigen::Matrix3d& R) {
+  const double inf = std::numeric_limits<double>::infinity();
+  double z = inf;
+  for (int k = 0; k < 8; ++k)
+    if (cone.contains(pc[k])) z = std::min(z, pc[k].z());
+  for (const auto& e : kBoxEdges) {
+    const Eigen::Vector3d &a = pc[e[0]], &b = pc[e[1]];
+    for (int j = 0; j < 4; ++j) {
+      const double sa = cone.side(j, a), sb = cone.side(j, b);
+      if ((sa < 0) == (sb < 0)) continue;
+      const Eigen::Vector3d q = a + sa / (sa - sb) * (b - a);
+      if (cone.contains(q)) z = std::min(z, q.z());
+    }
+  }
+  const double no_bound = -inf;
+  for (const double x : {cone.xa, cone.xb})
+    for (const double y : {cone.ya, cone.yb})
+      z = std::min(z, nearestSolid(fs, &i, &no_bound, 1, R * Eigen::Vector3d(x, y, 1.0)).best);
+  // Slack for rounding between this and a pixel's slab test.
+  return z < inf ? z - (1e-7 + 1e-9 * std::fabs(z)) : inf;
+}
+
+// False when every vertex of the pane lies outside one plane of the cone, so no pixel ray of the tile
+// crosses it (a test that errs toward true).
+bool paneMeetsCone(const Eigen::Vector3d* pc, std::size_t n, const TileCone& cone) {
+  for (int j = 0; j < 4; ++j) {
+    bool outside = true;
+    for (std::size_t k = 0; k < n && outside; ++k)
+      outside = cone.side(j, pc[k]) < -1e-9 * (1.0 + pc[k].cwiseAbs().sum());
+    if (outside) return false;
+  }
+  return true;
+}
+
+// Compressed per-tile lists of item indices with a depth bound each, ascending per tile.
+struct TileBins {
+  int tiles_x = 0, tiles_y = 0;
+  std::vector<int> start, items;
+  std::vector<double> zmin;
+  // `bound(i, tx, ty)`: item i's depth bound in tile (tx, ty), +inf to leave it out.
+  template <typename Bound>
+  void build(const std::vector<Footprint>& fp, const std::vector<int>& order, const PinholeIntrinsics& K,
+             Bound bound) {
+    tiles_x = (K.width + kTile - 1) / kTile;
+    tiles_y = (K.height + kTile - 1) / kTile;
+    struct Entry {
+      int tile, item;
+      double z;
+    };
+    std::vector<Entry> entries;  // in `order`, so ties keep it
+    for (int i : order) {
+      const Footprint& f = fp[static_cast<std::size_t>(i)];
+      for (int ty = f.v0 / kTile; ty <= f.v1 / kTile; ++ty)
+        for (int tx = f.u0 / kTile; tx <= f.u1 / kTile; ++tx) {
+          const double z = bound(i, tx, ty);
+          if (z < std::numeric_limits<double>::infinity()) entries.push_back({ty * tiles_x + tx, i, z});
+        }
+    }
+    std::stable_sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
+      return a.tile != b.tile ? a.tile < b.tile : a.z < b.z;
+    });
+    start.assign(static_cast<std::size_t>(tiles_x * tiles_y + 1), 0);
+    for (const Entry& e : entries) ++start[static_cast<std::size_t>(e.tile) + 1];
+    for (std::size_t t = 1; t < start.size(); ++t) start[t] += start[t - 1];
+    items.resize(entries.size());
+    zmin.resize(entries.size());
+    for (std::size_t k = 0; k < entries.size(); ++k) items[k] = entries[k].item, zmin[k] = entries[k].z;
+  }
+};
+
 struct PaneHit {
   int label = 0;          // nearest pane in front of the solid (index + 1), 0 none
   int glass_crossed = 0;  // real glass panes in front of the solid
 };
 
 // The panes of a tile's np panes `pl` (nearest first) that direction d crosses before ray parameter best.
-inline PaneHit panesInFront(const FramePane* fpn, const int* pl, int np, const Eigen::Vector3d& d,
-                            double best) {
+inline PaneHit panesInFront(const FramePane* fpn, const int* pl, const double* zl, int np,
+                            const Eigen::Vector3d& d, double best) {
   PaneHit h;
   double pane_t = best;
   for (int k = 0; k < np; ++k) {
+    if (zl[k] >= best) break;
     const FramePane& p = fpn[static_cast<std::size_t>(pl[k])];
-    if (p.zmin >= best) break;
     const double denom = p.pane->normal.dot(d);
     if (denom == 0.0) continue;
     const double t = -p.dist / denom;
@@ -301,8 +392,10 @@ void traceTile(const FrameView& f, int tx, int ty, TraceOutput& out) {
   const bool shade = f.shade;
   const auto tile = static_cast<std::size_t>(ty * f.sbins.tiles_x + tx);
   const int* sl = f.sbins.items.data() + f.sbins.start[tile];
+  const double* szl = f.sbins.zmin.data() + f.sbins.start[tile];
   const int ns = f.sbins.start[tile + 1] - f.sbins.start[tile];
   const int* pl = f.pbins.items.data() + f.pbins.start[tile];
+  const double* pzl = f.pbins.zmin.data() + f.pbins.start[tile];
   const int np = f.pbins.start[tile + 1] - f.pbins.start[tile];
   for (int v = ty * kTile; v < std::min(H, (ty + 1) * kTile); ++v) {
     auto* drow = out.depth.ptr<float>(v);
@@ -312,8 +405,8 @@ void traceTile(const FrameView& f, int tx, int ty, TraceOutput& out) {
     const Eigen::Vector3d row_dir = R.col(2) + R.col(1) * ys[v];
     for (int u = tx * kTile; u < std::min(W, (tx + 1) * kTile); ++u) {
       const Eigen::Vector3d d = row_dir + R.col(0) * xs[u];
-      const SolidHit s = nearestSolid(fs, sl, ns, d);
-      const PaneHit p = panesInFront(fpn, pl, np, d, s.best);
+      const SolidHit s = nearestSolid(fs, sl, szl, ns, d);
+      const PaneHit p = panesInFront(fpn, pl, pzl, np, d, s.best);
       drow[u] = s.best < inf ? static_cast<float>(s.best) : 0.0f;
       grow[u] = p.glass_crossed > 0;
       lrow[u] = static_cast<std::uint16_t>(p.label);
@@ -343,16 +436,25 @@ void traceScene(const SceneRaycaster& rc, const PinholeIntrinsics& K, const Eige
   const auto& solids = rc.solids();
   const auto& panes = rc.panes();
   std::vector<Footprint> sfp, pfp;
+  CameraVertices scv, pcv;
   const auto solid_order = binItems(
       solids, [](const ConvexSolid& s) { return s.vertices; },
-      [](const ConvexSolid&) { return std::make_pair(kBoxEdges, std::size_t{12}); }, Rt, o, K, sfp);
-  const auto pane_order = binPanes(panes, Rt, o, K, pfp);
-  TileBins sbins, pbins;
-  sbins.build(sfp, solid_order, W, H);
-  pbins.build(pfp, pane_order, W, H);
-
+      [](const ConvexSolid&) { return std::make_pair(kBoxEdges, std::size_t{12}); }, Rt, o, K, sfp, scv);
+  const auto pane_order = binPanes(panes, Rt, o, K, pfp, pcv);
   const std::vector<FrameSolid> fs = frameSolids(solids, sfp, o, style);
   const std::vector<FramePane> fpn = framePanes(panes, pfp, o);
+  TileBins sbins, pbins;
+  sbins.build(sfp, solid_order, K, [&](int i, int tx, int ty) {
+    return tileDepthBound(fs.data(), i, scv.points.data() + scv.begin[static_cast<std::size_t>(i)],
+                          TileCone(tx, ty, K), R);
+  });
+  pbins.build(pfp, pane_order, K, [&](int i, int tx, int ty) {
+    const auto n = static_cast<std::size_t>(i);
+    return paneMeetsCone(pcv.points.data() + pcv.begin[n], pcv.begin[n + 1] - pcv.begin[n],
+                         TileCone(tx, ty, K))
+               ? pfp[n].zmin
+               : std::numeric_limits<double>::infinity();
+  });
   FrameView view{R,
                  fs.data(),
                  fpn.data(),

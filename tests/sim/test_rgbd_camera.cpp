@@ -279,3 +279,70 @@ TEST_CASE("camera: without RGB shading depth, mask and confidences are the same;
     CHECK(a.confidence == b.confidence);
   }
 }
+
+TEST_CASE("camera: the tiled tracer equals one ray cast per pixel (seeded random boxes, framed panes, poses)") {
+  // The tracer bins solids into tiles and skips those its per-tile depth bound puts behind a nearer hit;
+  // a brute-force cast per pixel over every solid and pane is the truth it must reproduce.
+  std::mt19937_64 rng(2026);
+  std::uniform_real_distribution<double> U(-1, 1);
+  Scene s;
+  s.name = "clutter";
+  s.bounds = Eigen::AlignedBox3d(Eigen::Vector3d(-6, -6, -6), Eigen::Vector3d(6, 6, 6));
+  for (int i = 0; i < 40; ++i) {
+    const Eigen::Vector3d c(5 * U(rng), 5 * U(rng), 5 * U(rng));
+    const Eigen::Vector3d h(0.05 + 1.5 * std::fabs(U(rng)), 0.05 + 1.5 * std::fabs(U(rng)),
+                            0.05 + 1.5 * std::fabs(U(rng)));
+    s.boxes.push_back({c - h, c + h, Eigen::Vector3d::Constant(0.5)});
+  }
+  for (int i = 0; i < 6; ++i) {  // tilted quads: their frames are general (not axis-aligned) solids
+    const Eigen::Vector3d c(4 * U(rng), 4 * U(rng), 4 * U(rng));
+    const Eigen::Vector3d a = Eigen::Vector3d(U(rng), U(rng), U(rng)).normalized();
+    const Eigen::Vector3d b = a.cross(Eigen::Vector3d(U(rng), U(rng), U(rng))).normalized();
+    ScenePane p;
+    p.corners = {c - 0.6 * a - 0.4 * b, c + 0.6 * a - 0.4 * b, c + 0.6 * a + 0.4 * b, c - 0.6 * a + 0.4 * b};
+    p.glass = i % 2 == 0;
+    p.frame = 0.08;
+    s.panes.push_back(p);
+  }
+  RgbdCameraConfig c = noiseless();
+  c.intrinsics = PinholeIntrinsics{};
+  c.intrinsics.width = 320;
+  c.intrinsics.height = 240;
+  c.intrinsics.cx = 159.5;
+  c.intrinsics.cy = 119.5;
+  c.intrinsics.fx = c.intrinsics.fy = 168.0;
+  c.max_range = 13.0;  // 65535 / 5000 per metre
+  c.glass_depth = GlassDepth::SeeThrough;
+  const RgbdCamera cam(s, c);
+  const SceneRaycaster rc(s);
+  long compared = 0, hits = 0, labelled = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const Eigen::Vector3d eye(4 * U(rng), 4 * U(rng), 4 * U(rng));
+    const Eigen::Isometry3d T = lookAt(eye, eye + Eigen::Vector3d(U(rng), U(rng), U(rng)).normalized());
+    const cv::Mat z = cam.renderTrueDepth(T);
+    const RgbdFrame f = cam.render(T);
+    for (int v = 0; v < c.intrinsics.height; ++v)
+      for (int u = 0; u < c.intrinsics.width; ++u) {
+        const Eigen::Vector3d d = pixelRay(c, T, u, v);
+        const OpaqueHit hit = rc.castOpaque(T.translation(), d);
+        const double expected = hit.hit() && hit.t >= c.min_range && hit.t <= c.max_range ? hit.t : 0.0;
+        const float got = z.at<float>(v, u);
+        if (std::fabs(got - expected) > 1e-5 * (1 + expected)) {
+          FAIL_CHECK("pixel (" << u << ", " << v << ") of pose " << trial << ": traced " << got
+                               << " m, cast " << expected << " m");
+        }
+        const auto pane = rc.castPane(T.translation(), d, 0.0, hit.t);
+        const int label = pane ? pane->pane + 1 : 0;
+        if (f.mask.at<std::uint16_t>(v, u) != label) {
+          FAIL_CHECK("pixel (" << u << ", " << v << ") of pose " << trial << ": mask "
+                               << f.mask.at<std::uint16_t>(v, u) << ", cast " << label);
+        }
+        ++compared;
+        hits += expected > 0;
+        labelled += label > 0;
+      }
+  }
+  CHECK(compared == 12L * 320 * 240);
+  CHECK(hits > compared / 4);  // the poses look into the clutter
+  CHECK(labelled > 1000);      // and see panes
+}
