@@ -2,6 +2,7 @@
 #include "glassnav/map/volumetric_map.hpp"
 
 #include "glassnav/error.hpp"
+#include "volumetric_internal.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -14,7 +15,7 @@ namespace {
 // every half voxel up to `reach`, past the glass layer, to the first occupied voxel (the frame);
 // `framed(q, out, d)` is called for each edge sample q whose march met the frame at distance d along out.
 template <typename F>
-void marchToFrame(const VolumetricMap& map, const GlassSurface& surface, double reach, double step,
+void marchToFrame(const VolumetricMap::Impl& map, const GlassSurface& surface, double reach, double step,
                   F&& framed) {
   const Polygon2 poly = counterClockwise(surface.polygon);
   for (size_t i = 0; i < poly.size(); ++i) {
@@ -27,8 +28,13 @@ void marchToFrame(const VolumetricMap& map, const GlassSurface& surface, double 
       const Eigen::Vector2d q = a + (b - a) * (static_cast<double>(j) / m);
       for (double d = step; d <= reach + 1e-9; d += step) {
         const Eigen::Vector3d p = surface.frame.to3d(q + d * out);
-        if (map.isGlass(p)) continue;
-        if (map.state(p) == VoxelState::Occupied) {
+        // isGlass(p), then state(p) == Occupied: `occupied` holds the occupied voxels of the tree and the
+        // glass layer, so one key and two probes answer both without a search from the octree's root.
+        octomap::OcTreeKey k;
+        if (!p.allFinite() || !map.tree.coordToKeyChecked(toOcto(p), k)) continue;
+        const std::uint64_t packed = packKey(k);
+        if (map.glass.contains(packed)) continue;
+        if (map.occupied.contains(packed)) {
           framed(q, out, d);
           break;
         }
@@ -45,7 +51,7 @@ long VolumetricMap::extendGlassToFrame(const GlassSurface& surface, double reach
   if (reach <= 0 || isDegenerate(surface.polygon)) return 0;
   const double step = 0.5 * config_.resolution;
   std::vector<Eigen::Vector3d> points;
-  marchToFrame(*this, surface, reach, step,
+  marchToFrame(*impl_, surface, reach, step,
                [&](const Eigen::Vector2d& q, const Eigen::Vector2d& out, double d) {
                  for (double e = step; e < d - 1e-9; e += step) {
                    const Eigen::Vector3d p = surface.frame.to3d(q + e * out);
@@ -62,7 +68,7 @@ Polygon2 VolumetricMap::framedPolygon(const GlassSurface& surface, double reach)
   const Polygon2 poly = counterClockwise(surface.polygon);
   std::vector<Eigen::Vector2d> hull(poly.begin(), poly.end());
   const size_t original = hull.size();
-  marchToFrame(*this, surface, reach, 0.5 * config_.resolution,
+  marchToFrame(*impl_, surface, reach, 0.5 * config_.resolution,
                [&](const Eigen::Vector2d& q, const Eigen::Vector2d& out, double d) {
                  hull.push_back(q + d * out);  // the pane reaches into its frame
                });
