@@ -79,25 +79,18 @@ inline unsigned nextAxis(const double (&t_max)[3]) {
   return m01 < t_max[2] ? d01 : 2u;
 }
 
-// The walk inside the cube of `cells`, from cell index i_origin to i_end. The cell index and the packed key
-// advance by constants per axis (keys stay inside the cube); t_max stays in registers (adding 0.0 leaves a
-// value unchanged), which keeps the step-to-step dependency off the stack.
-inline void walkIndexed(const RayWalk& w, unsigned dim, const octomap::OcTreeKey& key_origin, long i_origin,
-                        long i_end, LocalKeySet& cells) {
+// The walk inside the cube of `cells`, from cell index i_origin to i_end: the cell index advances by a
+// constant per axis, and t_max stays in registers (adding 0.0 leaves a value unchanged), which keeps the
+// step-to-step dependency off the stack.
+inline void walkIndexed(const RayWalk& w, unsigned dim, long i_origin, long i_end, LocalKeySet& cells) {
   const std::array<long, 3> strides = cells.strides();
   const long index_step[3] = {w.step[0] * strides[0], w.step[1] * strides[1], w.step[2] * strides[2]};
-  const std::uint64_t key_step[3] = {
-      static_cast<std::uint64_t>(static_cast<std::int64_t>(w.step[0])),
-      static_cast<std::uint64_t>(static_cast<std::int64_t>(w.step[1]) * 65536),
-      static_cast<std::uint64_t>(static_cast<std::int64_t>(w.step[2]) * 65536 * 65536)};
   double tx = w.t_max[0], ty = w.t_max[1], tz = w.t_max[2];
   const double dx = w.t_delta[0], dy = w.t_delta[1], dz = w.t_delta[2];
   const float length = w.length;
   long i = i_origin;
-  std::uint64_t packed = packKey(key_origin);
   for (;;) {
     i += index_step[dim];
-    packed += key_step[dim];
     tx += dim == 0 ? dx : 0.0;
     ty += dim == 1 ? dy : 0.0;
     tz += dim == 2 ? dz : 0.0;
@@ -107,7 +100,7 @@ inline void walkIndexed(const RayWalk& w, unsigned dim, const octomap::OcTreeKey
     const bool third = !(m01 < tz);
     dim = third ? 2u : (first ? 0u : 1u);
     if ((third ? tz : m01) > length) return;  // rounding missed key_end (OctoMap's dist_from_origin)
-    cells.insertPackedAt(i, packed);
+    cells.setAt(i);
   }
 }
 
@@ -136,13 +129,13 @@ void castRay(const octomap::OcTree& tree, const octomap::OcTreeKey& key_origin,
   const long i_origin = cells.index(key_origin, 1), i_end = cells.index(key_end, 1);
   const bool indexed = i_origin >= 0 && i_end >= 0;
   if (indexed)
-    cells.insertAt(i_origin, key_origin);
+    cells.setAt(i_origin);
   else
     cells.insert(key_origin);
   RayWalk w = startWalk(tree, key_origin, origin, end);
   const unsigned dim = nextAxis(w.t_max);
   if (indexed)
-    walkIndexed(w, dim, key_origin, i_origin, i_end, cells);
+    walkIndexed(w, dim, i_origin, i_end, cells);
   else
     walkKeys(w, dim, key_origin, key_end, cells);
 }
@@ -201,23 +194,23 @@ void integrate(VolumetricMap::Impl& m, const VolumetricMapConfig& c, const Eigen
   // The voxels are updated lazily (leaves only) and their inner nodes settled once at the end.
   const float clamp_min = m.tree.getClampingThresMinLog(), clamp_max = m.tree.getClampingThresMaxLog();
   m.updated.clear();
-  for (std::uint64_t f : m.free_cells.keys()) {
-    if (m.free_cells.hit(f)) continue;
+  m.ancestors.clear();
+  m.free_cells.forEachFree([&](std::uint64_t f) {
     ++st.free_voxels;
     const SaturationFlags::State was = m.saturation.get(f);
-    if (was == SaturationFlags::Free) continue;
-    const octomap::OcTreeNode* node = m.tree.updateLeafLazily(unpackKey(f), false);
+    if (was == SaturationFlags::Free) return;
+    const octomap::OcTreeNode* node = m.tree.updateLeafLazily(unpackKey(f), false, m.ancestors);
     m.updated.push_back(mortonCode(f));
     const bool saturated = node != nullptr && node->getLogOdds() <= clamp_min;
     if (saturated || was != SaturationFlags::None)
       m.saturation.set(f, saturated ? SaturationFlags::Free : SaturationFlags::None);
     if (m.refresh(f, node != nullptr && m.tree.isNodeOccupied(node))) ++st.changed_voxels;
-  }
+  });
   for (std::uint64_t h : m.hits.keys()) {
     ++st.hit_voxels;
     const SaturationFlags::State was = m.saturation.get(h);
     if (was == SaturationFlags::Occupied) continue;
-    const octomap::OcTreeNode* node = m.tree.updateLeafLazily(unpackKey(h), true);
+    const octomap::OcTreeNode* node = m.tree.updateLeafLazily(unpackKey(h), true, m.ancestors);
     m.updated.push_back(mortonCode(h));
     const bool saturated = node != nullptr && node->getLogOdds() >= clamp_max;
     if (saturated || was != SaturationFlags::None)

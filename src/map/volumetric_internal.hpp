@@ -78,47 +78,63 @@ class FlatKeySet {
   }
 };
 
-/// Insertion-ordered set of the voxel keys the rays of one depth frame pass, plus the frame's hit voxels:
-/// a bit per cell of a cube of side 2·radius + 1 voxels centred on the sensor's voxel (every ray of a
-/// frame ends within max_range, so inside it), and FlatKeySets for keys outside it. The rays of a frame
-/// cross the voxels near the sensor thousands of times; a bit test in a cube that fits the cache is what
-/// keeps that cheap.
+/// The set of voxels the rays of one depth frame pass, plus the frame's hit voxels: a bit per cell of a
+/// cube of side 2·radius + 1 voxels centred on the sensor's voxel (every ray of a frame ends within
+/// max_range, so inside it), and FlatKeySets for keys outside it. The rays of a frame cross the voxels
+/// near the sensor thousands of times; setting a bit in a cube that fits the cache is what keeps that
+/// cheap. Rows along x are padded to whole 64-bit words, so the set is read back a word at a time in
+/// z, y, x order (forEachFree), not in the order the rays found the voxels: nothing downstream depends
+/// on that order.
 class LocalKeySet {
  public:
   /// Empties the set and centres its cube on `centre`; `radius` [voxels] is clamped to kMaxRadius.
   void reset(const octomap::OcTreeKey& centre, int radius) {
     radius = std::clamp(radius, 0, kMaxRadius);
     side_ = 2 * radius + 1;
-    const size_t words = (static_cast<size_t>(side_) * side_ * side_ + 63) / 64;
+    row_words_ = (side_ + 63) / 64;
+    const size_t words = static_cast<size_t>(row_words_) * side_ * side_;
     cells_.assign(words, 0);
     hits_.assign(words, 0);
     for (int a = 0; a < 3; ++a) lo_[a] = static_cast<int>(centre[a]) - radius;
-    keys_.clear();
+    far_keys_.clear();
     far_cells_.clear();
     far_hits_.clear();
   }
-  /// Adds a voxel a ray passes; true when it was not in the set yet.
-  bool insert(const octomap::OcTreeKey& k) {
+  /// Adds a voxel a ray passes.
+  void insert(const octomap::OcTreeKey& k) {
     const long i = index(k);
-    if (i >= 0) return insertAt(i, k);
-    if (!far_cells_.insert(packKey(k))) return false;
-    keys_.push_back(packKey(k));
-    return true;
+    if (i >= 0) {
+      setAt(i);
+      return;
+    }
+    if (far_cells_.insert(packKey(k))) far_keys_.push_back(packKey(k));
   }
   /// Marks a voxel that a reading ends in.
   void markHit(std::uint64_t packed) {
     const long i = index(unpackKey(packed));
     if (i >= 0)
-      testAndSet(hits_, i);
+      set(hits_, i);
     else
       far_hits_.insert(packed);
   }
-  bool hit(std::uint64_t packed) const {
-    const long i = index(unpackKey(packed));
-    return i >= 0 ? (hits_[static_cast<size_t>(i) >> 6] >> (i & 63)) & 1u : far_hits_.contains(packed);
+
+  /// Calls f(packed key) for every voxel passed that is not a hit voxel, each once.
+  template <typename F>
+  void forEachFree(F&& f) const {
+    size_t w = 0;
+    for (int z = 0; z < side_; ++z)
+      for (int y = 0; y < side_; ++y)
+        for (int x0 = 0; x0 < row_words_ * 64; x0 += 64, ++w) {
+          std::uint64_t bits = cells_[w] & ~hits_[w];
+          if (bits == 0) continue;
+          const std::uint64_t yz =
+              (static_cast<std::uint64_t>(lo_[1] + y) << 16) | (static_cast<std::uint64_t>(lo_[2] + z) << 32);
+          for (; bits != 0; bits &= bits - 1)
+            f(yz | static_cast<std::uint64_t>(lo_[0] + x0 + __builtin_ctzll(bits)));
+        }
+    for (std::uint64_t k : far_keys_)
+      if (!far_hits_.contains(k)) f(k);
   }
-  /// The voxels passed, in the order first inserted.
-  const std::vector<std::uint64_t>& keys() const { return keys_; }
 
   /// Cell index of `k` when it lies inside the cube at least `margin` voxels from its faces, else −1.
   long index(const octomap::OcTreeKey& k, int margin = 0) const {
@@ -127,35 +143,28 @@ class LocalKeySet {
                    z = static_cast<unsigned>(k[2] - lo_[2] - margin);
     const auto inner = static_cast<unsigned>(side_ - 2 * margin);
     if (side_ - 2 * margin <= 0 || x >= inner || y >= inner || z >= inner) return -1;
-    const auto side = static_cast<size_t>(side_);
-    return static_cast<long>(((z + margin) * side + (y + margin)) * side + (x + margin));
+    const auto pitch = static_cast<size_t>(row_words_) * 64, side = static_cast<size_t>(side_);
+    return static_cast<long>(((z + margin) * side + (y + margin)) * pitch + (x + margin));
   }
   /// Index steps of one voxel along x, y and z.
-  std::array<long, 3> strides() const { return {1L, side_, static_cast<long>(side_) * side_}; }
-  /// insert() for a key whose index(k) is `i` >= 0.
-  bool insertAt(long i, const octomap::OcTreeKey& k) { return insertPackedAt(i, packKey(k)); }
-  /// The same with the key packed (packKey).
-  bool insertPackedAt(long i, std::uint64_t packed) {
-    if (testAndSet(cells_, i)) return false;
-    keys_.push_back(packed);
-    return true;
+  std::array<long, 3> strides() const {
+    const long pitch = static_cast<long>(row_words_) * 64;
+    return {1L, pitch, pitch * side_};
   }
+  /// insert() for a key whose index(k) is `i` >= 0.
+  void setAt(long i) { set(cells_, i); }
 
-  static constexpr int kMaxRadius = 100;  // 201³ bits, 1 MB per bit set at most
+  static constexpr int kMaxRadius = 100;  // 201 × 201 × 256 bits, 1.3 MB per bit set at most
 
  private:
-  static bool testAndSet(std::vector<std::uint64_t>& bits, long i) {
-    std::uint64_t& word = bits[static_cast<size_t>(i) >> 6];
-    const std::uint64_t bit = std::uint64_t{1} << (i & 63);
-    const bool was = word & bit;
-    word |= bit;
-    return was;
+  static void set(std::vector<std::uint64_t>& bits, long i) {
+    bits[static_cast<size_t>(i) >> 6] |= std::uint64_t{1} << (i & 63);
   }
 
   std::vector<std::uint64_t> cells_, hits_;
-  int side_ = 0;
+  int side_ = 0, row_words_ = 0;
   std::array<int, 3> lo_{0, 0, 0};
-  std::vector<std::uint64_t> keys_;
+  std::vector<std::uint64_t> far_keys_;  // far_cells_ in insertion order
   FlatKeySet far_cells_, far_hits_;
 };
 
@@ -223,14 +232,56 @@ class SaturationFlags {
 class DepthOcTree : public octomap::OcTree {
  public:
   using octomap::OcTree::OcTree;
-  octomap::OcTreeNode* updateLeafLazily(const octomap::OcTreeKey& key, bool occupied) {
-    bool created_root = false;
+
+  /// Ancestors kLevels above the leaves (8³ voxels each) met by earlier lazy updates, so that an update
+  /// descends kLevels levels instead of the tree's 16. Valid only while every update is lazy: settling
+  /// the inner nodes prunes and deletes nodes, so clear() before each frame's updates.
+  struct Ancestors {
+    static constexpr unsigned kLevels = 3;
+    std::array<std::uint64_t, 256> prefix;
+    std::array<octomap::OcTreeNode*, 256> node;
+    Ancestors() { clear(); }
+    void clear() { prefix.fill(~std::uint64_t{0}); }
+  };
+
+  /// OcTree::updateNode(key, occupied, lazy_eval = true) without its early-abort search; the same nodes
+  /// are created or expanded on the way down.
+  octomap::OcTreeNode* updateLeafLazily(const octomap::OcTreeKey& key, bool occupied, Ancestors& cache) {
+    const float update = occupied ? prob_hit_log : prob_miss_log;
+    const unsigned depth = tree_depth - Ancestors::kLevels;
+    const std::uint64_t prefix =
+        packKey(octomap::OcTreeKey(static_cast<octomap::key_type>(key[0] >> Ancestors::kLevels),
+                                   static_cast<octomap::key_type>(key[1] >> Ancestors::kLevels),
+                                   static_cast<octomap::key_type>(key[2] >> Ancestors::kLevels)));
+    const auto slot = static_cast<size_t>((prefix * 0x9E3779B97F4A7C15ull) >> 56);
+    // A cached ancestor has been descended through, so it has children: "just created" is false.
+    if (cache.prefix[slot] == prefix)
+      return updateNodeRecurs(cache.node[slot], false, key, depth, update, true);
+    bool created = false;
     if (root == nullptr) {
       root = new octomap::OcTreeNode();
       ++tree_size;
-      created_root = true;
+      created = true;
     }
-    return updateNodeRecurs(root, created_root, key, 0, occupied ? prob_hit_log : prob_miss_log, true);
+    // updateNodeRecurs' descent, stopped at `depth`.
+    octomap::OcTreeNode* node = root;
+    for (unsigned d = 0; d < depth; ++d) {
+      const unsigned pos = octomap::computeChildIdx(key, static_cast<int>(tree_depth - 1 - d));
+      bool child_created = false;
+      if (!nodeChildExists(node, pos)) {
+        if (!nodeHasChildren(node) && !created) {
+          expandNode(node);
+        } else {
+          createNodeChild(node, pos);
+          child_created = true;
+        }
+      }
+      node = getNodeChild(node, pos);
+      created = child_created;
+    }
+    cache.prefix[slot] = prefix;
+    cache.node[slot] = node;
+    return updateNodeRecurs(node, created, key, depth, update, true);
   }
 };
 
@@ -253,6 +304,7 @@ struct VolumetricMap::Impl {
   FlatKeySet hits, ends;
   LocalKeySet free_cells;
   std::vector<std::uint64_t> updated;  // Morton codes of the voxels updated in the frame
+  DepthOcTree::Ancestors ancestors;    // of this frame's lazy updates
 
   /// Re-evaluates the combined occupancy of `k` after an update and keeps the cache in step; true
   /// when it flipped.

@@ -133,28 +133,36 @@ TEST_CASE("VolumetricMap: depth integration builds exactly the octree of OctoMap
   CHECK(unpruned.getNumLeafNodes() > reference.getNumLeafNodes());
 }
 
-TEST_CASE("LocalKeySet: insertion order and membership as a plain set, inside and outside its cube") {
+TEST_CASE("LocalKeySet: forEachFree visits each key passed and not hit once, inside and outside its cube") {
   std::mt19937_64 rng(7);
   LocalKeySet set;
-  for (int round = 0; round < 3; ++round) {
+  for (int round = 0; round < 4; ++round) {
     const octomap::OcTreeKey centre(32768 + 10 * round, 32768, 32768 - 5 * round);
-    set.reset(centre, 6);
-    std::vector<std::uint64_t> order;
-    std::unordered_set<std::uint64_t> reference, hits;
-    std::uniform_int_distribution<int> off(-9, 9);  // the cube is ±6: some keys fall outside
+    const int radius = round == 3 ? 40 : 6;  // 40: rows of two words (81 cells) padded to 128
+    set.reset(centre, radius);
+    std::unordered_set<std::uint64_t> passed, hits;
+    std::uniform_int_distribution<int> off(-radius - 3, radius + 3);  // some keys fall outside the cube
     for (int i = 0; i < 5000; ++i) {
       const octomap::OcTreeKey k(static_cast<octomap::key_type>(centre[0] + off(rng)),
                                  static_cast<octomap::key_type>(centre[1] + off(rng)),
                                  static_cast<octomap::key_type>(centre[2] + off(rng)));
-      const bool added = reference.insert(packKey(k)).second;
-      CHECK(set.insert(k) == added);
-      if (added) order.push_back(packKey(k));
+      const long index = set.index(k);
+      if (index >= 0 && i % 2 == 0)
+        set.setAt(index);  // the ray walk's path
+      else
+        set.insert(k);
+      passed.insert(packKey(k));
       if (i % 7 == 0) {
         set.markHit(packKey(k));
         hits.insert(packKey(k));
       }
     }
-    CHECK(set.keys() == order);
-    for (std::uint64_t k : order) CHECK(set.hit(k) == (hits.count(k) == 1));
+    std::unordered_set<std::uint64_t> expected;
+    for (std::uint64_t k : passed)
+      if (!hits.count(k)) expected.insert(k);
+    std::vector<std::uint64_t> visited;
+    set.forEachFree([&](std::uint64_t k) { visited.push_back(k); });
+    CHECK(visited.size() == expected.size());
+    CHECK(std::unordered_set<std::uint64_t>(visited.begin(), visited.end()) == expected);
   }
 }
