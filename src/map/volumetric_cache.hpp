@@ -100,14 +100,17 @@ class FlatHashSet {
 
 /// Inflated occupancy: for every voxel, how many occupied voxels have their centre within the
 /// inflation radius of its centre. A voxel with a non-zero count blocks the vehicle. Counts (rather than
-/// flags) let a voxel that turns free be removed exactly. Stored in 8³ bricks in a hash map, so memory
-/// follows the occupied surface, not the map volume. Where the map has bounds, a dense bit per voxel
-/// of the bounds mirrors "count > 0", so the sphere check there is one bit test.
+/// flags) let a voxel that turns free be removed exactly. Where the map has bounds, a dense bit per voxel
+/// of the bounds mirrors "count > 0", so the sphere check there is one bit test, and where the bounds
+/// are small enough the counts are dense too (2 bytes per voxel), so a flip costs no hashing. Elsewhere
+/// the counts are stored in 8³ bricks in a hash map, so memory follows the occupied surface.
 class InflationCache {
  public:
   InflationCache(double resolution, double radius);
-  /// Enables the dense mirror over keys [lo, hi] (inclusive) when it needs at most `max_bits`.
-  void enableDense(const octomap::OcTreeKey& lo, const octomap::OcTreeKey& hi, std::uint64_t max_bits);
+  /// Enables the dense mirror over keys [lo, hi] (inclusive) when it needs at most `max_bits`, and dense
+  /// counts there when they need at most `max_counts` voxels.
+  void enableDense(const octomap::OcTreeKey& lo, const octomap::OcTreeKey& hi, std::uint64_t max_bits,
+                   std::uint64_t max_counts);
   void add(const octomap::OcTreeKey& k) { stamp(k, +1); }
   void remove(const octomap::OcTreeKey& k) { stamp(k, -1); }
   bool blocked(const octomap::OcTreeKey& k) const {
@@ -145,13 +148,17 @@ class InflationCache {
   void clear() {
     bricks_.clear();
     std::fill(dense_.begin(), dense_.end(), 0);
+    std::fill(counts_.begin(), counts_.end(), 0);
   }
 
  private:
   using Brick = std::array<std::uint16_t, 512>;
   std::vector<std::array<int, 3>> offsets_;  // z, y, x order: consecutive offsets mostly share a brick
   std::unordered_map<std::uint64_t, Brick> bricks_;
-  std::vector<std::uint64_t> dense_;  // bit per voxel of [lo_, lo_ + size_), empty when disabled
+  std::vector<std::uint64_t> dense_;   // bit per voxel of [lo_, lo_ + size_), empty when disabled
+  std::vector<std::uint16_t> counts_;  // count per voxel of [lo_, lo_ + size_) when dense, else empty
+  std::vector<long> index_offsets_;    // offsets_ as steps of the dense index
+  int reach_ = 0;                      // largest |offset| on any axis [voxels]
   std::array<int, 3> lo_{0, 0, 0}, size_{0, 0, 0};
 
   static std::uint64_t brickIndex(unsigned x, unsigned y, unsigned z) {

@@ -63,11 +63,39 @@ InflationCache::InflationCache(double resolution, double radius) {
 }
 
 void InflationCache::stamp(const octomap::OcTreeKey& k, int delta) {
+  const auto bump = [delta](std::uint16_t& count) {  // true when "count > 0" flipped
+    const bool was = count != 0;
+    count = static_cast<std::uint16_t>(delta > 0 ? count + 1 : (count > 0 ? count - 1 : 0));
+    return was != (count != 0);
+  };
+  const auto mirror = [this](long i, bool on) {
+    const std::uint64_t bit = std::uint64_t{1} << (i & 63);
+    if (on)
+      dense_[static_cast<size_t>(i) >> 6] |= bit;
+    else
+      dense_[static_cast<size_t>(i) >> 6] &= ~bit;
+  };
+  // The sphere inside the dense counts: one index and fixed index steps, no hashing.
+  const long centre = denseIndex(k[0], k[1], k[2]);
+  if (!counts_.empty() && centre >= 0 && k[0] - reach_ >= lo_[0] && k[1] - reach_ >= lo_[1] &&
+      k[2] - reach_ >= lo_[2] && k[0] + reach_ < lo_[0] + size_[0] && k[1] + reach_ < lo_[1] + size_[1] &&
+      k[2] + reach_ < lo_[2] + size_[2]) {
+    for (const long step : index_offsets_) {
+      const long i = centre + step;
+      if (bump(counts_[static_cast<size_t>(i)])) mirror(i, counts_[static_cast<size_t>(i)] != 0);
+    }
+    return;
+  }
   std::uint64_t last = ~std::uint64_t{0};
   Brick* brick = nullptr;
   for (const auto& o : offsets_) {
     const int x = k[0] + o[0], y = k[1] + o[1], z = k[2] + o[2];
     if (x < 0 || y < 0 || z < 0 || x > 0xffff || y > 0xffff || z > 0xffff) continue;
+    const long i = dense_.empty() ? -1 : denseIndex(x, y, z);
+    if (i >= 0 && !counts_.empty()) {
+      if (bump(counts_[static_cast<size_t>(i)])) mirror(i, counts_[static_cast<size_t>(i)] != 0);
+      continue;
+    }
     const std::uint64_t b = brickIndex(x, y, z);
     if (b != last) {
       last = b;
@@ -80,21 +108,12 @@ void InflationCache::stamp(const octomap::OcTreeKey& k, int delta) {
     }
     if (brick == nullptr) continue;
     auto& count = (*brick)[cellIndex(x, y, z)];
-    const bool was = count != 0;
-    count = static_cast<std::uint16_t>(delta > 0 ? count + 1 : (count > 0 ? count - 1 : 0));
-    if (dense_.empty() || was == (count != 0)) continue;
-    const long i = denseIndex(x, y, z);
-    if (i < 0) continue;
-    const std::uint64_t bit = std::uint64_t{1} << (i & 63);
-    if (count != 0)
-      dense_[static_cast<size_t>(i) >> 6] |= bit;
-    else
-      dense_[static_cast<size_t>(i) >> 6] &= ~bit;
+    if (bump(count) && i >= 0) mirror(i, count != 0);
   }
 }
 
 void InflationCache::enableDense(const octomap::OcTreeKey& lo, const octomap::OcTreeKey& hi,
-                                 std::uint64_t max_bits) {
+                                 std::uint64_t max_bits, std::uint64_t max_counts) {
   std::uint64_t bits = 1;
   for (int a = 0; a < 3; ++a) {
     lo_[a] = lo[a];
@@ -107,6 +126,14 @@ void InflationCache::enableDense(const octomap::OcTreeKey& lo, const octomap::Oc
     return;
   }
   dense_.assign(static_cast<size_t>((bits + 63) / 64), 0);
+  if (bits > max_counts) return;
+  counts_.assign(static_cast<size_t>(bits), 0);
+  index_offsets_.clear();
+  reach_ = 0;
+  for (const auto& o : offsets_) {
+    index_offsets_.push_back((static_cast<long>(o[2]) * size_[1] + o[1]) * size_[0] + o[0]);
+    reach_ = std::max({reach_, std::abs(o[0]), std::abs(o[1]), std::abs(o[2])});
+  }
 }
 
 VolumetricMap::Impl::Impl(const VolumetricMapConfig& c)
@@ -161,9 +188,8 @@ VolumetricMap::VolumetricMap(VolumetricMapConfig config) : config_(std::move(con
   // 2^28 bits (32 MiB) covers e.g. 100 × 100 × 25 m at 0.1 m; larger bounds use the bricks alone (and
   // the saturation flags their hash sets).
   if (config_.bounds.bounded() && impl_->tree.coordToKeyChecked(toOcto(config_.bounds.min), lo) &&
-      impl_->tree.coordToKeyChecked(toOcto(config_.bounds.max), hi))
-  {
-    impl_->cache.enableDense(lo, hi, std::uint64_t{1} << 28);
+      impl_->tree.coordToKeyChecked(toOcto(config_.bounds.max), hi)) {
+    impl_->cache.enableDense(lo, hi, std::uint64_t{1} << 28, std::uint64_t{1} << 24);
     impl_->saturation.enableDense(lo, hi, std::uint64_t{1} << 27);  // 32 MiB at most
   }
 }

@@ -364,7 +364,7 @@ TEST_CASE("FlatHashSet and FlatKeySet agree with std::set over a seeded sweep of
 TEST_CASE("InflationCache: counts release exactly, dense mirror agrees with the bricks") {
   InflationCache sparse(0.1, 0.25), dense(0.1, 0.25);
   dense.enableDense(octomap::OcTreeKey(32700, 32700, 32700), octomap::OcTreeKey(32800, 32800, 32800),
-                    1u << 24);
+                    1u << 24, 0);
   const octomap::OcTreeKey a(32750, 32750, 32750), b(32752, 32750, 32751);
   for (auto* c : {&sparse, &dense}) {
     c->add(a);
@@ -380,6 +380,46 @@ TEST_CASE("InflationCache: counts release exactly, dense mirror agrees with the 
       CHECK(sparse.blocked(q) == expect);
       CHECK(dense.blocked(q) == expect);
     }
+}
+
+TEST_CASE("InflationCache: dense counts, the dense mirror and bricks agree, also across the dense border") {
+  // Random adds and removes of keys inside, outside and straddling a small dense region: every variant
+  // must block the same voxels as the brick-only cache.
+  const octomap::OcTreeKey lo(32740, 32740, 32740), hi(32760, 32756, 32750);
+  InflationCache bricks(0.1, 0.25), mirror(0.1, 0.25), counts(0.1, 0.25);
+  mirror.enableDense(lo, hi, 1u << 24, 0);
+  counts.enableDense(lo, hi, 1u << 24, 1u << 24);
+  std::mt19937_64 rng(41);
+  std::uniform_int_distribution<int> coord(32734, 32766);
+  std::vector<octomap::OcTreeKey> added;
+  for (int i = 0; i < 4000; ++i) {
+    if (!added.empty() && rng() % 3 == 0) {
+      const size_t j = rng() % added.size();
+      for (auto* c : {&bricks, &mirror, &counts}) c->remove(added[j]);
+      added.erase(added.begin() + static_cast<long>(j));
+    } else {
+      const octomap::OcTreeKey k(static_cast<octomap::key_type>(coord(rng)),
+                                 static_cast<octomap::key_type>(coord(rng)),
+                                 static_cast<octomap::key_type>(coord(rng)));
+      for (auto* c : {&bricks, &mirror, &counts}) c->add(k);
+      added.push_back(k);
+    }
+  }
+  long blocked = 0, compared = 0;
+  for (int x = 32730; x <= 32770; ++x)
+    for (int y = 32730; y <= 32770; ++y)
+      for (int z = 32730; z <= 32770; ++z) {
+        const octomap::OcTreeKey q(static_cast<octomap::key_type>(x), static_cast<octomap::key_type>(y),
+                                   static_cast<octomap::key_type>(z));
+        const bool expect = bricks.blocked(q);
+        if (mirror.blocked(q) != expect || counts.blocked(q) != expect)
+          FAIL_CHECK("voxel (" << x << ", " << y << ", " << z << "): bricks " << expect << ", mirror "
+                               << mirror.blocked(q) << ", counts " << counts.blocked(q));
+        blocked += expect;
+        ++compared;
+      }
+  CHECK(blocked > compared / 10);      // the test means something: many voxels blocked,
+  CHECK(blocked < compared * 9 / 10);  // many not
 }
 
 TEST_CASE("VolumetricMap: a confirmed pane seen in part is extended in its plane up to its frame") {
@@ -407,8 +447,8 @@ TEST_CASE("VolumetricMap: a confirmed pane seen in part is extended in its plane
   CHECK_FALSE(map.isGlass({5.0, -1.2, 0.0}));  // the -y bar is 1.05 m away: out of reach
   CHECK(map.extendGlassToFrame(seen, 1.2) > 0);
   CHECK(map.isGlass({5.0, -1.2, 0.0}));
-  CHECK_FALSE(map.isGlass({5.0, -1.8, 0.0}));  // never past the frame
-  CHECK_FALSE(map.isGlass({5.0, 1.0, 0.0}));   // no frame on +y: no glass there
+  CHECK_FALSE(map.isGlass({5.0, -1.8, 0.0}));     // never past the frame
+  CHECK_FALSE(map.isGlass({5.0, 1.0, 0.0}));      // no frame on +y: no glass there
   CHECK(map.extendGlassToFrame(seen, 1.2) == 0);  // idempotent
   CHECK_THROWS_WITH(map.extendGlassToFrame(seen, -1.0), Catch::Contains("reach"));
 }
