@@ -1,6 +1,7 @@
 // The camera's ray tracer. Acceleration: every primitive's silhouette is clipped to the near plane and
-// projected once per frame; its image rectangle bins it into 16×16-pixel tiles, sorted by nearest depth,
-// so a pixel tests only the few primitives of its tile and stops at the first that cannot be nearer.
+// projected once per frame; its image rectangle bins it into 16×16-pixel tiles, each tile's list sorted by
+// a lower bound of the primitive's depth in that tile, so a pixel tests only the few primitives of its
+// tile and stops at the first that cannot be nearer.
 #include "rgbd_trace.hpp"
 
 #include <algorithm>
