@@ -66,11 +66,10 @@ struct FrameSolid {                             // a solid relative to the camer
   Eigen::Vector3f inside_color;
   std::array<double, 6> dist{};  // general: n·origin + offset per face [m]
   const ConvexSolid* solid = nullptr;
-  double zmin = 0;
 };
 
 struct FramePane {
-  double dist = 0, ou = 0, ov = 0, zmin = 0;  // n·o + d; origin in the pane's 2D frame [m]
+  double dist = 0, ou = 0, ov = 0;  // n·o + d; origin in the pane's 2D frame [m]
   const PanePrimitive* pane = nullptr;
 };
 
@@ -117,8 +116,8 @@ std::vector<int> binPanes(const std::vector<PanePrimitive>& panes, const Eigen::
 }
 
 // The solids relative to camera origin o, with their faces shaded for this frame's lights.
-std::vector<FrameSolid> frameSolids(const std::vector<ConvexSolid>& solids, const std::vector<Footprint>& sfp,
-                                    const Eigen::Vector3d& o, const TraceStyle& style) {
+std::vector<FrameSolid> frameSolids(const std::vector<ConvexSolid>& solids, const Eigen::Vector3d& o,
+                                    const TraceStyle& style) {
   const Eigen::Vector3d key = style.light.normalized(), fill = style.fill_light.normalized();
   const auto shade = [&](const Eigen::Vector3d& n) {  // ambient + key + fill, Lambertian
     return 0.35 + 0.5 * std::max(0.0, n.dot(key)) + 0.15 * std::max(0.0, n.dot(fill));
@@ -127,7 +126,6 @@ std::vector<FrameSolid> frameSolids(const std::vector<ConvexSolid>& solids, cons
   for (std::size_t i = 0; i < solids.size(); ++i) {
     const ConvexSolid& s = solids[i];
     fs[i].solid = &s;
-    fs[i].zmin = sfp[i].zmin;
     fs[i].axis_aligned = s.axis_aligned;
     for (int k = 0; k < 6; ++k) {
       const Eigen::Vector3d n = s.axis_aligned
@@ -144,13 +142,11 @@ std::vector<FrameSolid> frameSolids(const std::vector<ConvexSolid>& solids, cons
   return fs;
 }
 
-std::vector<FramePane> framePanes(const std::vector<PanePrimitive>& panes, const std::vector<Footprint>& pfp,
-                                  const Eigen::Vector3d& o) {
+std::vector<FramePane> framePanes(const std::vector<PanePrimitive>& panes, const Eigen::Vector3d& o) {
   std::vector<FramePane> fpn(panes.size());
   for (std::size_t i = 0; i < panes.size(); ++i) {
     const PanePrimitive& p = panes[i];
     fpn[i].pane = &p;
-    fpn[i].zmin = pfp[i].zmin;
     fpn[i].dist = p.normal.dot(o) + p.offset;
     fpn[i].ou = (o - p.plane_frame.origin).dot(p.plane_frame.u);
     fpn[i].ov = (o - p.plane_frame.origin).dot(p.plane_frame.v);
@@ -442,8 +438,8 @@ void traceScene(const SceneRaycaster& rc, const PinholeIntrinsics& K, const Eige
       solids, [](const ConvexSolid& s) { return s.vertices; },
       [](const ConvexSolid&) { return std::make_pair(kBoxEdges, std::size_t{12}); }, Rt, o, K, sfp, scv);
   const auto pane_order = binPanes(panes, Rt, o, K, pfp, pcv);
-  const std::vector<FrameSolid> fs = frameSolids(solids, sfp, o, style);
-  const std::vector<FramePane> fpn = framePanes(panes, pfp, o);
+  const std::vector<FrameSolid> fs = frameSolids(solids, o, style);
+  const std::vector<FramePane> fpn = framePanes(panes, o);
   TileBins sbins, pbins;
   sbins.build(sfp, solid_order, K, [&](int i, int tx, int ty) {
     return tileDepthBound(fs.data(), i, scv.points.data() + scv.begin[static_cast<std::size_t>(i)],
