@@ -1,6 +1,7 @@
 #include "glassnav/navigation/committed_safety.hpp"
 
 #include "glassnav/error.hpp"
+#include "glassnav/geometry/polygon.hpp"
 #include "glassnav/navigation/surface_obstacles.hpp"
 #include "glassnav/planning/yaw.hpp"
 
@@ -16,6 +17,8 @@ void CommittedSafetyConfig::validate() const {
           "must be in [0, 5] s");
   require(std::isfinite(sample_step) && sample_step > 0 && sample_step <= 0.5, "CommittedSafetyConfig.sample_step",
           sample_step, "must be in (0, 0.5] m");
+  require(std::isfinite(surface_margin) && surface_margin >= 0 && surface_margin <= 0.5,
+          "CommittedSafetyConfig.surface_margin", surface_margin, "must be in [0, 0.5] m");
   for (const double s : slowdown_scales)
     require(std::isfinite(s) && s > 1.0 && s <= 20.0, "CommittedSafetyConfig.slowdown_scales", s,
             "must each be in (1, 20]");
@@ -45,6 +48,12 @@ void CommittedSafetyConfig::validate() const {
           "must be in [1, 100000]");
   require(std::isfinite(trail_min_move) && trail_min_move >= 0, "CommittedSafetyConfig.trail_min_move",
           trail_min_move, "must be finite and >= 0 m");
+  require(unresolved_pixel_stride >= 1 && unresolved_pixel_stride <= 64,
+          "CommittedSafetyConfig.unresolved_pixel_stride", unresolved_pixel_stride, "must be in [1, 64] px");
+  require(std::isfinite(unresolved_near_fraction) && unresolved_near_fraction >= 0 && unresolved_near_fraction <= 1,
+          "CommittedSafetyConfig.unresolved_near_fraction", unresolved_near_fraction, "must be in [0, 1]");
+  require(std::isfinite(glass_look_back) && glass_look_back >= 0 && glass_look_back <= 20.0,
+          "CommittedSafetyConfig.glass_look_back", glass_look_back, "must be in [0, 20] m");
 }
 
 namespace {
@@ -56,17 +65,20 @@ std::uint64_t pack(long x, long y, long z) {
          static_cast<std::uint64_t>(z + kBias);
 }
 
+}  // namespace
+
 // The rule as a CollisionChecker, so that planStop picks the first braking candidate it verifies.
-class RuleChecker : public CollisionChecker {
+class RuleChecker final : public CollisionChecker {
  public:
-  RuleChecker(const CommittedSafety& rule, const std::vector<GlassSurface>& surfaces, int exempt,
-              AxisAlignedBox bounds)
-      : rule_(rule), surfaces_(surfaces), exempt_(exempt), bounds_(bounds) {}
+  RuleChecker(const CommittedSafety& rule, const std::vector<GlassSurface>& surfaces,
+              std::optional<CommittedSafety::Origin> origin, int exempt, AxisAlignedBox bounds)
+      : rule_(rule), surfaces_(surfaces), origin_(std::move(origin)), exempt_(exempt), bounds_(bounds) {}
   // Keeps the first failure (for logs); later ones are only counted as not free.
   bool isFree(const Eigen::Vector3d& p) const override {
     const bool first = problem.empty();
     Eigen::Vector3d voxel;
-    if (rule_.isSafe(p, surfaces_, exempt_, first ? &problem : nullptr, first ? &voxel : nullptr)) return true;
+    if (rule_.safeAt(p, surfaces_, origin_ ? &*origin_ : nullptr, exempt_, first ? &problem : nullptr, first ? &voxel : nullptr))
+      return true;
     if (first) {
       where = p;
       if (problem.rfind("unobserved", 0) == 0) unobserved = voxel;
@@ -81,11 +93,10 @@ class RuleChecker : public CollisionChecker {
  private:
   const CommittedSafety& rule_;
   const std::vector<GlassSurface>& surfaces_;
+  std::optional<CommittedSafety::Origin> origin_;  // strict_glass only
   int exempt_;
   AxisAlignedBox bounds_;
 };
-
-}  // namespace
 
 CommittedSafety::CommittedSafety(const VolumetricMap& map, const PlanningConfig& planning,
                                  CommittedSafetyConfig config, double rest_speed)
@@ -167,9 +178,114 @@ void CommittedSafety::clearSwept() {
   memo_.clear();
 }
 
+void CommittedSafety::observeUnresolved(const DepthImageView& depth, const float* support,
+                                        const PinholeIntrinsics& k, const Eigen::Isometry3d& T_world_camera,
+                                        const std::vector<GlassSurface>& known) {
+  if (!T_world_camera.matrix().allFinite()) fail("CommittedSafety::observeUnresolved: the pose is not finite");
+  if (depth.width != k.width || depth.height != k.height || (!depth.data16 && !depth.data32f))
+    fail("CommittedSafety::observeUnresolved: depth is ", depth.width, "x", depth.height,
+         " px, the intrinsics ", k.width, "x", k.height, " px (or it has no data)");
+  const long stride = depth.row_stride == 0 ? depth.width : depth.row_stride;
+  const double inv_scale = depth.data16 ? 1.0 / depth.depth_scale : 1.0;
+  // Depth along the optical axis at (u, v) [m], 0 where invalid.
+  auto depthAt = [&](int u, int v) {
+    const long i = static_cast<long>(v) * stride + u;
+    const double d = depth.data16 ? depth.data16[i] * inv_scale : static_cast<double>(depth.data32f[i]);
+    return std::isfinite(d) && d > 0 ? d : 0.0;
+  };
+  auto supportAt = [&](int u, int v) {
+    return support ? static_cast<double>(support[static_cast<size_t>(v) * depth.width + u]) : 0.0;
+  };
+  auto flagged = [&](int u, int v) { return supportAt(u, v) > 0; };
+  // Where the ray from the camera along `dir` meets the polygon of `g` (within a voxel) before `length`.
+  auto crossing = [&](const GlassSurface& g, const Eigen::Vector3d& from, const Eigen::Vector3d& dir,
+                      double length) -> std::optional<double> {
+    const double along = g.frame.normal.dot(dir);
+    if (std::abs(along) < 1e-9) return std::nullopt;
+    const double at = g.frame.normal.dot(g.frame.origin - from) / along;
+    if (!(at > 0 && at <= length) || distanceToPolygon(g.polygon, g.frame.to2d(from + at * dir)) > res_)
+      return std::nullopt;
+    return at;
+  };
+  const Eigen::Vector3d eye = T_world_camera.translation();
+  // A voxel (camera frame `c`) seen through a known opening: what a touch found free.
+  auto throughOpening = [&](const Eigen::Vector3d& c) {
+    const Eigen::Vector3d w = T_world_camera * c;
+    const double length = (w - eye).norm();
+    if (length <= 0) return false;
+    const Eigen::Vector3d dir = (w - eye) / length;
+    return std::any_of(known.begin(), known.end(), [&](const GlassSurface& g) {
+      return g.state == SurfaceState::Invalidated && crossing(g, eye, dir, length);
+    });
+  };
+  if (!unresolved_.empty()) {
+    const Eigen::Isometry3d T_camera_world = T_world_camera.inverse();
+    for (auto it = unresolved_.begin(); it != unresolved_.end();) {
+      const std::uint64_t key = *it;
+      const long x = static_cast<long>(key >> 42) - kBias;
+      const long y = static_cast<long>((key >> 21) & ((1UL << 21) - 1)) - kBias;
+      const long z = static_cast<long>(key & ((1UL << 21) - 1)) - kBias;
+      const Eigen::Vector3d c = T_camera_world * Eigen::Vector3d((x + 0.5) * res_, (y + 0.5) * res_, (z + 0.5) * res_);
+      bool release = false;
+      if (c.z() > map_.config().min_range) {
+        // Pixel centres at integer coordinates (PinholeIntrinsics::backProject).
+        const int iu = static_cast<int>(std::floor(k.fx * c.x() / c.z() + k.cx + 0.5));
+        const int iv = static_cast<int>(std::floor(k.fy * c.y() / c.z() + k.cy + 0.5));
+        if (iu >= 0 && iv >= 0 && iu < k.width && iv < k.height) {
+          const double d = depthAt(iu, iv);
+          release = d > 0 && c.z() < d - res_ && (!flagged(iu, iv) || throughOpening(c));
+        }
+      }
+      it = release ? unresolved_.erase(it) : std::next(it);
+    }
+  }
+  if (support) {
+    const Eigen::Vector3d& origin = eye;
+    const Eigen::Matrix3d R = T_world_camera.linear();
+    const double max_range = map_.config().max_range;
+    const int step = config_.unresolved_pixel_stride;
+    for (int v = step / 2; v < k.height; v += step)
+      for (int u = step / 2; u < k.width; u += step) {
+        if (!flagged(u, v)) continue;
+        const Eigen::Vector3d ray_c((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
+        const double d = depthAt(u, v);
+        const double length = std::min(max_range, (d > 0 ? d : max_range) * ray_c.norm());
+        const Eigen::Vector3d dir = R * ray_c.normalized();
+        // A known surface on the way: through an opening (invalidated) the ray shows plain space; any
+        // other known glass is itself kept clear of, and only what lies beyond it may be more glass.
+        double beyond = 0.0;
+        bool opening = false;
+        for (const GlassSurface& g : known) {
+          const std::optional<double> at = crossing(g, origin, dir, length);
+          if (!at) continue;
+          if (g.state == SurfaceState::Invalidated) opening = true;
+          else beyond = std::max(beyond, *at + res_);
+        }
+        if (opening) continue;
+        const double frame = supportAt(u, v);  // +inf: no frame in view, nothing bounds it
+        const double near = std::max(beyond, std::isfinite(frame) ? std::max(radius_, config_.unresolved_near_fraction * frame) : radius_);
+        for (double r = near; r <= length; r += 0.5 * res_) {
+          const Eigen::Vector3d p = origin + r * dir;
+          const std::uint64_t key = pack(static_cast<long>(std::floor(p.x() / res_)),
+                                         static_cast<long>(std::floor(p.y() / res_)),
+                                         static_cast<long>(std::floor(p.z() / res_)));
+          if (!swept_.count(key)) unresolved_.insert(key);
+        }
+      }
+  }
+}
+
+bool CommittedSafety::isUnresolved(const Eigen::Vector3d& p) const {
+  if (!p.allFinite()) return false;
+  const std::uint64_t key = pack(static_cast<long>(std::floor(p.x() / res_)), static_cast<long>(std::floor(p.y() / res_)),
+                                 static_cast<long>(std::floor(p.z() / res_)));
+  return unresolved_.count(key) && !swept_.count(key);
+}
+
 bool CommittedSafety::observedFree(long x, long y, long z) const {
   const std::uint64_t key = pack(x, y, z);
   if (swept_.count(key)) return true;
+  if (unresolved_.count(key)) return false;
   const auto it = memo_.find(key);
   if (it != memo_.end()) return it->second;
   const Eigen::Vector3d centre((x + 0.5) * res_, (y + 0.5) * res_, (z + 0.5) * res_);
@@ -178,8 +294,27 @@ bool CommittedSafety::observedFree(long x, long y, long z) const {
   return free;
 }
 
+CommittedSafety::Origin CommittedSafety::origin(const std::vector<GlassSurface>& surfaces,
+                                                const Eigen::Vector3d& from) const {
+  if (!from.allFinite()) fail("CommittedSafety: the start of a check must be finite");
+  Origin o{from, {}};
+  o.clearance.reserve(surfaces.size());
+  for (const GlassSurface& s : surfaces) {
+    // Nearer already: not nearer than now (a hair less, so that the first sample itself passes).
+    const double d = distanceToSurfacePolygon(s.frame, s.polygon, from);
+    o.clearance.push_back(std::min(surfaceClearance(), d - 1e-9));
+  }
+  return o;
+}
+
 bool CommittedSafety::isSafe(const Eigen::Vector3d& p, const std::vector<GlassSurface>& surfaces, int exempt,
                              std::string* problem, Eigen::Vector3d* unobserved) const {
+  return safeAt(p, surfaces, nullptr, exempt, problem, unobserved);
+}
+
+bool CommittedSafety::safeAt(const Eigen::Vector3d& p, const std::vector<GlassSurface>& surfaces,
+                             const Origin* origin, int exempt, std::string* problem,
+                             Eigen::Vector3d* unobserved) const {
   if (!p.allFinite()) {
     if (problem) *problem = "a non-finite position";
     return false;
@@ -191,18 +326,29 @@ bool CommittedSafety::isSafe(const Eigen::Vector3d& p, const std::vector<GlassSu
   bool observed = true;
   forSphere(p, observed_radius_, [&](long x, long y, long z) {
     if (observedFree(x, y, z)) return true;
+    if (origin) {
+      // An unobserved voxel beside the start: the vehicle is there already; it may not come nearer.
+      const Eigen::Vector3d c((x + 0.5) * res_, (y + 0.5) * res_, (z + 0.5) * res_);
+      if ((c - p).squaredNorm() >= (c - origin->position).squaredNorm() - 1e-12) return true;
+    }
     observed = false;
     if (unobserved) *unobserved = Eigen::Vector3d((x + 0.5) * res_, (y + 0.5) * res_, (z + 0.5) * res_);
     if (problem)
-      *problem = detail::concat("unobserved space at (", (x + 0.5) * res_, ", ", (y + 0.5) * res_, ", ",
-                                (z + 0.5) * res_, ")");
+      *problem = detail::concat(unresolved_.count(pack(x, y, z)) ? "unobserved space (unresolved glass) at ("
+                                                                 : "unobserved space at (",
+                                (x + 0.5) * res_, ", ", (y + 0.5) * res_, ", ", (z + 0.5) * res_, ")");
     return false;
   });
   if (!observed) return false;
-  for (const GlassSurface& s : surfaces) {
+  for (size_t i = 0; i < surfaces.size(); ++i) {
+    const GlassSurface& s = surfaces[i];
     if (s.id == exempt) continue;
-    if (distanceToSurfacePolygon(s.frame, s.polygon, p) < radius_) {
-      if (problem) *problem = detail::concat("surface ", s.id, " within the vehicle radius at (", p.transpose(), ")");
+    const double clearance = origin ? origin->clearance[i] : surfaceClearance();
+    if (distanceToSurfacePolygon(s.frame, s.polygon, p) < clearance) {
+      if (problem)
+        *problem = config_.strict_glass
+                       ? detail::concat("surface ", s.id, " within ", clearance, " m at (", p.transpose(), ")")
+                       : detail::concat("surface ", s.id, " within the vehicle radius at (", p.transpose(), ")");
       return false;
     }
   }
@@ -220,11 +366,13 @@ BackupVerdict CommittedSafety::check(const MinSnapTrajectory& trajectory, double
   const double t0 = std::clamp(tau_now, 0.0, trajectory.duration());
   v.commit_time = std::min(trajectory.duration(), t0 + horizon);
   const double dt = config_.sample_step / planning_.limits.max_velocity;
+  const Origin from = origin(surfaces, trajectory.position(t0));
+  const Origin* start = config_.strict_glass ? &from : nullptr;
   for (double tau = t0;; tau += dt) {
     const double ts = std::min(tau, v.commit_time);
     const Eigen::Vector3d p = trajectory.position(ts);
     Eigen::Vector3d voxel(Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
-    if (!isSafe(p, surfaces, exempt, &v.problem, &voxel)) {
+    if (!safeAt(p, surfaces, start, exempt, &v.problem, &voxel)) {
       v.where = p;
       if (voxel.allFinite()) v.unobserved = voxel;
       v.problem = detail::concat("committed piece at t + ", ts - t0, " s: ", v.problem);
@@ -237,7 +385,8 @@ BackupVerdict CommittedSafety::check(const MinSnapTrajectory& trajectory, double
   s.velocity = trajectory.velocity(v.commit_time);
   s.acceleration = trajectory.acceleration(v.commit_time);
   s.yaw = trajectory.yaw(v.commit_time);
-  const RuleChecker checker(*this, surfaces, exempt, map_.bounds());
+  const RuleChecker checker(*this, surfaces, start ? std::optional<Origin>(from) : std::nullopt, exempt,
+                            map_.bounds());
   StopPlan stop = planStop(s, planning_, &checker, rest_speed_, config_.sample_step);
   v.backup = std::move(stop.trajectory);
   v.safe = stop.verified_free;
@@ -253,7 +402,10 @@ BackupVerdict CommittedSafety::check(const MinSnapTrajectory& trajectory, double
 StopPlan CommittedSafety::safeStop(const VehicleState& state, const std::vector<GlassSurface>& surfaces,
                                    int exempt) const {
   memo_.clear();
-  const RuleChecker checker(*this, surfaces, exempt, map_.bounds());
+  const RuleChecker checker(*this, surfaces,
+                            config_.strict_glass ? std::optional<Origin>(origin(surfaces, state.position))
+                                                 : std::nullopt,
+                            exempt, map_.bounds());
   return planStop(state, planning_, &checker, rest_speed_, config_.sample_step);
 }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace glassnav {
 
@@ -75,15 +76,41 @@ void Navigator::addFrame(const RgbdFrame& frame, const std::vector<GlassInstance
          ")");
   NavigatorTiming& timing = impl_->stats.timing;
   const ScopedTimer total(timing.total);
-  impl_->insertDepth(DepthImageView::fromU16(frame.depth.ptr<std::uint16_t>(), frame.depth.cols,
-                                             frame.depth.rows, frame.depth_scale),
-                     *frame.T_world_camera);
+  const DepthImageView depth = DepthImageView::fromU16(frame.depth.ptr<std::uint16_t>(), frame.depth.cols,
+                                                       frame.depth.rows, frame.depth_scale);
+  impl_->insertDepth(depth, *frame.T_world_camera);
   std::vector<GlassSurface> detections;
+  cv::Mat unresolved;
   {
     const ScopedTimer detect(timing.detection);
     FrameDetections d = impl_->detector->detect(frame, instances);
     detections = std::move(d.surfaces);
-    for (const RejectedInstance& r : d.rejected) ++impl_->stats.rejected_detections[static_cast<size_t>(r.reason)];
+    for (const RejectedInstance& r : d.rejected) {
+      ++impl_->stats.rejected_detections[static_cast<size_t>(r.reason)];
+      if (!wantsPlane(r.reason)) continue;
+      ++impl_->stats.unresolved_instances;
+      if (!impl_->config.safety.enabled || !impl_->config.safety.strict_glass) continue;
+      for (const GlassInstance& inst : instances) {
+        if (inst.label != r.label) continue;
+        if (unresolved.empty()) unresolved = cv::Mat::zeros(frame.depth.size(), CV_32FC1);
+        // Where instances overlap, the nearer frame bounds the glass.
+        const float range = std::isnan(r.nearest_support) ? std::numeric_limits<float>::infinity()
+                                                           : static_cast<float>(r.nearest_support);
+        for (int v = 0; v < unresolved.rows; ++v) {
+          const std::uint8_t* m = inst.mask.ptr<std::uint8_t>(v);
+          float* out = unresolved.ptr<float>(v);
+          for (int u = 0; u < unresolved.cols; ++u)
+            if (m[u] && (out[u] == 0.0f || range < out[u])) out[u] = range;
+        }
+        break;
+      }
+    }
+  }
+  if (impl_->config.safety.enabled && impl_->config.safety.strict_glass) {
+    const ScopedTimer safety(timing.depth_insertion);
+    impl_->safety.observeUnresolved(depth, unresolved.empty() ? nullptr : unresolved.ptr<float>(),
+                                    impl_->intrinsics, *frame.T_world_camera,
+                                    impl_->knownSurfaces());
   }
   impl_->integrateDetections(detections);
 }

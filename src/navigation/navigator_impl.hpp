@@ -120,8 +120,13 @@ struct Navigator::Impl {
   /// only), their polygons reaching their frames (framedPolygon).
   std::vector<GlassSurface> safetyList(const ObstacleSet& exclude) const;
   /// What the committed-safe rule keeps clear of: every actionable and every confirmed surface, framed,
-  /// except those the vehicle at `position` is already within the vehicle radius of (it may only leave).
+  /// except those the vehicle at `position` is already within the vehicle radius of (it may only leave);
+  /// with safety.strict_glass every blocking surface seen at least once, none left out (the rule lets
+  /// a check that starts near one only leave it).
   std::vector<GlassSurface> ruleSurfaces(const Eigen::Vector3d& position) const;
+  /// Every surface of the map in any state, framed and without its cloud: glass whose mask the detector
+  /// could not fit a plane to again is not unresolved where it lies on one of these.
+  std::vector<GlassSurface> knownSurfaces() const;
   const Polygon2& framedPolygon(const GlassSurface& s) const;
   /// Writes grown confirmed surfaces into the glass layer again.
   void refreshConfirmedGlass();
@@ -187,9 +192,11 @@ struct Navigator::Impl {
     double heading = 0.0;
   };
   /// The best verified point up to `back` [m] from `state` to look at `look` from, searching lines
-  /// round `away_heading` [rad]; `view` [rad] is the in-view elevation, `res` the voxel size [m].
+  /// round `away_heading` [rad]; `view` [rad] is the in-view elevation, `res` the voxel size [m]; a point
+  /// nearer than `min_back` [m] is not far enough (unresolved glass).
   Vantage findVantage(const VehicleState& state, const Eigen::Vector3d& look, double back, double away_heading,
-                      double view, double res, const std::vector<GlassSurface>& surfaces);
+                      double view, double res, const std::vector<GlassSurface>& surfaces,
+                      double min_back = 0.0);
 
   // --- decisions (navigator_decide.cpp, navigator_choice.cpp) ---
   /// Plans a standard trajectory, runs the safety check and decides: follow, touch, detour or hover.

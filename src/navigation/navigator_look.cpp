@@ -34,7 +34,7 @@ std::optional<MinSnapTrajectory> straightMove(const VehicleState& state, const E
 
 Navigator::Impl::Vantage Navigator::Impl::findVantage(const VehicleState& state, const Eigen::Vector3d& look,
                                                       double back, double away_heading, double view, double res,
-                                                      const std::vector<GlassSurface>& surfaces) {
+                                                      const std::vector<GlassSurface>& surfaces, double min_back) {
   // Straight away from it first (usually the way it came, swept), then turning off that line: the
   // nearest verified vantage point from which it is in view, else the verified one that sees most.
   const double step = config.safety.look_back_step;
@@ -45,7 +45,8 @@ Navigator::Impl::Vantage Navigator::Impl::findVantage(const VehicleState& state,
     const Eigen::Vector3d away(std::cos(away_heading + turn), std::sin(away_heading + turn), 0.0);
     for (double s = step; s <= back + 1e-9; s += step) {
       const Eigen::Vector3d to = state.position + s * away;
-      const double gap = backNeeded(look, to, view, res);
+      // Nearer than min_back counts as not far enough back by what is missing.
+      const double gap = std::max(backNeeded(look, to, view, res), min_back - s);
       if (gap >= best.gap) continue;
       if (!safety.isSafe(to, surfaces)) break;  // farther along this line crosses it
       const Eigen::Vector3d d = look - to;
@@ -72,13 +73,16 @@ bool Navigator::Impl::lookBack(double t, const VehicleState& state, const Eigen:
   Eigen::Vector3d look = where;
   if (target && backNeeded(*target, state.position, view, res) > backNeeded(where, state.position, view, res))
     look = *target;
-  const double back = std::clamp(backNeeded(look, state.position, view, res), sc.look_back_min, sc.look_back_max);
+  // Unresolved glass is in view already; what the detector lacks is its frame, seen from farther back.
+  const double min_back = safety.isUnresolved(where) ? sc.glass_look_back : 0.0;
+  const double back = std::clamp(std::max(backNeeded(look, state.position, view, res), min_back),
+                                 sc.look_back_min, sc.look_back_max);
   const double away_heading = [&] {
     const Eigen::Vector3d d = state.position - look;
     return std::hypot(d.x(), d.y()) > 1e-3 ? std::atan2(d.y(), d.x()) : state.yaw + M_PI;
   }();
   const std::vector<GlassSurface> surfaces = ruleSurfaces(state.position);
-  Vantage best = findVantage(state, look, back, away_heading, view, res, surfaces);
+  Vantage best = findVantage(state, look, back, away_heading, view, res, surfaces, min_back);
   // Not as far back as the camera needs, because nothing round the body has been seen (at take-off, or
   // after a climb): look round first, once per place. A turn on the spot sweeps no new space.
   const bool scanned = std::any_of(scanned_at.begin(), scanned_at.end(), [&](const Eigen::Vector3d& p) {

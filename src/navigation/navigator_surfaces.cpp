@@ -79,12 +79,31 @@ const Polygon2& Navigator::Impl::framedPolygon(const GlassSurface& s) const {
 }
 
 std::vector<GlassSurface> Navigator::Impl::ruleSurfaces(const Eigen::Vector3d& position) const {
+  const bool strict = config.safety.strict_glass;
   std::vector<GlassSurface> out;
   for (const GlassSurface& s : smap.surfaces()) {
-    if (!(actionable(s) || (s.state == SurfaceState::Confirmed && !isDegenerate(s.polygon)))) continue;
+    // Strict: every blocking surface seen at least once: a pane seen once is not yet acted on, but where
+    // the vehicle could be before it could stop must stay clear of it.
+    const bool kept = strict ? blocksTrajectory(s.state) || s.state == SurfaceState::Confirmed
+                             : actionable(s) || s.state == SurfaceState::Confirmed;
+    if (!kept || isDegenerate(s.polygon)) continue;
     GlassSurface light = s.withoutCloud();
     light.polygon = framedPolygon(s);
-    if (distanceToSurfacePolygon(light.frame, light.polygon, position) < config.planning.vehicle_radius) continue;
+    // Not strict: a surface the vehicle is already within the radius of is left out (it may only
+    // leave); strict, the rule itself lets a check that starts near one only leave it.
+    if (!strict && distanceToSurfacePolygon(light.frame, light.polygon, position) < config.planning.vehicle_radius)
+      continue;
+    out.push_back(std::move(light));
+  }
+  return out;
+}
+
+std::vector<GlassSurface> Navigator::Impl::knownSurfaces() const {
+  std::vector<GlassSurface> out;
+  for (const GlassSurface& s : smap.surfaces()) {
+    if (isDegenerate(s.polygon)) continue;
+    GlassSurface light = s.withoutCloud();
+    light.polygon = framedPolygon(s);
     out.push_back(std::move(light));
   }
   return out;

@@ -153,7 +153,15 @@ void checkMasks(const cv::Mat& depth, const std::vector<GlassInstance>& instance
 struct Rejection {
   DetectionRejection reason;
   std::string why;
+  double nearest_support = std::numeric_limits<double>::quiet_NaN();  // [m], RejectedInstance
 };
+
+// The nearest ring point's range (+inf without one) [m].
+double nearestRange(const Ring& ring) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& p : ring.points) best = std::min(best, p.norm());
+  return best;
+}
 
 // What a frame's instances share: its depth, pose and the config's derived values.
 struct DetectionContext {
@@ -165,12 +173,8 @@ struct DetectionContext {
   double cos_grazing;
 };
 
-// The boundary ring's plane, with enough well-spread support.
-std::optional<Rejection> fitBoundaryPlane(const GlassInstance& inst, const cv::Rect& box,
-                                          const std::vector<const GlassInstance*>& others,
-                                          const DetectionContext& ctx, Ring& ring, PlaneFit& fit) {
-  const GlassDetectorConfig& c = ctx.config;
-  ring = maskRing(inst.mask, box, c.ring_width, ctx.view, ctx.intrinsics, others, c.max_boundary_points);
+// The ring's plane, with enough well-spread support.
+std::optional<Rejection> fitRing(const Ring& ring, const GlassDetectorConfig& c, PlaneFit& fit) {
   if (static_cast<int>(ring.points.size()) < c.min_boundary_points)
     return Rejection{DetectionRejection::TooFewBoundaryPoints,
                      detail::concat(ring.points.size(), " boundary points with valid depth of ",
@@ -187,6 +191,18 @@ std::optional<Rejection> fitBoundaryPlane(const GlassInstance& inst, const cv::R
                      detail::concat("inliers spread ", spread, " m across (< ", c.min_support_spread, ")")};
   return std::nullopt;
 }
+
+// The mask's boundary ring H_i and its plane; a rejection keeps the nearest ring point's range.
+std::optional<Rejection> fitBoundaryPlane(const GlassInstance& inst, const cv::Rect& box,
+                                          const std::vector<const GlassInstance*>& others,
+                                          const DetectionContext& ctx, Ring& ring, PlaneFit& fit) {
+  const GlassDetectorConfig& c = ctx.config;
+  ring = maskRing(inst.mask, box, c.ring_width, ctx.view, ctx.intrinsics, others, c.max_boundary_points);
+  std::optional<Rejection> why = fitRing(ring, c, fit);
+  if (why) why->nearest_support = nearestRange(ring);
+  return why;
+}
+
 
 // A solid surface (a wall in the mask) has its interior depth on the ring's plane; glass does not.
 std::optional<Rejection> checkInterior(const GlassInstance& inst, const cv::Rect& box, const Plane& plane_c,
@@ -310,7 +326,7 @@ FrameDetections GlassDetector::detectScaled(const cv::Mat& depth, double depth_s
     GlassSurface s;
     if (std::optional<Rejection> why = detectInstance(instances, i, ctx, s)) {
       ++stats_.rejected[static_cast<size_t>(why->reason)];
-      out.rejected.push_back({inst.label, why->reason, std::move(why->why)});
+      out.rejected.push_back({inst.label, why->reason, std::move(why->why), why->nearest_support});
       continue;
     }
     ++stats_.accepted;

@@ -3,7 +3,9 @@
 // with an error or past its bound in simulated time. Prints the counts as JSON on stdout.
 //
 //   soak N [first_seed] [threads] [--family NAME] [--segmenter-noise] [--wall-touch-limit X]
-//        [--no-committed-safe]
+//        [--no-committed-safe] [--strict-glass]
+//     --strict-glass: the committed-safe rule with its unresolved-glass layer (CommittedSafetyConfig::
+//     strict_glass, off by default; docs/RELIABILITY.md)
 //     --no-committed-safe: the navigator without the committed-safe rule (NavigatorConfig::safety.enabled,
 //     on by default, docs/NAVIGATION.md), for comparison; --committed-safe (the default) is still accepted
 //     e.g. soak 10 (CI), soak 200 (docs/RELIABILITY.md)
@@ -83,7 +85,7 @@ int main(int argc, char** argv) try {
   if (argc < 2 || std::string(argv[1]) == "--help") {
     std::cerr
         << "usage: soak N [first_seed] [threads] [--family NAME] [--segmenter-noise] [--wall-touch-limit X] "
-           "[--no-committed-safe] "
+           "[--no-committed-safe] [--strict-glass] "
            "| soak --scene SEED OUT.json [--family NAME]\n";
     return argc < 2 ? 1 : 0;
   }
@@ -91,6 +93,7 @@ int main(int argc, char** argv) try {
   std::vector<std::string> pos;
   bool noise = false;
   bool committed_safe = NavigatorConfig{}.safety.enabled;
+  bool strict_glass = NavigatorConfig{}.safety.strict_glass;
   double wall_touch_limit = -1.0;  // none
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -103,6 +106,8 @@ int main(int argc, char** argv) try {
       committed_safe = true;
     else if (arg == "--no-committed-safe")
       committed_safe = false;
+    else if (arg == "--strict-glass")
+      strict_glass = true;
     else if (arg == "--wall-touch-limit" && i + 1 < argc)
       wall_touch_limit = std::stod(argv[++i]);
     else
@@ -121,6 +126,7 @@ int main(int argc, char** argv) try {
   bc.threads = pos.size() > 2 ? std::stoi(pos[2]) : 2;
   bc.simulator.segmenter_noise.enabled = noise;
   bc.simulator.navigator.safety.enabled = committed_safe;
+  bc.simulator.navigator.safety.strict_glass = strict_glass;
   bc.validate();
   const double bound_per_goal = bc.simulator.goal_timeout + 10.0;  // a goal never runs past its timeout
 
@@ -202,6 +208,7 @@ int main(int argc, char** argv) try {
   out["first_seed"] = first;
   out["segmenter_noise"] = noise;
   out["committed_safe"] = committed_safe;
+  out["strict_glass"] = strict_glass;
   out["violations"] = violations;
   out["oracle_goals"] = oracle_goals;
   out["oracle_reached"] = oracle_reached;

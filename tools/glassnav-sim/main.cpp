@@ -30,7 +30,7 @@ struct Args {
   std::string scene, method = "proposed", policy = "paper", json, plot, octomap, out = ".";
   std::string goals = "0", scenes, families;
   std::uint64_t seed = 1, scene_seed = kHeldOutSceneSeed;
-  bool benchmark = false, quiet = false, no_committed_safe = false;
+  bool benchmark = false, quiet = false, no_committed_safe = false, strict_glass = false;
   int runs = 5, threads = 2;
   double camera_rate = 0.0;
   double max_memory_mb = 2048.0;
@@ -132,6 +132,7 @@ SimulatorConfig baseConfig(const Args& a) {
   SimulatorConfig c;
   if (a.camera_rate > 0) c.camera_rate = a.camera_rate;
   if (a.no_committed_safe) c.navigator.safety.enabled = false;
+  if (a.strict_glass) c.navigator.safety.strict_glass = true;
   return c;
 }
 
@@ -255,7 +256,8 @@ void writeBenchmarkFiles(const Args& a, const BenchmarkResult& b, std::size_t n_
       {"goals", a.goals},
       {"runs", a.runs},
       {"seed", a.seed},
-      {"committed_safe", !a.no_committed_safe}};
+      {"committed_safe", !a.no_committed_safe},
+      {"strict_glass", a.strict_glass}};
   for (const bool with_runs : {true, false}) {
     nlohmann::json results = sim_tool::benchmarkToJson(b, with_runs);
     results["cpu_time_s"] = cpu;
@@ -360,6 +362,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-committed-safe", a.no_committed_safe,
                "Navigator without the committed-safe rule (on by default; docs/NAVIGATION.md, \"Flight safety\"), "
                "for comparison only");
+  app.add_flag("--strict-glass", a.strict_glass,
+               "Committed-safe rule with the unresolved-glass layer (off by default; docs/NAVIGATION.md, "
+               "\"Unresolved glass\")");
   app.add_flag("--quiet", a.quiet,
                "No progress output (a bar on a terminal; otherwise one line per finished run or goal)");
   CLI11_PARSE(app, argc, argv);

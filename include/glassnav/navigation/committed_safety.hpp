@@ -7,6 +7,7 @@
 /// observed) and clear of every glass surface that could be there. The navigator calls it at every
 /// decision and every collision check; a baseline can call it the same way.
 
+#include "glassnav/geometry/camera.hpp"
 #include "glassnav/geometry/glass_surface.hpp"
 #include "glassnav/map/volumetric_map.hpp"
 #include "glassnav/navigation/stop.hpp"
@@ -33,6 +34,11 @@ struct CommittedSafetyConfig {
   double latency = 0.1;
   /// Spacing of the swept-volume samples along the committed piece and the backup [m].
   double sample_step = 0.05;
+  /// strict_glass: the swept volume keeps the vehicle radius plus this from every surface polygon: a detected plane
+  /// is a few centimetres off the pane (fitted to its frame's depth), so the body sphere alone would let
+  /// the vehicle stop touching the real pane [m]. A check that starts nearer than that to a surface
+  /// (it got there touching, or the surface grew) may only move away from it.
+  double surface_margin = 0.05;
   /// Duration scales of the slower plans tried when a plan has no verified backup, in order [-] (> 1).
   std::vector<double> slowdown_scales{1.5, 2.0, 3.0, 4.0};
   /// A plan that starts at rest heading more than this away from the camera's yaw turns on the spot
@@ -76,6 +82,27 @@ struct CommittedSafetyConfig {
   int trail_length = 200;
   /// ... and a trail point nearer than this is not worth moving to [m].
   double trail_min_move = 0.1;
+  /// The stricter rule near glass (issue 14's enclosure work), off by default: on the `enclosure` soak it
+  /// removes most collisions, and on the bundled benchmark it costs reached goals (docs/RELIABILITY.md,
+  /// "Strict glass"). On: the swept volume keeps surface_margin beyond the vehicle radius from glass; a
+  /// check starting near a surface or beside unobserved space may only leave (Origin); the navigator
+  /// keeps clear of surfaces seen once and of the unresolved-glass layer below (observeUnresolved). Off:
+  /// the vehicle radius, and surfaces the vehicle is already within it of are left out [-].
+  bool strict_glass = false;
+  /// Unresolved glass: where the segmenter reports glass but no plane could be fitted (too little of its
+  /// frame in view), the pane may stand anywhere along those pixels' rays, so the voxels they cross (up
+  /// to the depth reading, or the map's max_range without one) do not count as observed free until a
+  /// later frame sees them through a pixel that is not unresolved, or the body sweeps them. Rays every
+  /// this many pixels in u and v: 4 px of a 320 px wide image is 0.12 m at 5 m, near a 0.1 m voxel [px].
+  int unresolved_pixel_stride = 4;
+  /// Assumption: glass segmented without a plane is no nearer than this fraction of the range of the
+  /// nearest part of its frame in view (a pane is flat and held by that frame; only a pane seen at a
+  /// grazing angle has parts nearer than half its frame's range, and those reach the detector's plane
+  /// fit as soon as more of the frame is in view) [-].
+  double unresolved_near_fraction = 0.5;
+  /// Backing off to look at unresolved glass goes at least this far (if it can): a view that shows the
+  /// pane's frame is farther back than one that shows a voxel [m].
+  double glass_look_back = 1.0;
   /// Throws glassnav::Error naming the field and value of the first invalid field.
   void validate() const;
 };
@@ -120,26 +147,63 @@ class CommittedSafety {
   void clearSwept();
   size_t sweptVoxelCount() const { return swept_.size(); }
 
+  /// One camera frame for the unresolved-glass layer: first every unresolved voxel in view in front of
+  /// its pixel's valid depth, through a pixel that `support` does not flag, is released (that look saw
+  /// plain free space, or glass that now has a surface); then every ray through a flagged pixel (every
+  /// unresolved_pixel_stride) marks the voxels it crosses from unresolved_near_fraction × the pixel's
+  /// support range (at least the vehicle radius: nearer glass would be a collision already) to its depth,
+  /// or to the map's max_range where the depth is invalid. `support` is row-major, depth.width ×
+  /// depth.height: 0 where not flagged, else the range of the nearest frame point in view of the glass
+  /// segmented there without a plane (RejectedInstance::nearest_support; +∞ without one) [m]; nullptr
+  /// flags none (release only). `known` are the map's surfaces (framed polygons): a flagged ray that
+  /// meets a known polygon (within a voxel) before its end marks only beyond it (that glass is kept
+  /// clear of already; more may stand behind it), and nothing where it passes a known opening
+  /// (Invalidated), through which a flagged pixel also releases. Throws glassnav::Error for a non-finite pose or an image that does
+  /// not match `intrinsics`.
+  void observeUnresolved(const DepthImageView& depth, const float* support, const PinholeIntrinsics& intrinsics,
+                         const Eigen::Isometry3d& T_world_camera, const std::vector<GlassSurface>& known = {});
+  /// True when the voxel of `p` is unresolved glass (and not swept).
+  bool isUnresolved(const Eigen::Vector3d& p) const;
+  size_t unresolvedVoxelCount() const { return unresolved_.size(); }
+
+  /// The least distance the swept volume keeps from a surface polygon: the vehicle radius, + surface_margin
+  /// with strict_glass [m].
+  double surfaceClearance() const { return radius_ + (config_.strict_glass ? config_.surface_margin : 0.0); }
+
   /// True when the sphere at `p` is free in the map, every voxel whose centre lies within observedRadius()
-  /// + res/2 of `p` is observed free or swept, and `p` is farther than the vehicle radius from
-  /// every surface polygon in `surfaces` except the one with id `exempt`. Sets `problem` when not.
+  /// + res/2 of `p` is observed free or swept, and `p` is at least surfaceClearance() from every
+  /// surface polygon in `surfaces` except the one with id `exempt`. Sets `problem` when not.
   /// `unobserved`, when given, gets the centre of the unobserved voxel that failed it [m].
   bool isSafe(const Eigen::Vector3d& p, const std::vector<GlassSurface>& surfaces, int exempt = -1,
               std::string* problem = nullptr, Eigen::Vector3d* unobserved = nullptr) const;
 
   /// Checks `trajectory` as committed at trajectory time `tau_now` [s] for `horizon` [s]: the piece up to
   /// tau_now + horizon, then planStop's braking from the state there. With `exempt` ≥ 0 that surface is
-  /// ignored (the touch segment and its approach toward their own target).
+  /// ignored (the touch segment and its approach toward their own target). A surface nearer than
+  /// surfaceClearance() to the position at tau_now must not come nearer anywhere after it.
   BackupVerdict check(const MinSnapTrajectory& trajectory, double tau_now, double horizon,
                       const std::vector<GlassSurface>& surfaces, int exempt = -1) const;
 
   /// planStop from `state` with the rule as its collision check: verified_free tells whether the braking
-  /// path lies in observed free space.
+  /// path lies in observed free space. Surfaces nearer than surfaceClearance() to `state.position` must
+  /// not come nearer, as in check().
   StopPlan safeStop(const VehicleState& state, const std::vector<GlassSurface>& surfaces,
                     int exempt = -1) const;
 
  private:
+  friend class RuleChecker;
   bool observedFree(long x, long y, long z) const;
+  /// Where a check starts: the vehicle is already there, so what is near it may only get farther. Per
+  /// surface the distance to keep (surfaceClearance(), or less where the start is nearer already), and
+  /// the start position, round which an unobserved voxel only fails a sample nearer to it than the start.
+  struct Origin {
+    Eigen::Vector3d position;
+    std::vector<double> clearance;
+  };
+  Origin origin(const std::vector<GlassSurface>& surfaces, const Eigen::Vector3d& from) const;
+  /// isSafe() from `origin` (nullptr: no start, surfaceClearance() for every surface).
+  bool safeAt(const Eigen::Vector3d& p, const std::vector<GlassSurface>& surfaces, const Origin* origin,
+              int exempt, std::string* problem, Eigen::Vector3d* unobserved) const;
   template <typename F>
   void forSphere(const Eigen::Vector3d& p, double radius, F&& visit) const;
 
@@ -151,6 +215,7 @@ class CommittedSafety {
   double observed_radius_;
   double res_;
   std::unordered_set<std::uint64_t> swept_;
+  std::unordered_set<std::uint64_t> unresolved_;
   mutable std::unordered_map<std::uint64_t, bool> memo_;
 };
 

@@ -184,6 +184,9 @@ struct NavigatorStats {
   int look_backs = 0;
   /// Full turns on the spot to observe the space round the body, when backing off was not possible [-].
   int look_arounds = 0;
+  /// Rejected instances of addFrame whose glass had no plane (wantsPlane); with
+  /// safety.strict_glass their rays are marked unresolved glass for the committed-safe rule [-].
+  int unresolved_instances = 0;
   /// Glass instances the detector rejected in addFrame, by DetectionRejection (index = its value) [-].
   std::array<int, kDetectionRejectionCount> rejected_detections{};
   std::vector<SmartDecision> smart_decisions;  ///< every Smart touch-or-detour decision

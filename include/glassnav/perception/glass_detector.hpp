@@ -18,6 +18,7 @@
 
 #include <array>
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -79,12 +80,21 @@ enum class DetectionRejection {
 };
 inline constexpr std::size_t kDetectionRejectionCount = 9;
 const char* toString(DetectionRejection reason);
+/// True for the rejections that leave segmented glass without a plane (too little of its frame in
+/// depth): the pane may be anywhere along its pixels' rays (CommittedSafety::observeUnresolved).
+inline constexpr bool wantsPlane(DetectionRejection reason) {
+  return reason == DetectionRejection::TooFewBoundaryPoints || reason == DetectionRejection::PlaneFitFailed ||
+         reason == DetectionRejection::LowInlierRatio || reason == DetectionRejection::NarrowSupport;
+}
 
 /// One rejected instance.
 struct RejectedInstance {
   int label = 0;  ///< GlassInstance::label
   DetectionRejection reason = DetectionRejection::LowConfidence;
   std::string detail;  ///< e.g. "12 boundary points (< 30)"
+  /// Range from the camera of the nearest boundary-ring point with valid depth (its frame in view), where
+  /// the ring was measured before the rejection; +∞ without one, NaN where it was not measured [m].
+  double nearest_support = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Result of one frame.
