@@ -1,5 +1,7 @@
 #include "nav_fixtures.hpp"
 
+#include "glassnav/planning/touch_action.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -172,6 +174,24 @@ std::vector<Eigen::Vector3d> boxSurfacePoints(const Eigen::Vector3d& min, const 
                       Eigen::Vector3d(size.x() * i / n.x(), size.y() * j / n.y(), size.z() * k / n.z()));
       }
   return out;
+}
+
+RinglessGlass ringlessGlass() {
+  const PinholeIntrinsics k = testIntrinsics();
+  RinglessGlass g;
+  g.frame.depth_scale = 5000.0;
+  g.frame.depth = cv::Mat(k.height, k.width, CV_16UC1, cv::Scalar(3.0 * 5000.0));
+  g.frame.T_world_camera =
+      TouchActionPlanner::bodyPose({0.0, 0.0, 1.2}, 0.0) * TouchActionConfig::defaultBodyCamera();
+  const cv::Rect inside(30, 20, 20, 20);
+  g.frame.depth(cv::Rect(inside.x - 6, inside.y - 6, inside.width + 12, inside.height + 12)).setTo(0);
+  g.frame.depth(inside).setTo(3.0 * 5000.0);
+  g.instance.mask = cv::Mat::zeros(k.height, k.width, CV_8UC1);
+  g.instance.mask(inside).setTo(255);
+  g.instance.box = inside;
+  g.instance.label = 1;
+  g.instance.confidence = 0.95;
+  return g;
 }
 
 }  // namespace glassnav::test

@@ -18,6 +18,15 @@ GlassSurface paneAtX(double x, double y0, double y1, double z0, double z1, doubl
 
 /// Intrinsics of the small test camera (80 × 60 px).
 PinholeIntrinsics testIntrinsics();
+
+/// A frame of the test camera from the body at (0, 0, 1.2) facing +x: a wall 3 m ahead, and a glass
+/// instance (label 1, confidence 0.95) over the image centre whose frame ring has no depth, so the
+/// detector rejects it for too few boundary points.
+struct RinglessGlass {
+  RgbdFrame frame;
+  GlassInstance instance;
+};
+RinglessGlass ringlessGlass();
 /// A navigator configuration for tests within `bounds` (defaults otherwise).
 NavigatorConfig testConfig(const AxisAlignedBox& bounds, TouchPolicy policy = TouchPolicy::Paper);
 

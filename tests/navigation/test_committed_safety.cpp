@@ -405,25 +405,12 @@ TEST_CASE("The navigator counts the detector's rejections by reason") {
   // A wall 3 m ahead; a glass instance over the image centre whose frame ring has no depth: rejected for
   // too few boundary points when confident, for low confidence below τ_s. Its depth is still inserted.
   const PinholeIntrinsics k = testIntrinsics();
-  const Eigen::Isometry3d T =
-      TouchActionPlanner::bodyPose({0.0, 0.0, 1.2}, 0.0) * TouchActionConfig::defaultBodyCamera();
-  RgbdFrame frame;
-  frame.depth_scale = 5000.0;
-  frame.depth = cv::Mat(k.height, k.width, CV_16UC1, cv::Scalar(3.0 * 5000.0));
-  frame.T_world_camera = T;
-  const cv::Rect inside(30, 20, 20, 20);
-  frame.depth(cv::Rect(inside.x - 6, inside.y - 6, inside.width + 12, inside.height + 12)).setTo(0);
-  frame.depth(inside).setTo(3.0 * 5000.0);
-  GlassInstance g;
-  g.mask = cv::Mat::zeros(k.height, k.width, CV_8UC1);
-  g.mask(inside).setTo(255);
-  g.box = inside;
-  g.label = 1;
+  auto [frame, g] = ringlessGlass();
+  const Eigen::Isometry3d T = *frame.T_world_camera;
   const auto rejected = [](const Navigator& nav, DetectionRejection r) {
     return nav.stats().rejected_detections[static_cast<size_t>(r)];
   };
   Navigator nav(k, safeTestConfig(5.0));
-  g.confidence = 0.95;
   nav.addFrame(frame, {g});
   CHECK(rejected(nav, DetectionRejection::TooFewBoundaryPoints) == 1);
   g.confidence = 0.5;

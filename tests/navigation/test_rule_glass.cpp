@@ -4,7 +4,6 @@
 #include "glassnav/navigation/committed_safety.hpp"
 #include "glassnav/navigation/navigator.hpp"
 #include "glassnav/perception/glass_detector.hpp"
-#include "glassnav/planning/touch_action.hpp"
 #include "glassnav/planning/yaw.hpp"
 #include "nav_fixtures.hpp"
 
@@ -21,22 +20,25 @@ namespace {
 
 const Eigen::Vector3d kEye(0.0, 0.0, 1.5);
 
-// Every voxel of the bounds observed: free space from a dense cloud of rays round kEye out to 6 m.
-VolumetricMap openMap() {
+// Free space observed by rays from kEye out to 6 m, within `azimuth` and `elevation` of +x [deg].
+VolumetricMap rayMap(double azimuth, double elevation) {
   VolumetricMapConfig c;
   c.bounds = {Eigen::Vector3d(-6, -6, 0), Eigen::Vector3d(6, 6, 3)};
   c.max_range = 5.0;
   c.unknown_is_free = true;
   VolumetricMap map(c);
   std::vector<Eigen::Vector3d> points;
-  for (double az = -180.0; az < 180.0; az += 0.5)
-    for (double el = -60.0; el <= 60.0; el += 0.5) {
+  for (double az = -azimuth; az <= azimuth; az += 0.5)
+    for (double el = -elevation; el <= elevation; el += 0.5) {
       const double a = az * M_PI / 180, e = el * M_PI / 180;
       points.push_back(kEye + 6.0 * Eigen::Vector3d(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e)));
     }
   map.insertPointCloud(points, kEye);
   return map;
 }
+
+// Every voxel round kEye observed (rays all round, ±60° of elevation).
+VolumetricMap openMap() { return rayMap(180.0, 60.0); }
 
 MinSnapTrajectory along(const Eigen::Vector3d& from, const Eigen::Vector3d& velocity, double duration) {
   MinSnapTrajectory t = MinSnapTrajectory::constantVelocity(from, velocity, duration);
@@ -101,18 +103,7 @@ TEST_CASE("Strict, a check that starts near a surface may leave it, never come n
 
 TEST_CASE("Strict, an unobserved voxel beside the start fails only samples nearer to it") {
   // Depth all round but from behind (azimuth beyond ±100°): the start sphere's rear is unobserved.
-  VolumetricMapConfig c;
-  c.bounds = {Eigen::Vector3d(-6, -6, 0), Eigen::Vector3d(6, 6, 3)};
-  c.max_range = 5.0;
-  c.unknown_is_free = true;
-  VolumetricMap map(c);
-  std::vector<Eigen::Vector3d> points;
-  for (double az = -100.0; az <= 100.0; az += 0.5)
-    for (double el = -89.5; el <= 89.5; el += 0.5) {
-      const double a = az * M_PI / 180, e = el * M_PI / 180;
-      points.push_back(kEye + 6.0 * Eigen::Vector3d(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e)));
-    }
-  map.insertPointCloud(points, kEye);
+  const VolumetricMap map = rayMap(100.0, 89.5);
   CommittedSafety rule(map, PlanningConfig{}, strict());
   // At the eye: the observed sphere reaches voxels behind it that no ray crossed.
   const Eigen::Vector3d start = kEye;
@@ -213,32 +204,19 @@ TEST_CASE("The navigator counts glass rejected for want of a plane as unresolved
   // A glass instance over the image centre whose frame ring has no depth (too few boundary points):
   // unresolved; the same instance below τ_s is not glass to the navigator and marks nothing.
   const PinholeIntrinsics k = testIntrinsics();
-  const Eigen::Isometry3d T =
-      TouchActionPlanner::bodyPose({0.0, 0.0, 1.2}, 0.0) * TouchActionConfig::defaultBodyCamera();
-  RgbdFrame frame;
-  frame.depth_scale = 5000.0;
-  frame.depth = cv::Mat(k.height, k.width, CV_16UC1, cv::Scalar(3.0 * 5000.0));
-  frame.T_world_camera = T;
-  const cv::Rect inside(30, 20, 20, 20);
-  frame.depth(cv::Rect(inside.x - 6, inside.y - 6, inside.width + 12, inside.height + 12)).setTo(0);
-  frame.depth(inside).setTo(3.0 * 5000.0);
-  GlassInstance g;
-  g.mask = cv::Mat::zeros(k.height, k.width, CV_8UC1);
-  g.mask(inside).setTo(255);
-  g.box = inside;
-  g.label = 1;
+  auto [frame, g] = ringlessGlass();
   CHECK(wantsPlane(DetectionRejection::TooFewBoundaryPoints));
   CHECK(wantsPlane(DetectionRejection::NarrowSupport));
   CHECK_FALSE(wantsPlane(DetectionRejection::LowConfidence));
   CHECK_FALSE(wantsPlane(DetectionRejection::SolidSurface));
   {
     Navigator nav(k, ruleConfig());
-    g.confidence = 0.5;
-    nav.addFrame(frame, {g});
+    GlassInstance unsure = g;
+    unsure.confidence = 0.5;
+    nav.addFrame(frame, {unsure});
     CHECK(nav.stats().unresolved_instances == 0);
   }
   Navigator nav(k, ruleConfig());
-  g.confidence = 0.95;
   nav.addFrame(frame, {g});
   CHECK(nav.stats().unresolved_instances == 1);
   CHECK(nav.surfaces().surfaces().empty());
