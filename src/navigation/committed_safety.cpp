@@ -366,8 +366,10 @@ BackupVerdict CommittedSafety::check(const MinSnapTrajectory& trajectory, double
   const double t0 = std::clamp(tau_now, 0.0, trajectory.duration());
   v.commit_time = std::min(trajectory.duration(), t0 + horizon);
   const double dt = config_.sample_step / planning_.limits.max_velocity;
-  const Origin from = origin(surfaces, trajectory.position(t0));
-  const Origin* start = config_.strict_glass ? &from : nullptr;
+  // Strict only: the default rule checks the start like any sample (and pays nothing for it).
+  const std::optional<Origin> from =
+      config_.strict_glass ? std::optional<Origin>(origin(surfaces, trajectory.position(t0))) : std::nullopt;
+  const Origin* start = from ? &*from : nullptr;
   for (double tau = t0;; tau += dt) {
     const double ts = std::min(tau, v.commit_time);
     const Eigen::Vector3d p = trajectory.position(ts);
@@ -385,8 +387,7 @@ BackupVerdict CommittedSafety::check(const MinSnapTrajectory& trajectory, double
   s.velocity = trajectory.velocity(v.commit_time);
   s.acceleration = trajectory.acceleration(v.commit_time);
   s.yaw = trajectory.yaw(v.commit_time);
-  const RuleChecker checker(*this, surfaces, start ? std::optional<Origin>(from) : std::nullopt, exempt,
-                            map_.bounds());
+  const RuleChecker checker(*this, surfaces, from, exempt, map_.bounds());
   StopPlan stop = planStop(s, planning_, &checker, rest_speed_, config_.sample_step);
   v.backup = std::move(stop.trajectory);
   v.safe = stop.verified_free;
