@@ -50,7 +50,8 @@ void CommittedSafetyConfig::validate() const {
           trail_min_move, "must be finite and >= 0 m");
   require(unresolved_pixel_stride >= 1 && unresolved_pixel_stride <= 64,
           "CommittedSafetyConfig.unresolved_pixel_stride", unresolved_pixel_stride, "must be in [1, 64] px");
-  require(std::isfinite(unresolved_near_fraction) && unresolved_near_fraction >= 0 && unresolved_near_fraction <= 1,
+  require(std::isfinite(unresolved_near_fraction) && unresolved_near_fraction >= 0 &&
+              unresolved_near_fraction <= 1,
           "CommittedSafetyConfig.unresolved_near_fraction", unresolved_near_fraction, "must be in [0, 1]");
   require(std::isfinite(glass_look_back) && glass_look_back >= 0 && glass_look_back <= 20.0,
           "CommittedSafetyConfig.glass_look_back", glass_look_back, "must be in [0, 20] m");
@@ -65,6 +66,19 @@ std::uint64_t pack(long x, long y, long z) {
          static_cast<std::uint64_t>(z + kBias);
 }
 
+// The packed key of the voxel (of size `res`) that holds `p`, and the centre of a packed key's voxel.
+std::uint64_t keyOf(const Eigen::Vector3d& p, double res) {
+  return pack(static_cast<long>(std::floor(p.x() / res)), static_cast<long>(std::floor(p.y() / res)),
+              static_cast<long>(std::floor(p.z() / res)));
+}
+Eigen::Vector3d centreOf(std::uint64_t key, double res) {
+  constexpr std::uint64_t kMask = (1UL << 21) - 1;
+  const long x = static_cast<long>(key >> 42) - kBias;
+  const long y = static_cast<long>((key >> 21) & kMask) - kBias;
+  const long z = static_cast<long>(key & kMask) - kBias;
+  return {(x + 0.5) * res, (y + 0.5) * res, (z + 0.5) * res};
+}
+
 }  // namespace
 
 // The rule as a CollisionChecker, so that planStop picks the first braking candidate it verifies.
@@ -77,8 +91,8 @@ class RuleChecker final : public CollisionChecker {
   bool isFree(const Eigen::Vector3d& p) const override {
     const bool first = problem.empty();
     Eigen::Vector3d voxel;
-    if (rule_.safeAt(p, surfaces_, origin_ ? &*origin_ : nullptr, exempt_, first ? &problem : nullptr, first ? &voxel : nullptr))
-      return true;
+    const CommittedSafety::Origin* start = origin_ ? &*origin_ : nullptr;
+    if (rule_.safeAt(p, surfaces_, start, exempt_, first ? &problem : nullptr, first ? &voxel : nullptr)) return true;
     if (first) {
       where = p;
       if (problem.rfind("unobserved", 0) == 0) unobserved = voxel;
@@ -221,11 +235,7 @@ void CommittedSafety::observeUnresolved(const DepthImageView& depth, const float
   if (!unresolved_.empty()) {
     const Eigen::Isometry3d T_camera_world = T_world_camera.inverse();
     for (auto it = unresolved_.begin(); it != unresolved_.end();) {
-      const std::uint64_t key = *it;
-      const long x = static_cast<long>(key >> 42) - kBias;
-      const long y = static_cast<long>((key >> 21) & ((1UL << 21) - 1)) - kBias;
-      const long z = static_cast<long>(key & ((1UL << 21) - 1)) - kBias;
-      const Eigen::Vector3d c = T_camera_world * Eigen::Vector3d((x + 0.5) * res_, (y + 0.5) * res_, (z + 0.5) * res_);
+      const Eigen::Vector3d c = T_camera_world * centreOf(*it, res_);
       bool release = false;
       if (c.z() > map_.config().min_range) {
         // Pixel centres at integer coordinates (PinholeIntrinsics::backProject).
@@ -263,12 +273,10 @@ void CommittedSafety::observeUnresolved(const DepthImageView& depth, const float
         }
         if (opening) continue;
         const double frame = supportAt(u, v);  // +inf: no frame in view, nothing bounds it
-        const double near = std::max(beyond, std::isfinite(frame) ? std::max(radius_, config_.unresolved_near_fraction * frame) : radius_);
+        const double bound = std::isfinite(frame) ? config_.unresolved_near_fraction * frame : 0.0;
+        const double near = std::max({beyond, radius_, bound});
         for (double r = near; r <= length; r += 0.5 * res_) {
-          const Eigen::Vector3d p = origin + r * dir;
-          const std::uint64_t key = pack(static_cast<long>(std::floor(p.x() / res_)),
-                                         static_cast<long>(std::floor(p.y() / res_)),
-                                         static_cast<long>(std::floor(p.z() / res_)));
+          const std::uint64_t key = keyOf(origin + r * dir, res_);
           if (!swept_.count(key)) unresolved_.insert(key);
         }
       }
@@ -277,8 +285,7 @@ void CommittedSafety::observeUnresolved(const DepthImageView& depth, const float
 
 bool CommittedSafety::isUnresolved(const Eigen::Vector3d& p) const {
   if (!p.allFinite()) return false;
-  const std::uint64_t key = pack(static_cast<long>(std::floor(p.x() / res_)), static_cast<long>(std::floor(p.y() / res_)),
-                                 static_cast<long>(std::floor(p.z() / res_)));
+  const std::uint64_t key = keyOf(p, res_);
   return unresolved_.count(key) && !swept_.count(key);
 }
 

@@ -106,7 +106,8 @@ void Navigator::addFrame(const RgbdFrame& frame, const std::vector<GlassInstance
       }
     }
   }
-  if (impl_->config.safety.enabled && impl_->config.safety.strict_glass) {
+  if (impl_->config.safety.enabled && impl_->config.safety.strict_glass &&
+      (!unresolved.empty() || impl_->safety.unresolvedVoxelCount() > 0)) {
     const ScopedTimer safety(timing.depth_insertion);
     impl_->safety.observeUnresolved(depth, unresolved.empty() ? nullptr : unresolved.ptr<float>(),
                                     impl_->intrinsics, *frame.T_world_camera,

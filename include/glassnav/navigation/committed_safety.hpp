@@ -158,8 +158,8 @@ class CommittedSafety {
   /// flags none (release only). `known` are the map's surfaces (framed polygons): a flagged ray that
   /// meets a known polygon (within a voxel) before its end marks only beyond it (that glass is kept
   /// clear of already; more may stand behind it), and nothing where it passes a known opening
-  /// (Invalidated), through which a flagged pixel also releases. Throws glassnav::Error for a non-finite pose or an image that does
-  /// not match `intrinsics`.
+  /// (Invalidated), through which a flagged pixel also releases. Throws glassnav::Error for a
+  /// non-finite pose or an image that does not match `intrinsics`.
   void observeUnresolved(const DepthImageView& depth, const float* support, const PinholeIntrinsics& intrinsics,
                          const Eigen::Isometry3d& T_world_camera, const std::vector<GlassSurface>& known = {});
   /// True when the voxel of `p` is unresolved glass (and not swept).
