@@ -15,6 +15,13 @@ function(glassnav_target_defaults tgt)
   endif()
 endfunction()
 
+# Most sources parse the same headers (Eigen, OpenCV core, glassnav's header-only parts: ~180k preprocessed
+# lines, seconds per file): compiled four to a unit, a target builds in far less time. Sources must not
+# clash in their unnamed namespaces (the build fails if they do).
+function(glassnav_unity tgt)
+  set_target_properties(${tgt} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
+endfunction()
+
 # glassnav_add_library(<part> SOURCES <files> [PARTS <other parts>] [PUBLIC <libs>] [PRIVATE <libs>]
 #                      [FIND "<Pkg args>" ...])
 # Creates the static library glassnav_<part> (HEADER_ONLY: an INTERFACE target, nothing compiled) with
@@ -45,6 +52,7 @@ function(glassnav_add_library part)
   else()
     target_link_libraries(${tgt} PUBLIC ${A_PUBLIC} PRIVATE ${A_PRIVATE})
     glassnav_target_defaults(${tgt})
+    glassnav_unity(${tgt})
   endif()
   install(TARGETS ${tgt} EXPORT glassnav-${part}-targets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
@@ -60,6 +68,7 @@ function(glassnav_add_tool name)
   add_executable(${name} ${A_SOURCES})
   target_link_libraries(${name} PRIVATE ${A_LINK})
   glassnav_target_defaults(${name})
+  glassnav_unity(${name})
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
 

@@ -2,9 +2,12 @@
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
+# Catch2's runner is one large file compiled once per build folder: at -O1 and without the sanitizer and
+# fuzzer instrumentation it builds in a fraction of the time (it is the framework, not code under test; the
+# test sources and the library stay instrumented, and ASan intercepts the runner's allocations anyway).
 add_library(glassnav_test_main OBJECT support/catch_main.cpp)
 target_link_libraries(glassnav_test_main PUBLIC Catch2::Catch2)
-glassnav_target_defaults(glassnav_test_main)
+target_compile_options(glassnav_test_main PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-O1 -g0>)
 
 # glassnav_add_test(<module> SOURCES <files> LINK <libs> [HEAVY_TAG <tag>]) -> executable test_<module>;
 # with HEAVY_TAG, test cases tagged [<tag>] are labelled <module>_heavy instead of <module>.
@@ -15,6 +18,7 @@ function(glassnav_add_test module)
   target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support)
   target_compile_definitions(test_${module} PRIVATE GLASSNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   glassnav_target_defaults(test_${module})
+  glassnav_unity(test_${module})
   if(A_HEAVY_TAG)
     catch_discover_tests(test_${module} TEST_SPEC "~[${A_HEAVY_TAG}]" TEST_PREFIX "${module}: "
                          PROPERTIES LABELS ${module})

@@ -18,6 +18,8 @@ else()
   message(FATAL_ERROR "GLASSNAV_POLYGON_BACKEND must be CGAL or Boost (got '${GLASSNAV_POLYGON_BACKEND}')")
 endif()
 target_compile_definitions(glassnav_polygon PRIVATE GLASSNAV_POLYGON_BACKEND_NAME="${GLASSNAV_POLYGON_BACKEND}")
+# The backend file keeps its own macros (BOOST_GEOMETRY_NO_ROBUSTNESS) and sanitizer options: never merged.
+set_target_properties(glassnav_polygon PROPERTIES UNITY_BUILD OFF)
 if(GLASSNAV_SANITIZE AND GLASSNAV_POLYGON_BACKEND STREQUAL "CGAL")
   # CGAL's arrangement iterators static_cast a DCEL base face to the derived Arrangement::Face (which adds
   # no members); UBSan's vptr check reports that downcast inside CGAL's own headers. Only this one

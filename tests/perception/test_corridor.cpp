@@ -1,5 +1,7 @@
 // Accuracy on the corridor of data/scenes/corridor.json (paper Sec. V-B, fig:window_mapping): rendered
-// in memory along corridor.traj.txt with the simulated camera's default noise.
+// in memory along corridor.traj.txt with the simulated camera's default noise. The two runs along the whole
+// trajectory (156 frames, about a minute each under ASan) are tagged [heavy]: the sanitized stage keeps the
+// two sweeps, which go through the same rendering, detection and association code on fewer frames.
 #include "corridor_pipeline.hpp"
 
 #include <catch2/catch.hpp>
@@ -14,7 +16,7 @@ const std::vector<StampedPose>& corridorPoses() {
 }
 }  // namespace
 
-TEST_CASE("corridor: every pane becomes one accurate surface from the given masks") {
+TEST_CASE("corridor: every pane becomes one accurate surface from the given masks", "[heavy]") {
   MaskSegmenter seg;
   CorridorRun run = runCorridor(corridorPoses(), [&](const RgbdFrame& f) { return seg.segment(f); });
   REQUIRE(run.truth.size() == 5);
@@ -105,7 +107,7 @@ TEST_CASE("corridor: a pane leaving the image as a thin strip stays one surface"
   }
 }
 
-TEST_CASE("corridor: the depth-cue segmenter finds every pane without a trained model") {
+TEST_CASE("corridor: the depth-cue segmenter finds every pane without a trained model", "[heavy]") {
   const RgbdCameraConfig camera_config;
   DepthCueSegmenter seg(camera_config.intrinsics);
   CorridorRun run = runCorridor(corridorPoses(), [&](const RgbdFrame& f) { return seg.segment(f); });

@@ -12,6 +12,14 @@ if(TARGET glassnav-sim)
   add_dependencies(test_tools glassnav-sim)
 endif()
 
+# The sanitized stage of scripts/test runs one closed-loop simulation under ASan + UBSan (glass_door, from
+# test_scenarios.cpp). In that build folder the scenario tests get an executable of their own, so that the
+# seven other sources of test_tools are not compiled with the sanitizers for a test that is never run there.
+if(GLASSNAV_SANITIZE)
+  glassnav_add_test(tools_scenarios SOURCES test_scenarios.cpp
+    LINK glassnav::sim nlohmann_json::nlohmann_json)
+endif()
+
 # Randomized soak: every method on N random scenes (N = GLASSNAV_SOAK_SCENES in ctest; run `soak 200`
 # by hand for the long run, docs/RELIABILITY.md).
 set(GLASSNAV_SOAK_SCENES 10 CACHE STRING "Random scenes in the ctest soak run")

@@ -2,6 +2,8 @@
 file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 glassnav_add_tool(glassnav-bench SOURCES main.cpp ${stage_sources}
                   LINK glassnav::polygon CLI11::CLI11 nlohmann_json::nlohmann_json)
+# Each stage file keeps its helpers in its own unnamed namespace and registers stages by line number.
+set_target_properties(glassnav-bench PROPERTIES UNITY_BUILD OFF)
 foreach(part IN ITEMS core contact planning perception io map sim navigation)
   if(TARGET glassnav_${part})
     target_link_libraries(glassnav-bench PRIVATE glassnav::${part})
