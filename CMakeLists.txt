@@ -13,6 +13,7 @@ option(GLASSNAV_BUILD_TOOLS "Build the command-line tools" ON)
 option(GLASSNAV_BUILD_EXAMPLES "Build the integration examples" ON)
 option(GLASSNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GLASSNAV_FUZZ "Build the libFuzzer targets of tests/fuzz (needs clang; implies coverage instrumentation)" OFF)
+option(GLASSNAV_UNITY "Compile each library, tool and test four sources to a unit (faster full builds; OFF for quicker rebuilds of one edited file)" ON)
 set(GLASSNAV_POLYGON_BACKEND "CGAL" CACHE STRING "Polygon Boolean backend: CGAL (GPL-3) or Boost (BSL-1.0)")
 set_property(CACHE GLASSNAV_POLYGON_BACKEND PROPERTY STRINGS CGAL Boost)
 

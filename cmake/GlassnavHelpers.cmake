@@ -17,9 +17,12 @@ endfunction()
 
 # Most sources parse the same headers (Eigen, OpenCV core, glassnav's header-only parts: ~180k preprocessed
 # lines, seconds per file): compiled four to a unit, a target builds in far less time. Sources must not
-# clash in their unnamed namespaces (the build fails if they do).
+# clash in their unnamed namespaces (the build fails if they do). GLASSNAV_UNITY=OFF compiles file by file
+# (an edit then rebuilds one file, not four).
 function(glassnav_unity tgt)
-  set_target_properties(${tgt} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
+  if(GLASSNAV_UNITY)
+    set_target_properties(${tgt} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
+  endif()
 endfunction()
 
 # glassnav_add_library(<part> SOURCES <files> [PARTS <other parts>] [PUBLIC <libs>] [PRIVATE <libs>]
