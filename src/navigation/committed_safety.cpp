@@ -3,7 +3,7 @@
 #include "glassnav/error.hpp"
 #include "glassnav/geometry/polygon.hpp"
 #include "glassnav/navigation/surface_obstacles.hpp"
-#include "glassnav/planning/yaw.hpp"
+#include "voxel_keys.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -56,30 +56,6 @@ void CommittedSafetyConfig::validate() const {
   require(std::isfinite(glass_look_back) && glass_look_back >= 0 && glass_look_back <= 20.0,
           "CommittedSafetyConfig.glass_look_back", glass_look_back, "must be in [0, 20] m");
 }
-
-namespace {
-
-constexpr long kBias = 1L << 20;
-
-std::uint64_t pack(long x, long y, long z) {
-  return (static_cast<std::uint64_t>(x + kBias) << 42) | (static_cast<std::uint64_t>(y + kBias) << 21) |
-         static_cast<std::uint64_t>(z + kBias);
-}
-
-// The packed key of the voxel (of size `res`) that holds `p`, and the centre of a packed key's voxel.
-std::uint64_t keyOf(const Eigen::Vector3d& p, double res) {
-  return pack(static_cast<long>(std::floor(p.x() / res)), static_cast<long>(std::floor(p.y() / res)),
-              static_cast<long>(std::floor(p.z() / res)));
-}
-Eigen::Vector3d centreOf(std::uint64_t key, double res) {
-  constexpr std::uint64_t kMask = (1UL << 21) - 1;
-  const long x = static_cast<long>(key >> 42) - kBias;
-  const long y = static_cast<long>((key >> 21) & kMask) - kBias;
-  const long z = static_cast<long>(key & kMask) - kBias;
-  return {(x + 0.5) * res, (y + 0.5) * res, (z + 0.5) * res};
-}
-
-}  // namespace
 
 // The rule as a CollisionChecker, so that planStop picks the first braking candidate it verifies.
 class RuleChecker final : public CollisionChecker {
@@ -156,7 +132,7 @@ void CommittedSafety::markFree(const Eigen::Vector3d& position, double radius) {
   if (!position.allFinite() || !std::isfinite(radius) || radius < 0)
     fail("CommittedSafety::markFree: position and radius must be finite, radius >= 0 (got ", radius, ")");
   forSphere(position, radius, [&](long x, long y, long z) {
-    swept_.insert(pack(x, y, z));
+    swept_.insert(navigation_detail::pack(x, y, z));
     return true;
   });
 }
@@ -181,7 +157,7 @@ void CommittedSafety::markTakeOff(const Eigen::Vector3d& position) {
     for (long y = lo[1]; y <= hi[1]; ++y) {
       const double dy = (y + 0.5) * res_ - position.y();
       if (dx * dx + dy * dy > r2) continue;
-      for (long z = lo[2]; z <= hi[2]; ++z) swept_.insert(pack(x, y, z));
+      for (long z = lo[2]; z <= hi[2]; ++z) swept_.insert(navigation_detail::pack(x, y, z));
     }
   }
   memo_.clear();
@@ -192,105 +168,8 @@ void CommittedSafety::clearSwept() {
   memo_.clear();
 }
 
-void CommittedSafety::observeUnresolved(const DepthImageView& depth, const float* support,
-                                        const PinholeIntrinsics& k, const Eigen::Isometry3d& T_world_camera,
-                                        const std::vector<GlassSurface>& known) {
-  if (!T_world_camera.matrix().allFinite()) fail("CommittedSafety::observeUnresolved: the pose is not finite");
-  if (depth.width != k.width || depth.height != k.height || (!depth.data16 && !depth.data32f))
-    fail("CommittedSafety::observeUnresolved: depth is ", depth.width, "x", depth.height,
-         " px, the intrinsics ", k.width, "x", k.height, " px (or it has no data)");
-  const long stride = depth.row_stride == 0 ? depth.width : depth.row_stride;
-  const double inv_scale = depth.data16 ? 1.0 / depth.depth_scale : 1.0;
-  // Depth along the optical axis at (u, v) [m], 0 where invalid.
-  auto depthAt = [&](int u, int v) {
-    const long i = static_cast<long>(v) * stride + u;
-    const double d = depth.data16 ? depth.data16[i] * inv_scale : static_cast<double>(depth.data32f[i]);
-    return std::isfinite(d) && d > 0 ? d : 0.0;
-  };
-  auto supportAt = [&](int u, int v) {
-    return support ? static_cast<double>(support[static_cast<size_t>(v) * depth.width + u]) : 0.0;
-  };
-  auto flagged = [&](int u, int v) { return supportAt(u, v) > 0; };
-  // Where the ray from the camera along `dir` meets the polygon of `g` (within a voxel) before `length`.
-  auto crossing = [&](const GlassSurface& g, const Eigen::Vector3d& from, const Eigen::Vector3d& dir,
-                      double length) -> std::optional<double> {
-    const double along = g.frame.normal.dot(dir);
-    if (std::abs(along) < 1e-9) return std::nullopt;
-    const double at = g.frame.normal.dot(g.frame.origin - from) / along;
-    if (!(at > 0 && at <= length) || distanceToPolygon(g.polygon, g.frame.to2d(from + at * dir)) > res_)
-      return std::nullopt;
-    return at;
-  };
-  const Eigen::Vector3d eye = T_world_camera.translation();
-  // A voxel (camera frame `c`) seen through a known opening: what a touch found free.
-  auto throughOpening = [&](const Eigen::Vector3d& c) {
-    const Eigen::Vector3d w = T_world_camera * c;
-    const double length = (w - eye).norm();
-    if (length <= 0) return false;
-    const Eigen::Vector3d dir = (w - eye) / length;
-    return std::any_of(known.begin(), known.end(), [&](const GlassSurface& g) {
-      return g.state == SurfaceState::Invalidated && crossing(g, eye, dir, length);
-    });
-  };
-  if (!unresolved_.empty()) {
-    const Eigen::Isometry3d T_camera_world = T_world_camera.inverse();
-    for (auto it = unresolved_.begin(); it != unresolved_.end();) {
-      const Eigen::Vector3d c = T_camera_world * centreOf(*it, res_);
-      bool release = false;
-      if (c.z() > map_.config().min_range) {
-        // Pixel centres at integer coordinates (PinholeIntrinsics::backProject).
-        const int iu = static_cast<int>(std::floor(k.fx * c.x() / c.z() + k.cx + 0.5));
-        const int iv = static_cast<int>(std::floor(k.fy * c.y() / c.z() + k.cy + 0.5));
-        if (iu >= 0 && iv >= 0 && iu < k.width && iv < k.height) {
-          const double d = depthAt(iu, iv);
-          release = d > 0 && c.z() < d - res_ && (!flagged(iu, iv) || throughOpening(c));
-        }
-      }
-      it = release ? unresolved_.erase(it) : std::next(it);
-    }
-  }
-  if (support) {
-    const Eigen::Vector3d& origin = eye;
-    const Eigen::Matrix3d R = T_world_camera.linear();
-    const double max_range = map_.config().max_range;
-    const int step = config_.unresolved_pixel_stride;
-    for (int v = step / 2; v < k.height; v += step)
-      for (int u = step / 2; u < k.width; u += step) {
-        if (!flagged(u, v)) continue;
-        const Eigen::Vector3d ray_c((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
-        const double d = depthAt(u, v);
-        const double length = std::min(max_range, (d > 0 ? d : max_range) * ray_c.norm());
-        const Eigen::Vector3d dir = R * ray_c.normalized();
-        // A known surface on the way: through an opening (invalidated) the ray shows plain space; any
-        // other known glass is itself kept clear of, and only what lies beyond it may be more glass.
-        double beyond = 0.0;
-        bool opening = false;
-        for (const GlassSurface& g : known) {
-          const std::optional<double> at = crossing(g, origin, dir, length);
-          if (!at) continue;
-          if (g.state == SurfaceState::Invalidated) opening = true;
-          else beyond = std::max(beyond, *at + res_);
-        }
-        if (opening) continue;
-        const double frame = supportAt(u, v);  // +inf: no frame in view, nothing bounds it
-        const double bound = std::isfinite(frame) ? config_.unresolved_near_fraction * frame : 0.0;
-        const double near = std::max({beyond, radius_, bound});
-        for (double r = near; r <= length; r += 0.5 * res_) {
-          const std::uint64_t key = keyOf(origin + r * dir, res_);
-          if (!swept_.count(key)) unresolved_.insert(key);
-        }
-      }
-  }
-}
-
-bool CommittedSafety::isUnresolved(const Eigen::Vector3d& p) const {
-  if (!p.allFinite()) return false;
-  const std::uint64_t key = keyOf(p, res_);
-  return unresolved_.count(key) && !swept_.count(key);
-}
-
 bool CommittedSafety::observedFree(long x, long y, long z) const {
-  const std::uint64_t key = pack(x, y, z);
+  const std::uint64_t key = navigation_detail::pack(x, y, z);
   if (swept_.count(key)) return true;
   if (unresolved_.count(key)) return false;
   const auto it = memo_.find(key);
@@ -340,10 +219,11 @@ bool CommittedSafety::safeAt(const Eigen::Vector3d& p, const std::vector<GlassSu
     }
     observed = false;
     if (unobserved) *unobserved = Eigen::Vector3d((x + 0.5) * res_, (y + 0.5) * res_, (z + 0.5) * res_);
-    if (problem)
-      *problem = detail::concat(unresolved_.count(pack(x, y, z)) ? "unobserved space (unresolved glass) at ("
-                                                                 : "unobserved space at (",
+    if (problem) {
+      const bool glass = unresolved_.count(navigation_detail::pack(x, y, z)) > 0;
+      *problem = detail::concat(glass ? "unobserved space (unresolved glass) at (" : "unobserved space at (",
                                 (x + 0.5) * res_, ", ", (y + 0.5) * res_, ", ", (z + 0.5) * res_, ")");
+    }
     return false;
   });
   if (!observed) return false;
@@ -415,143 +295,6 @@ StopPlan CommittedSafety::safeStop(const VehicleState& state, const std::vector<
                                                  : std::nullopt,
                             exempt, map_.bounds());
   return planStop(state, planning_, &checker, rest_speed_, config_.sample_step);
-}
-
-// ---------------------------------------------------------------------------------------------------
-
-namespace {
-
-// Coefficients of p(a + s) in s, from those of p(t) (Taylor shift of a degree-7 polynomial).
-Eigen::Matrix<double, 3, 8> shifted(const Eigen::Matrix<double, 3, 8>& c, double a) {
-  Eigen::Matrix<double, 3, 8> out = Eigen::Matrix<double, 3, 8>::Zero();
-  double binom[8][8] = {};
-  for (int n = 0; n < 8; ++n) {
-    binom[n][0] = 1.0;
-    for (int k = 1; k <= n; ++k) binom[n][k] = binom[n - 1][k - 1] + (k < n ? binom[n - 1][k] : 0.0);
-  }
-  for (int j = 0; j < 8; ++j)
-    for (int k = j; k < 8; ++k) out.col(j) += binom[k][j] * std::pow(a, k - j) * c.col(k);
-  return out;
-}
-
-// `out` gets a yaw profile sampled every ~`interval` from `yaw_at(t)`, unwrapped so that it interpolates
-// the short way between samples.
-template <typename F>
-void sampleYaw(MinSnapTrajectory& out, double interval, F&& yaw_at) {
-  const int n = std::max(1, static_cast<int>(std::ceil(out.duration() / interval)));
-  const double dt = out.duration() / n;
-  std::vector<double> yaw;
-  yaw.reserve(n + 1);
-  for (int k = 0; k <= n; ++k) {
-    const double y = yaw_at(k * dt);
-    yaw.push_back(yaw.empty() ? y : yaw.back() + wrapAngle(y - wrapAngle(yaw.back())));
-  }
-  out.setYaw(YawProfile(dt, std::move(yaw)));
-}
-
-}  // namespace
-
-MinSnapTrajectory spliceTrajectory(const MinSnapTrajectory& trajectory, double tau0, double tau1,
-                                   const MinSnapTrajectory& tail, double yaw_interval) {
-  if (trajectory.empty() || tail.empty()) fail("spliceTrajectory: empty trajectory");
-  tau0 = std::clamp(tau0, 0.0, trajectory.duration());
-  tau1 = std::clamp(tau1, tau0, trajectory.duration());
-  std::vector<PolynomialSegment> pieces;
-  constexpr double kMin = 1e-6;  // [s] shorter remnants are dropped (the tail starts there anyway)
-  for (size_t i = 0; i < trajectory.segments().size(); ++i) {
-    const double s0 = trajectory.segmentStart(i), s1 = s0 + trajectory.segments()[i].duration;
-    const double a = std::max(tau0, s0), b = std::min(tau1, s1);
-    if (b - a < kMin) continue;
-    PolynomialSegment p;
-    p.duration = b - a;
-    p.coefficients = shifted(trajectory.segments()[i].coefficients, a - s0);
-    pieces.push_back(p);
-  }
-  const double head = tau1 - tau0;
-  for (const PolynomialSegment& p : tail.segments()) pieces.push_back(p);
-  MinSnapTrajectory out(std::move(pieces));
-  sampleYaw(out, yaw_interval, [&](double t) { return t < head ? trajectory.yaw(tau0 + t) : tail.yaw(t - head); });
-  return out;
-}
-
-namespace {
-
-// Time-optimal rest-to-rest turn by `angle` [rad] (signed, not wrapped) within the yaw limits: a triangle
-// or trapezoid rate profile. Returns its duration and the angle turned at t.
-struct TurnProfile {
-  double duration = 0.0;
-  double abs_angle, sign, rate_limit, acc;
-  bool triangle;
-  TurnProfile(double angle, const DynamicLimits& limits)
-      : abs_angle(std::abs(angle)), sign(angle < 0 ? -1.0 : 1.0), rate_limit(limits.max_yaw_rate),
-        acc(limits.max_yaw_acceleration) {
-    triangle = abs_angle <= rate_limit * rate_limit / acc;
-    duration = triangle ? 2.0 * std::sqrt(abs_angle / acc) : abs_angle / rate_limit + rate_limit / acc;
-  }
-  double operator()(double t) const {
-    const double peak = triangle ? std::sqrt(abs_angle * acc) : rate_limit;
-    const double ta = peak / acc;
-    double d;
-    if (t <= ta) {
-      d = 0.5 * acc * t * t;
-    } else if (t <= duration - ta) {
-      d = 0.5 * acc * ta * ta + peak * (t - ta);
-    } else {
-      const double r = duration - t;
-      d = abs_angle - 0.5 * acc * r * r;
-    }
-    return sign * std::clamp(d, 0.0, abs_angle);
-  }
-};
-
-PolynomialSegment holdSegment(const Eigen::Vector3d& position, double duration) {
-  PolynomialSegment hold;
-  hold.duration = duration;
-  hold.coefficients.col(0) = position;
-  return hold;
-}
-
-}  // namespace
-
-MinSnapTrajectory turnFirst(const MinSnapTrajectory& trajectory, double start_yaw, const DynamicLimits& limits,
-                            double yaw_interval) {
-  if (trajectory.empty()) fail("turnFirst: empty trajectory");
-  const TurnProfile turn(wrapAngle(trajectory.yaw(0.0) - start_yaw), limits);
-  if (turn.duration < 1e-6) return trajectory;
-  std::vector<PolynomialSegment> pieces{holdSegment(trajectory.position(0.0), turn.duration)};
-  for (const PolynomialSegment& p : trajectory.segments()) pieces.push_back(p);
-  MinSnapTrajectory out(std::move(pieces));
-  sampleYaw(out, yaw_interval,
-            [&](double t) { return t < turn.duration ? start_yaw + turn(t) : trajectory.yaw(t - turn.duration); });
-  return out;
-}
-
-MinSnapTrajectory turnOnSpot(const Eigen::Vector3d& position, double start_yaw, double angle,
-                             const DynamicLimits& limits, double yaw_interval) {
-  if (!position.allFinite() || !std::isfinite(start_yaw) || !std::isfinite(angle))
-    fail("turnOnSpot: position, start yaw and angle must be finite (got angle ", angle, " rad)");
-  const TurnProfile turn(angle, limits);
-  MinSnapTrajectory out({holdSegment(position, std::max(turn.duration, 1e-3))});
-  // Sampled finely enough that the unwrapped profile never skips the way round: at most a quarter turn
-  // between samples at the largest yaw rate.
-  sampleYaw(out, std::min(yaw_interval, 0.5 * M_PI / limits.max_yaw_rate), [&](double t) { return start_yaw + turn(std::min(t, turn.duration)); });
-  return out;
-}
-
-std::optional<double> firstHeading(const MinSnapTrajectory& trajectory, double min_distance,
-                                   double sample_interval) {
-  if (!(std::isfinite(min_distance) && min_distance > 0 && std::isfinite(sample_interval) && sample_interval > 0))
-    fail("firstHeading: min_distance (", min_distance, " m) and sample_interval (", sample_interval,
-         " s) must be finite and > 0");
-  if (trajectory.empty()) return std::nullopt;
-  const Eigen::Vector3d p0 = trajectory.position(0.0);
-  const double dt = sample_interval;
-  for (double t = dt;; t += dt) {
-    const double ts = std::min(t, trajectory.duration());
-    const Eigen::Vector3d d = trajectory.position(ts) - p0;
-    if (std::hypot(d.x(), d.y()) >= min_distance) return std::atan2(d.y(), d.x());
-    if (ts >= trajectory.duration()) return std::nullopt;
-  }
 }
 
 }  // namespace glassnav

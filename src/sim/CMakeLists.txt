@@ -3,7 +3,7 @@
 # may use every part (no part may include sim/).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 glassnav_add_library(sim
-  SOURCES camera_paths.cpp raycast.cpp rgbd_camera.cpp rgbd_trace.cpp scene_truth.cpp
+  SOURCES camera_paths.cpp raycast.cpp rgbd_camera.cpp rgbd_trace.cpp rgbd_trace_bins.cpp scene_truth.cpp
           simulator.cpp simulator_config.cpp sim_loop.cpp contact_based.cpp flex_sensor_sim.cpp
           segmenter_noise.cpp random_scene.cpp scene_families.cpp scene_reachability.cpp
           goal_sampler.cpp

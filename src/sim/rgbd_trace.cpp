@@ -2,7 +2,7 @@
 // projected once per frame; its image rectangle bins it into 16×16-pixel tiles, each tile's list sorted by
 // a lower bound of the primitive's depth in that tile, so a pixel tests only the few primitives of its
 // tile and stops at the first that cannot be nearer.
-#include "rgbd_trace.hpp"
+#include "rgbd_trace_bins.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,148 +12,6 @@
 namespace glassnav::sim_detail {
 
 namespace {
-constexpr int kTile = 16;
-constexpr double kNear = 1e-4;  // clip plane for binning [m]; depth validity uses min_range later
-constexpr std::array<int, 2> kBoxEdges[12] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
-                                              {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
-
-struct Footprint {
-  bool visible = false;
-  double zmin = 0;
-  int u0 = 0, u1 = -1, v0 = 0, v1 = -1;  // pixel range, inclusive
-};
-
-// Silhouette rectangle of a convex polytope given by camera-frame vertices and edges.
-Footprint footprint(const std::vector<Eigen::Vector3d>& pc, const std::array<int, 2>* edges,
-                    std::size_t n_edges, const PinholeIntrinsics& K) {
-  Footprint f;
-  double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300, zmin = 1e300;
-  const auto add = [&](const Eigen::Vector3d& p) {
-    const double u = K.fx * p.x() / p.z() + K.cx, v = K.fy * p.y() / p.z() + K.cy;
-    umin = std::min(umin, u), umax = std::max(umax, u), vmin = std::min(vmin, v), vmax = std::max(vmax, v);
-    zmin = std::min(zmin, p.z());
-    f.visible = true;
-  };
-  for (const auto& p : pc)
-    if (p.z() >= kNear) add(p);
-  for (std::size_t e = 0; e < n_edges; ++e) {
-    const Eigen::Vector3d& a = pc[static_cast<std::size_t>(edges[e][0])];
-    const Eigen::Vector3d& b = pc[static_cast<std::size_t>(edges[e][1])];
-    if ((a.z() < kNear) != (b.z() < kNear)) add(a + (kNear - a.z()) / (b.z() - a.z()) * (b - a));
-  }
-  if (!f.visible) return f;
-  const auto clampTo = [](double x, int hi) { return static_cast<int>(std::clamp(x, -1.0, hi + 1.0)); };
-  f.u0 = std::max(0, clampTo(std::floor(umin), K.width));
-  f.u1 = std::min(K.width - 1, clampTo(std::ceil(umax), K.width));
-  f.v0 = std::max(0, clampTo(std::floor(vmin), K.height));
-  f.v1 = std::min(K.height - 1, clampTo(std::ceil(vmax), K.height));
-  f.zmin = zmin;
-  f.visible = f.u0 <= f.u1 && f.v0 <= f.v1;
-  return f;
-}
-
-// Camera-frame vertices of every item of one kind (solids or panes), item i at [begin[i], begin[i + 1]).
-struct CameraVertices {
-  std::vector<Eigen::Vector3d> points;
-  std::vector<std::size_t> begin{0};
-};
-
-struct FrameSolid {                             // a solid relative to the camera origin, for this frame
-  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};  // axis-aligned: aabb − origin [m]
-  bool axis_aligned = false;
-  // Shaded colour per entered face (axis-aligned: index 2·axis + (entered from above)), and inside.
-  std::array<Eigen::Vector3f, 6> face_color;
-  Eigen::Vector3f inside_color;
-  std::array<double, 6> dist{};  // general: n·origin + offset per face [m]
-  const ConvexSolid* solid = nullptr;
-};
-
-struct FramePane {
-  double dist = 0, ou = 0, ov = 0;  // n·o + d; origin in the pane's 2D frame [m]
-  const PanePrimitive* pane = nullptr;
-};
-
-template <typename T, typename GetVerts, typename GetEdges>
-std::vector<int> binItems(const std::vector<T>& items, GetVerts verts, GetEdges edges,
-                          const Eigen::Matrix3d& Rt, const Eigen::Vector3d& o, const PinholeIntrinsics& K,
-                          std::vector<Footprint>& fp, CameraVertices& cv) {
-  fp.assign(items.size(), Footprint{});
-  cv.points.clear();
-  cv.begin.assign(1, 0);
-  std::vector<Eigen::Vector3d> pc;
-  std::vector<int> order;
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    pc.clear();
-    for (const auto& v : verts(items[i])) pc.push_back(Rt * (v - o));
-    cv.points.insert(cv.points.end(), pc.begin(), pc.end());
-    cv.begin.push_back(cv.points.size());
-    const auto [e, n] = edges(items[i]);
-    fp[i] = footprint(pc, e, n, K);
-    if (fp[i].visible) order.push_back(static_cast<int>(i));
-  }
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return fp[static_cast<std::size_t>(a)].zmin < fp[static_cast<std::size_t>(b)].zmin;
-  });
-  return order;
-}
-
-// Panes are bounded by their vertex ring: edge k joins vertex k to k + 1.
-std::vector<int> binPanes(const std::vector<PanePrimitive>& panes, const Eigen::Matrix3d& Rt,
-                          const Eigen::Vector3d& o, const PinholeIntrinsics& K, std::vector<Footprint>& pfp,
-                          CameraVertices& cv) {
-  std::vector<std::vector<std::array<int, 2>>> rings(panes.size());
-  for (std::size_t i = 0; i < panes.size(); ++i) {
-    const int n = static_cast<int>(panes[i].vertices.size());
-    for (int k = 0; k < n; ++k) rings[i].push_back({k, (k + 1) % n});
-  }
-  return binItems(
-      panes, [](const PanePrimitive& p) { return p.vertices; },
-      [&](const PanePrimitive& p) {
-        const auto& r = rings[static_cast<std::size_t>(&p - panes.data())];
-        return std::make_pair(r.data(), r.size());
-      },
-      Rt, o, K, pfp, cv);
-}
-
-// The solids relative to camera origin o, with their faces shaded for this frame's lights.
-std::vector<FrameSolid> frameSolids(const std::vector<ConvexSolid>& solids, const Eigen::Vector3d& o,
-                                    const TraceStyle& style) {
-  const Eigen::Vector3d key = style.light.normalized(), fill = style.fill_light.normalized();
-  const auto shade = [&](const Eigen::Vector3d& n) {  // ambient + key + fill, Lambertian
-    return 0.35 + 0.5 * std::max(0.0, n.dot(key)) + 0.15 * std::max(0.0, n.dot(fill));
-  };
-  std::vector<FrameSolid> fs(solids.size());
-  for (std::size_t i = 0; i < solids.size(); ++i) {
-    const ConvexSolid& s = solids[i];
-    fs[i].solid = &s;
-    fs[i].axis_aligned = s.axis_aligned;
-    for (int k = 0; k < 6; ++k) {
-      const Eigen::Vector3d n = s.axis_aligned
-                                    ? Eigen::Vector3d((k % 2 ? 1.0 : -1.0) * Eigen::Vector3d::Unit(k / 2))
-                                    : s.normals[static_cast<std::size_t>(k)];
-      fs[i].face_color[static_cast<std::size_t>(k)] = (s.color * shade(n)).cast<float>();
-    }
-    fs[i].inside_color = (s.color * shade(Eigen::Vector3d::Zero())).cast<float>();
-    for (int a = 0; a < 3; ++a) fs[i].lo[a] = s.aabb.min()[a] - o[a], fs[i].hi[a] = s.aabb.max()[a] - o[a];
-    for (int k = 0; k < 6; ++k)
-      fs[i].dist[static_cast<std::size_t>(k)] =
-          s.normals[static_cast<std::size_t>(k)].dot(o) + s.offsets[static_cast<std::size_t>(k)];
-  }
-  return fs;
-}
-
-std::vector<FramePane> framePanes(const std::vector<PanePrimitive>& panes, const Eigen::Vector3d& o) {
-  std::vector<FramePane> fpn(panes.size());
-  for (std::size_t i = 0; i < panes.size(); ++i) {
-    const PanePrimitive& p = panes[i];
-    fpn[i].pane = &p;
-    fpn[i].dist = p.normal.dot(o) + p.offset;
-    fpn[i].ou = (o - p.plane_frame.origin).dot(p.plane_frame.u);
-    fpn[i].ov = (o - p.plane_frame.origin).dot(p.plane_frame.v);
-  }
-  return fpn;
-}
-
 struct SolidHit {
   double best;            // ray parameter of the nearest solid, inf if none
   const FrameSolid* hit;  // that solid
@@ -288,42 +146,6 @@ bool paneMeetsCone(const Eigen::Vector3d* pc, std::size_t n, const TileCone& con
   return true;
 }
 
-// Compressed per-tile lists of item indices with a depth bound each, ascending per tile.
-struct TileBins {
-  int tiles_x = 0, tiles_y = 0;
-  std::vector<int> start, items;
-  std::vector<double> zmin;
-  // `bound(i, tx, ty)`: item i's depth bound in tile (tx, ty), +inf to leave it out.
-  template <typename Bound>
-  void build(const std::vector<Footprint>& fp, const std::vector<int>& order, const PinholeIntrinsics& K,
-             Bound bound) {
-    tiles_x = (K.width + kTile - 1) / kTile;
-    tiles_y = (K.height + kTile - 1) / kTile;
-    struct Entry {
-      int tile, item;
-      double z;
-    };
-    std::vector<Entry> entries;  // in `order`, so ties keep it
-    for (int i : order) {
-      const Footprint& f = fp[static_cast<std::size_t>(i)];
-      for (int ty = f.v0 / kTile; ty <= f.v1 / kTile; ++ty)
-        for (int tx = f.u0 / kTile; tx <= f.u1 / kTile; ++tx) {
-          const double z = bound(i, tx, ty);
-          if (z < std::numeric_limits<double>::infinity()) entries.push_back({ty * tiles_x + tx, i, z});
-        }
-    }
-    std::stable_sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
-      return a.tile != b.tile ? a.tile < b.tile : a.z < b.z;
-    });
-    start.assign(static_cast<std::size_t>(tiles_x * tiles_y + 1), 0);
-    for (const Entry& e : entries) ++start[static_cast<std::size_t>(e.tile) + 1];
-    for (std::size_t t = 1; t < start.size(); ++t) start[t] += start[t - 1];
-    items.resize(entries.size());
-    zmin.resize(entries.size());
-    for (std::size_t k = 0; k < entries.size(); ++k) items[k] = entries[k].item, zmin[k] = entries[k].z;
-  }
-};
-
 struct PaneHit {
   int label = 0;          // nearest pane in front of the solid (index + 1), 0 none
   int glass_crossed = 0;  // real glass panes in front of the solid
@@ -434,9 +256,7 @@ void traceScene(const SceneRaycaster& rc, const PinholeIntrinsics& K, const Eige
   const auto& panes = rc.panes();
   std::vector<Footprint> sfp, pfp;
   CameraVertices scv, pcv;
-  const auto solid_order = binItems(
-      solids, [](const ConvexSolid& s) { return s.vertices; },
-      [](const ConvexSolid&) { return std::make_pair(kBoxEdges, std::size_t{12}); }, Rt, o, K, sfp, scv);
+  const auto solid_order = binSolids(solids, Rt, o, K, sfp, scv);
   const auto pane_order = binPanes(panes, Rt, o, K, pfp, pcv);
   const std::vector<FrameSolid> fs = frameSolids(solids, o, style);
   const std::vector<FramePane> fpn = framePanes(panes, o);

@@ -206,6 +206,10 @@ class CommittedSafety {
               int exempt, std::string* problem, Eigen::Vector3d* unobserved) const;
   template <typename F>
   void forSphere(const Eigen::Vector3d& p, double radius, F&& visit) const;
+  /// One depth frame as the unresolved layer reads it (committed_safety_unresolved.cpp).
+  struct LayerFrame;
+  void releaseSeen(const LayerFrame& f);
+  void markFlagged(const LayerFrame& f);
 
   const VolumetricMap& map_;
   PlanningConfig planning_;

@@ -1,0 +1,34 @@
+#pragma once
+// Packed integer keys of map voxels, shared by the committed-safe rule's files (committed_safety*.cpp).
+
+#include <Eigen/Core>
+
+#include <cmath>
+#include <cstdint>
+
+namespace glassnav::navigation_detail {
+
+inline constexpr long kVoxelKeyBias = 1L << 20;
+
+/// Voxel indices (each within ±2^20) packed into one key.
+inline std::uint64_t pack(long x, long y, long z) {
+  return (static_cast<std::uint64_t>(x + kVoxelKeyBias) << 42) |
+         (static_cast<std::uint64_t>(y + kVoxelKeyBias) << 21) | static_cast<std::uint64_t>(z + kVoxelKeyBias);
+}
+
+/// The packed key of the voxel (of size `res` [m]) that holds `p`.
+inline std::uint64_t keyOf(const Eigen::Vector3d& p, double res) {
+  return pack(static_cast<long>(std::floor(p.x() / res)), static_cast<long>(std::floor(p.y() / res)),
+              static_cast<long>(std::floor(p.z() / res)));
+}
+
+/// The centre of a packed key's voxel [m].
+inline Eigen::Vector3d centreOf(std::uint64_t key, double res) {
+  constexpr std::uint64_t kMask = (1UL << 21) - 1;
+  const long x = static_cast<long>(key >> 42) - kVoxelKeyBias;
+  const long y = static_cast<long>((key >> 21) & kMask) - kVoxelKeyBias;
+  const long z = static_cast<long>(key & kMask) - kVoxelKeyBias;
+  return {(x + 0.5) * res, (y + 0.5) * res, (z + 0.5) * res};
+}
+
+}  // namespace glassnav::navigation_detail
