@@ -18,6 +18,29 @@ void checkDepthImage(const cv::Mat& depth, const PinholeIntrinsics& intrinsics, 
          intrinsics.height);
 }
 
+namespace {
+
+// A pixel within `width` of an image side with the mask beside it toward the image's inside, along the
+// normal to that side, and depth continuing smoothly from it into the mask (|Δz| < 0.1 m + 0.05·z, the
+// depth-cue segmenter's smoothness): the strip between a mask and the border that shows what the mask
+// shows. A frame bar there is nearer than the glass beside it and stays; invalid depth decides nothing.
+bool stripBesideMask(const cv::Mat& mask, const DepthView& depth, int u, int v, int width) {
+  auto in = [&](int x, int y) { return mask.at<std::uint8_t>(y, x) != 0; };
+  auto continuous = [&](int x, int y) {
+    const double a = depth.at(u, v), b = depth.at(x, y);
+    return a > 0 && b > 0 && std::abs(a - b) < 0.1 + 0.05 * std::min(a, b);
+  };
+  for (int k = 1; k <= width; ++k) {
+    if (v < width && v + k < mask.rows && in(u, v + k)) return continuous(u, v + k);
+    if (v >= mask.rows - width && v - k >= 0 && in(u, v - k)) return continuous(u, v - k);
+    if (u < width && u + k < mask.cols && in(u + k, v)) return continuous(u + k, v);
+    if (u >= mask.cols - width && u - k >= 0 && in(u - k, v)) return continuous(u - k, v);
+  }
+  return false;
+}
+
+}  // namespace
+
 Ring maskRing(const cv::Mat& mask, const cv::Rect& box, int width, const DepthView& depth,
               const PinholeIntrinsics& intrinsics, const std::vector<const GlassInstance*>& exclude,
               int max_points) {
@@ -46,6 +69,7 @@ Ring maskRing(const cv::Mat& mask, const cv::Rect& box, int width, const DepthVi
     for (int c = 0; c < roi.width; ++c) {
       if (!d[c] || m[c]) continue;
       const int u = roi.x + c;
+      if (stripBesideMask(mask, depth, u, v, width)) continue;
       bool excluded = false;
       for (const auto* other : near)
         if (other->box.contains(cv::Point(u, v)) && other->mask.at<std::uint8_t>(v, u)) excluded = true;
@@ -105,9 +129,78 @@ InteriorDepth interiorOnPlane(const cv::Mat& mask, const cv::Rect& box, const De
       if (z <= 0) continue;
       ++out.valid;
       const Eigen::Vector3d p = pixelRay(intrinsics, u, v) * z;
-      if (std::abs(plane.signedDistance(p)) <= base + quadratic * z * z) ++out.on_plane;
+      const double d = plane.signedDistance(p), threshold = base + quadratic * z * z;
+      if (std::abs(d) <= threshold)
+        ++out.on_plane;
+      else if (d > threshold)
+        ++out.in_front;
     }
   return out;
+}
+
+int trimSolidRim(const cv::Mat& mask, const cv::Rect& box, const DepthView& depth,
+                 const PinholeIntrinsics& intrinsics, const Plane& plane, double behind, double base,
+                 double quadratic, int max_width, cv::Mat& out) {
+  if (max_width <= 0 || box.area() == 0) return 0;
+  // Per box pixel: 0 not yet looked at, 1 solid mask pixel, 2 anything else, 3 peeled.
+  cv::Mat state(box.size(), CV_8UC1, cv::Scalar(0));
+  auto inMask = [&](int u, int v) {
+    return u >= 0 && v >= 0 && u < mask.cols && v < mask.rows && mask.at<std::uint8_t>(v, u) != 0;
+  };
+  auto solid = [&](int r, int c) {
+    std::uint8_t& s = state.at<std::uint8_t>(r, c);
+    if (s == 0) {
+      const int u = box.x + c, v = box.y + r;
+      const double z = inMask(u, v) ? depth.at(u, v) : 0.0;
+      s = 2;
+      if (z > 0) {
+        const double d = plane.signedDistance(pixelRay(intrinsics, u, v) * z);
+        if (d >= -behind && d <= base + quadratic * z * z) s = 1;
+      }
+    }
+    return s == 1;
+  };
+  struct Item {
+    int r, c, d;
+  };
+  std::vector<Item> queue;
+  for (int r = 0; r < box.height; ++r)
+    for (int c = 0; c < box.width; ++c) {
+      const int u = box.x + c, v = box.y + r;
+      if (!inMask(u, v)) continue;
+      bool rim = false;
+      for (int dv = -1; dv <= 1 && !rim; ++dv)
+        for (int du = -1; du <= 1 && !rim; ++du) rim = !inMask(u + du, v + dv);
+      if (rim && solid(r, c)) {
+        state.at<std::uint8_t>(r, c) = 3;
+        queue.push_back({r, c, 1});
+      }
+    }
+  // Breadth first, so each pixel is peeled at its smallest depth into the mask.
+  for (size_t head = 0; head < queue.size(); ++head) {
+    const Item it = queue[head];
+    if (it.d >= max_width) continue;
+    for (int dr = -1; dr <= 1; ++dr)
+      for (int dc = -1; dc <= 1; ++dc) {
+        const int r = it.r + dr, c = it.c + dc;
+        if (r < 0 || c < 0 || r >= box.height || c >= box.width) continue;
+        if (!solid(r, c)) continue;
+        state.at<std::uint8_t>(r, c) = 3;
+        queue.push_back({r, c, it.d + 1});
+      }
+  }
+  if (queue.empty()) return 0;
+  out = mask.clone();
+  for (const Item& it : queue) out.at<std::uint8_t>(box.y + it.r, box.x + it.c) = 0;
+  // Depth noise leaves rim pixels just off the plane unpeeled, single pixels and one-pixel chains
+  // that would still span the outline's hull: a 3×3 opening removes them and keeps the glass, which is
+  // wider (a mask it would empty stays as peeled).
+  const cv::Rect roi = cv::Rect(box.x - 1, box.y - 1, box.width + 2, box.height + 2) &
+                       cv::Rect(0, 0, mask.cols, mask.rows);
+  cv::Mat opened;
+  cv::morphologyEx(out(roi), opened, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
+  if (cv::countNonZero(opened) > 0) opened.copyTo(out(roi));
+  return cv::countNonZero(mask(box)) - cv::countNonZero(out(box));
 }
 
 double medianDepth(const std::vector<Eigen::Vector3d>& points) {

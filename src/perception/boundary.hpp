@@ -41,8 +41,14 @@ struct Ring {
 };
 
 /// The ring H_i: pixels within `width` (Chebyshev) of the mask, outside it and outside every mask in
-/// `exclude` (a neighbouring pane's glass is not its frame). Points beyond `max_points` are subsampled
-/// evenly. `box` is the mask's bounding box.
+/// `exclude` (a neighbouring pane's glass is not its frame), and not in a strip narrower than the ring
+/// between the mask and an image side (within `width` of the side with the mask beside it toward the
+/// inside) whose depth continues smoothly into the mask. Such a strip is where the mask stops short of
+/// the border, and when glass fills the view it is glass, so a plane fitted to it lies on whatever is
+/// seen through (the floor and ceiling rows beyond a pane, at a depth that moves with the camera). A
+/// frame bar in the strip is nearer than the glass beside it and stays, and so does the ring beside a
+/// mask cut by the border. Points beyond `max_points` are subsampled evenly. `box` is the mask's
+/// bounding box.
 Ring maskRing(const cv::Mat& mask, const cv::Rect& box, int width, const DepthView& depth,
               const PinholeIntrinsics& intrinsics, const std::vector<const GlassInstance*>& exclude,
               int max_points);
@@ -61,15 +67,32 @@ PlaneFit fitRingPlane(const std::vector<Eigen::Vector3d>& points, RansacConfig r
 struct InteriorDepth {
   int valid = 0;     ///< sampled mask pixels with valid depth [-]
   int on_plane = 0;  ///< of which within the distance threshold of the plane [-]
-  double share() const { return valid > 0 ? static_cast<double>(on_plane) / valid : 0.0; }
+  int in_front = 0;  ///< of which nearer the camera than the plane by more than the threshold [-]
+  /// Share of the valid samples that are not behind the plane.
+  double share() const { return valid > 0 ? static_cast<double>(on_plane + in_front) / valid : 0.0; }
 };
 
 /// Samples the mask's pixels (evenly, at most `max_points`), back-projects their valid depth and counts
-/// those within base + quadratic·z² of `plane` (camera frame): a solid surface lies on its ring's plane,
-/// glass shows depth behind it or none.
+/// those within base + quadratic·z² of `plane` (camera frame, normal toward the camera) and those nearer
+/// than that: glass shows depth behind its ring's plane or none, while a solid surface lies on it, and
+/// surfaces seen past a ring that is not a frame (a wall corner, a mask shrunk inside its pane whose ring
+/// lies on the background) lie on it or come toward the camera.
 InteriorDepth interiorOnPlane(const cv::Mat& mask, const cv::Rect& box, const DepthView& depth,
                               const PinholeIntrinsics& intrinsics, const Plane& plane, double base,
                               double quadratic, int max_points);
+
+/// Peels the mask's solid rim: pixels whose valid depth lies on `plane` (signed distance toward the
+/// camera, whose side the normal points to, in [−behind, base + quadratic·z²]): the frame face or wall
+/// that a grown or jittered mask spills onto. Glass shows depth behind its plane or none, and so does
+/// the frame's inner side seen through the glass next to its edge, which lies behind the face the ring
+/// measured: `behind` is the ring's own noise, not the wider inlier threshold. Only pixels reached from
+/// outside the mask through such pixels go, at most `max_width` px (8-connected steps) deep. Returns the
+/// pixels removed; `out` is the trimmed mask (the input's size) when any were, untouched otherwise.
+/// Invalid depth stops the peel, so holes next to the frame keep the mask as the segmenter drew it.
+/// After a peel, a 3×3 opening removes what depth noise left of the rim (pixels just off the plane).
+int trimSolidRim(const cv::Mat& mask, const cv::Rect& box, const DepthView& depth,
+                 const PinholeIntrinsics& intrinsics, const Plane& plane, double behind, double base,
+                 double quadratic, int max_width, cv::Mat& out);
 
 /// Camera-frame ray through pixel (u, v) with unit z component.
 inline Eigen::Vector3d pixelRay(const PinholeIntrinsics& k, double u, double v) {

@@ -51,6 +51,8 @@ void GlassDetectorConfig::validate() const {
           max_on_plane_share, "must be in (0, 1] (1: only all-solid interiors are rejected)");
   require(min_interior_points >= 1, "GlassDetectorConfig.min_interior_points", min_interior_points,
           "must be >= 1");
+  require(max_rim_trim >= 0 && max_rim_trim <= 256, "GlassDetectorConfig.max_rim_trim", max_rim_trim,
+          "must be in [0, 256] px");
   require(max_interior_points >= min_interior_points, "GlassDetectorConfig.max_interior_points",
           max_interior_points, "must be >= min_interior_points");
 }
@@ -214,20 +216,27 @@ std::optional<Rejection> checkInterior(const GlassInstance& inst, const cv::Rect
   if (interior.valid >= c.min_interior_points && interior.share() >= c.max_on_plane_share)
     return Rejection{DetectionRejection::SolidSurface,
                      detail::concat(interior.on_plane, " of ", interior.valid,
-                                    " interior depth samples on the ring's plane (", interior.share(),
-                                    " >= ", c.max_on_plane_share, ")")};
+                                    " interior depth samples on the ring's plane and ", interior.in_front,
+                                    " in front of it (", interior.share(), " >= ", c.max_on_plane_share,
+                                    ")")};
   return std::nullopt;
 }
 
 // The outline in the camera frame, on plane_c; false where a ray of the mask outline grazes the plane.
+// The mask outline is taken after the solid rim is peeled (trimmed: the pixels removed).
 bool cameraOutline(const GlassInstance& inst, const cv::Rect& box, const Ring& ring, const PlaneFit& fit,
                    const Plane& plane_c, const DetectionContext& ctx,
-                   std::vector<Eigen::Vector3d>& outline_c) {
-  if (ctx.config.outline != OutlineSource::MaskOutline) {
+                   std::vector<Eigen::Vector3d>& outline_c, int& trimmed) {
+  const GlassDetectorConfig& c = ctx.config;
+  if (c.outline != OutlineSource::MaskOutline) {
     for (int k : fit.inliers) outline_c.push_back(plane_c.project(ring.points[static_cast<size_t>(k)]));
     return true;
   }
-  for (const auto& px : maskOutlineHull(inst.mask, box)) {
+  cv::Mat peeled;
+  trimmed = trimSolidRim(inst.mask, box, ctx.view, ctx.intrinsics, plane_c, fit.rms, c.solid_plane_distance,
+                         c.inlier_threshold_quadratic, c.max_rim_trim, peeled);
+  const cv::Mat& mask = trimmed > 0 ? peeled : inst.mask;
+  for (const auto& px : maskOutlineHull(mask, box)) {
     const Eigen::Vector3d ray = pixelRay(ctx.intrinsics, px.x(), px.y());
     const double denom = plane_c.normal.dot(ray);
     // The normal points toward the camera, so a ray that meets the plane has denom < 0.
@@ -269,7 +278,7 @@ std::optional<Rejection> worldSurface(const std::vector<Eigen::Vector3d>& outlin
 
 // Instance i of a frame through every stage: its surface in s, or why it was rejected.
 std::optional<Rejection> detectInstance(const std::vector<GlassInstance>& instances, size_t i,
-                                        const DetectionContext& ctx, GlassSurface& s) {
+                                        const DetectionContext& ctx, GlassSurface& s, int& trimmed) {
   const GlassInstance& inst = instances[i];
   const GlassDetectorConfig& c = ctx.config;
   if (!(inst.confidence >= c.confidence_threshold))
@@ -293,7 +302,7 @@ std::optional<Rejection> detectInstance(const std::vector<GlassInstance>& instan
   if (plane_c.offset < 0) plane_c = plane_c.flipped();
   if (auto why = checkInterior(inst, box, plane_c, ctx)) return why;
   std::vector<Eigen::Vector3d> outline_c;
-  if (!cameraOutline(inst, box, ring, fit, plane_c, ctx, outline_c))
+  if (!cameraOutline(inst, box, ring, fit, plane_c, ctx, outline_c, trimmed))
     return Rejection{
         DetectionRejection::GrazingView,
         detail::concat("outline ray more than ", c.max_view_angle, " rad from the plane normal")};
@@ -324,13 +333,16 @@ FrameDetections GlassDetector::detectScaled(const cv::Mat& depth, double depth_s
     const GlassInstance& inst = instances[i];
     ++stats_.instances;
     GlassSurface s;
-    if (std::optional<Rejection> why = detectInstance(instances, i, ctx, s)) {
+    int trimmed = 0;
+    if (std::optional<Rejection> why = detectInstance(instances, i, ctx, s, trimmed)) {
       ++stats_.rejected[static_cast<size_t>(why->reason)];
       out.rejected.push_back({inst.label, why->reason, std::move(why->why), why->nearest_support});
       continue;
     }
     ++stats_.accepted;
     if (s.truncated) ++stats_.truncated;
+    if (trimmed > 0) ++stats_.rim_trimmed;
+    stats_.rim_trimmed_pixels += static_cast<size_t>(trimmed);
     out.surfaces.push_back(std::move(s));
     out.labels.push_back(inst.label);
   }

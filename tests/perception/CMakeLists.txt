@@ -13,7 +13,8 @@ if(TARGET glassnav_map)
 endif()
 # End-to-end accuracy on the rendered corridor needs the io, sim and map parts.
 if(TARGET glassnav_io AND TARGET glassnav_sim AND TARGET glassnav_map)
-  list(APPEND perception_test_sources test_corridor.cpp test_corridor_degraded.cpp test_replay_tool.cpp)
+  list(APPEND perception_test_sources test_corridor.cpp test_corridor_degraded.cpp test_replay_tool.cpp
+                                       test_detector_scenes.cpp)
   list(APPEND perception_test_links glassnav::io glassnav::sim glassnav::map)
 endif()
 # Tests tagged [heavy] get the label perception_heavy instead of perception, so that the sanitized stage

@@ -24,6 +24,7 @@ inline std::string corridorPath(const std::string& name) {
 /// Errors of one map surface against a true pane.
 struct PaneError {
   double centroid = 0;  ///< [m]
+  double offset = 0;    ///< of which along the true normal (the frame's face vs the glass) [m], signed
   double normal = 0;    ///< [rad], unsigned
   double iou = 0;       ///< polygon IoU on the surface's plane [-]
 };
@@ -31,6 +32,7 @@ struct PaneError {
 inline PaneError paneError(const GlassSurface& s, const PaneTruth& t) {
   PaneError e;
   e.centroid = (s.centroid - t.centroid).norm();
+  e.offset = (s.centroid - t.centroid).dot(t.normal.normalized());
   e.normal = unsignedAngle(s.normal, t.normal);
   Polygon2 truth;
   for (const auto& c : t.corners) truth.push_back(s.frame.to2d(c));

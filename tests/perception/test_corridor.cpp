@@ -6,6 +6,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <cstdio>
+
 using namespace glassnav;
 using namespace glassnav::test;
 
@@ -20,6 +22,8 @@ TEST_CASE("corridor: every pane becomes one accurate surface from the given mask
   MaskSegmenter seg;
   CorridorRun run = runCorridor(corridorPoses(), [&](const RgbdFrame& f) { return seg.segment(f); });
   REQUIRE(run.truth.size() == 5);
+  std::printf("corridor (given masks): %zu detections, %zu rim-trimmed (%zu px)\n", run.detector_stats.accepted,
+              run.detector_stats.rim_trimmed, run.detector_stats.rim_trimmed_pixels);
   std::vector<int> surfaces_per_pane(run.truth.size(), 0);
   for (const auto& s : run.map.surfaces()) {
     const int k = matchPane(s, run.truth);
@@ -31,6 +35,8 @@ TEST_CASE("corridor: every pane becomes one accurate surface from the given mask
     const PaneError e = paneError(s, run.truth[static_cast<size_t>(k)]);
     INFO("pane " << k << ": centroid error " << e.centroid << " m, normal error " << e.normal * 180 / M_PI
                  << " deg, IoU " << e.iou);
+    std::printf("corridor (given masks): pane %d: centroid error %.4f m (%+.4f m along the normal), normal error %.3f deg, IoU %.4f\n", k,
+                e.centroid, e.offset, e.normal * 180 / M_PI, e.iou);
     CHECK(e.centroid <= 0.05);
     CHECK(e.normal <= 2.0 * M_PI / 180);
     CHECK(e.iou >= 0.9);

@@ -4,6 +4,8 @@
 #include "glassnav/geometry/polygon_ops.hpp"
 #include "synthetic_views.hpp"
 
+#include <opencv2/imgproc.hpp>
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -404,4 +406,59 @@ TEST_CASE("detector: solid-surface fields are validated") {
   c.max_interior_points = 10;
   CHECK_THROWS_WITH(c.validate(),
                     "GlassDetectorConfig.max_interior_points must be >= min_interior_points (got 10)");
+}
+
+TEST_CASE("detector: a mask grown onto the frame is trimmed back to the glass") {
+  SynthPane pane;
+  pane.frame = 0.15;  // wider than the grown rim, so the ring still lies on the frame
+  test::SynthOptions o;
+  o.wall = true;
+  o.noise_sigma = 0.002, o.noise_quadratic = 0.002;
+  const RgbdFrame f = test::renderSynthetic({pane}, test::lookAtPose({0, 0.3, 1.2}, pane.center), o);
+  MaskSegmenter seg;
+  std::vector<GlassInstance> exact = seg.segment(f);
+  REQUIRE(exact.size() == 1);
+  // The exact mask: the trim takes at most a hair (mixed pixels at the glass edge).
+  GlassDetector det{o.intrinsics};
+  const auto e = det.detect(f, exact);
+  REQUIRE(e.surfaces.size() == 1);
+  CHECK(det.stats().rim_trimmed_pixels < 0.02 * cv::countNonZero(exact[0].mask));
+  const double exact_iou = test::outlineIou(e.surfaces[0], pane, iou);
+  CHECK(exact_iou > 0.97);
+  // Grown by 6 px onto the frame, as a network's mask often is (3.4 cm per side at 3 m).
+  std::vector<GlassInstance> grown = exact;
+  cv::dilate(grown[0].mask, grown[0].mask, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(13, 13)));
+  grown[0].box = cv::boundingRect(grown[0].mask);
+  GlassDetectorConfig off;
+  off.max_rim_trim = 0;
+  GlassDetector untrimmed{o.intrinsics, off};
+  const auto u = untrimmed.detect(f, grown);
+  REQUIRE(u.surfaces.size() == 1);
+  const double grown_iou = test::outlineIou(u.surfaces[0], pane, iou);
+  CHECK(grown_iou < 0.92);
+  GlassDetector trimmed{o.intrinsics};
+  const auto t = trimmed.detect(f, grown);
+  REQUIRE(t.surfaces.size() == 1);
+  CHECK(test::outlineIou(t.surfaces[0], pane, iou) > 0.97);
+  CHECK(t.surfaces[0].area() == Approx(1.2).epsilon(0.04));
+  CHECK(trimmed.stats().rim_trimmed == 1);
+  CHECK(trimmed.stats().rim_trimmed_pixels > 0);
+  // A wall-to-wall mask error deeper than max_rim_trim is left as it is beyond that depth.
+  GlassDetectorConfig shallow;
+  shallow.max_rim_trim = 2;
+  GlassDetector two{o.intrinsics, shallow};
+  const auto s = two.detect(f, grown);
+  REQUIRE(s.surfaces.size() == 1);
+  CHECK(test::outlineIou(s.surfaces[0], pane, iou) < test::outlineIou(t.surfaces[0], pane, iou));
+  // Glass with invalid depth is not peeled (nothing there lies on the plane).
+  SynthPane invalid = pane;
+  invalid.glass_depth_invalid = true;
+  const RgbdFrame g = test::renderSynthetic({invalid}, test::lookAtPose({0, 0.3, 1.2}, pane.center), o);
+  GlassDetector d{o.intrinsics};
+  const auto r = d.detect(g, seg.segment(g));
+  REQUIRE(r.surfaces.size() == 1);
+  CHECK(d.stats().rim_trimmed_pixels < 0.02 * cv::countNonZero(exact[0].mask));
+  GlassDetectorConfig bad;
+  bad.max_rim_trim = -1;
+  CHECK_THROWS_WITH(bad.validate(), "GlassDetectorConfig.max_rim_trim must be in [0, 256] px (got -1)");
 }

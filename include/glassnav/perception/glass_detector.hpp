@@ -61,6 +61,13 @@ struct GlassDetectorConfig {
   double max_on_plane_share = 0.6;  ///< this share of valid interior depth on π_i or more: rejected [-]
   int min_interior_points = 30;     ///< fewer valid interior depth samples: the test is skipped [-]
   int max_interior_points = 2000;   ///< interior pixels sampled evenly at most (speed) [-]
+  /// Solid-rim trim (beyond the paper): a network's mask grows or jitters a few pixels onto the frame
+  /// around the glass, and the map's polygon union keeps the widest outline seen. Mask pixels whose
+  /// depth lies on π_i (within solid_plane_distance + inlier_threshold_quadratic·z²), reached from outside
+  /// the mask through such pixels, are peeled before the outline is taken, at most this deep: three cells
+  /// of YOLOv8-seg's 160×160 mask prototypes at 640×640 input; a wider error is a wrong mask, not an
+  /// outline error. 0 turns the trim off [px].
+  int max_rim_trim = 12;
 
   /// Throws glassnav::Error naming the field and value of the first invalid field.
   void validate() const;
@@ -110,6 +117,8 @@ struct GlassDetectorStats {
   std::size_t instances = 0;  ///< instances seen [-]
   std::size_t accepted = 0;   ///< detections produced [-]
   std::size_t truncated = 0;  ///< of which partial views (mask on the image border) [-]
+  std::size_t rim_trimmed = 0;         ///< accepted detections whose mask lost a solid rim [-]
+  std::size_t rim_trimmed_pixels = 0;  ///< mask pixels those trims removed [-]
   std::array<std::size_t, kDetectionRejectionCount> rejected{};  ///< by DetectionRejection [-]
   std::size_t rejectedTotal() const;
 };
