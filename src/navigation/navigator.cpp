@@ -185,7 +185,10 @@ void Navigator::Impl::advance(double t, const VehicleState& state, const std::op
       }
       break;
     case NavigatorMode::Touching:
-      if (flight.ended(t)) finishTouchWithoutContact(t, state);
+      if (flight.ended(t))
+        finishTouchWithoutContact(t, state);
+      else if (const std::string why = monitorTouch(t); !why.empty())
+        stopTouch(t, state, why);
       break;
     case NavigatorMode::Returning:
       if (flight.ended(t)) finishReturn(t, state);

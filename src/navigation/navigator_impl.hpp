@@ -212,7 +212,13 @@ struct Navigator::Impl {
   // --- touch life cycle (navigator_touch.cpp) ---
   void processEvents(double t, const VehicleState& state);
   void startTouch(double t, const VehicleState& state);
-  void finishTouchWithoutContact(double t, const VehicleState& state);
+  void finishTouchWithoutContact(double t, const VehicleState& state, const std::string& why = {});
+  /// The committed-safe rule along the touch segment (its target exempt), every collision check: the
+  /// reason it fails, empty while it holds or between checks.
+  std::string monitorTouch(double t);
+  /// Ends a touch whose backup is not verified: beyond the target's plane without contact the surface is
+  /// open (invalidated, as at the end of the segment); before it the touch is aborted (unresolved).
+  void stopTouch(double t, const VehicleState& state, const std::string& why);
   void finishReturn(double t, const VehicleState& state);
   /// Returning to the ready pose of the touch (TouchExecutor::startReturn).
   void startReturn(double t, const VehicleState& state, const std::string& why);

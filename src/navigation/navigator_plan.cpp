@@ -210,6 +210,35 @@ std::string Navigator::Impl::monitor(double t, bool approaching) {
   return monitorChanges(t, approaching);
 }
 
+std::string Navigator::Impl::monitorTouch(double t) {
+  // The segment was checked against the map when it was chosen, with unknown space free; what it enters
+  // since must be seen before the vehicle is there, as on any other trajectory.
+  if (!config.safety.enabled || !flight.trajectory() || !touch.action() ||
+      t - last_check_time < config.collision_check_interval)
+    return {};
+  last_check_time = t;
+  const MinSnapTrajectory& flown = *flight.trajectory();
+  const double tau0 = std::max(0.0, t - flight.startTime());
+  BackupVerdict v = safety.check(flown, tau0, config.collision_check_interval + config.safety.latency,
+                                 ruleSurfaces(flown.position(tau0)), exemptId(mode()));
+  if (v.safe) {
+    backup = {flight.version(), v.commit_time, std::move(v.backup)};
+    return {};
+  }
+  // Short of the target's plane, a mapped obstacle on the plane itself (its frame, depth the glass
+  // returned) is what the modules are to meet, as touchSegmentClear leaves the plane's clearance to the
+  // polygon: the touch goes on. Unseen space is never exempt (past the plane with it inside its sphere,
+  // nothing verifies a stop), nor is anything once past the plane.
+  const TouchAction& a = *touch.action();
+  const Plane plane = Plane::fromPointNormal(a.target, a.normal);
+  const VolumetricMapConfig& mc = vmap.config();
+  if (!v.unobserved && plane.signedDistance(flown.position(tau0)) > 0 &&
+      std::abs(plane.signedDistance(v.where)) < mc.collision_radius + mc.resolution)
+    return {};
+  ++stats.touch_safety_stops;
+  return "no verified backup (" + v.problem + ")";
+}
+
 std::string Navigator::Impl::monitorChanges(double t, bool approaching) {
   const bool surfaces_changed = surface_version != checked_surface_version;
   last_check_time = t;

@@ -89,12 +89,13 @@ void Navigator::Impl::startTouch(double t, const VehicleState& state) {
   ++stats.touches_started;
 }
 
-void Navigator::Impl::finishTouchWithoutContact(double t, const VehicleState& state) {
+void Navigator::Impl::finishTouchWithoutContact(double t, const VehicleState& state, const std::string& because) {
   const int id = touch.targetId();
   smap.invalidate(id);
   ++surface_version;
   record(TouchOutcome::Invalidated, touch.action()->target, t);
-  const std::string why = detail::concat("surface ", id, " invalidated: no contact up to the end position");
+  const std::string why =
+      because.empty() ? detail::concat("surface ", id, " invalidated: no contact up to the end position") : because;
   if (!vmap.isFree(plannable(state).position)) {
     // Depth seen through the opening during the touch put something within the safety radius of the
     // end position: no plan can start here, but the touch segment just flown leads back.
@@ -102,6 +103,24 @@ void Navigator::Impl::finishTouchWithoutContact(double t, const VehicleState& st
     return;
   }
   decide(t, state, why);
+}
+
+void Navigator::Impl::stopTouch(double t, const VehicleState& state, const std::string& why) {
+  const TouchAction& a = *touch.action();
+  const int id = touch.targetId();
+  // The modules reach past the body, so a body centre beyond the plane has passed the aim point
+  // without contact: nothing is there.
+  if (Plane::fromPointNormal(a.target, a.normal).signedDistance(state.position) < 0) {
+    finishTouchWithoutContact(t, state,
+                              detail::concat("touch of surface ", id, " stopped: ", why,
+                                             "; past its plane without contact: invalidated"));
+    return;
+  }
+  smap.markUnresolved(id);
+  ++surface_version;
+  record(TouchOutcome::Aborted, a.target, t);
+  startReturn(t, state, detail::concat("touch of surface ", id, " stopped before its plane: ", why,
+                                       "; aborted, unresolved"));
 }
 
 void Navigator::Impl::startReturn(double t, const VehicleState& state, const std::string& why) {

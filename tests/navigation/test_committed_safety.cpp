@@ -437,3 +437,31 @@ TEST_CASE("The take-off cylinder covers the observed sphere plus a voxel vertica
   // 81 columns within 0.5 m; centres within 0.40 m vertically: 9 of them (the body's 0.35 m: 7).
   CHECK(rule.sweptVoxelCount() == 81u * 9u);
 }
+
+TEST_CASE("A touch segment is stopped where it would enter space the camera has not seen") {
+  // An opening across the hall at x = 4, seen as potential glass, and a camera that stops delivering
+  // depth once the touch has begun (a dropout), with 1.5 m of range before: the touch segment runs
+  // δ_e = 1 m past the plane, into space nobody has seen. Past the plane it may go only as far as it
+  // could stop in observed space; past the plane without contact the opening is invalidated there.
+  Navigator nav(testIntrinsics(), safeTestConfig(1.5));
+  nav.addDetections({paneAtX(4.0, -1.4, 1.4, 0.1, 2.5)});
+  Flight f(nav, {0.0, 0.0, 1.2});
+  bool dropped = false;
+  f.before_step = [&](Flight& g) {
+    dropped = dropped || g.nav.mode() == NavigatorMode::Touching;
+    if (!dropped) feedHallDepth(g);
+  };
+  double farthest = 0.0;
+  f.after_step = [&](Flight& g) { farthest = std::max(farthest, g.state.position.x()); };
+  nav.setGoal({8.0, 0.0, 1.2});
+  const bool touched = f.runUntil([](const Flight& g) { return !g.nav.stats().touches.empty(); }, 120.0);
+  INFO(lastReasons(f, 12));
+  REQUIRE(touched);
+  CHECK(nav.stats().touches[0].outcome == TouchOutcome::Invalidated);
+  CHECK(nav.stats().touch_safety_stops == 1);
+  // Stopped just past the plane, where its sphere still lies in the space seen from the ready pose
+  // (x = 3, 1.5 m of range), not at the segment's end at x = 5; the stop itself verified (no last resort).
+  CHECK(farthest > 4.0);
+  CHECK(farthest < 4.4);
+  CHECK(nav.stats().last_resort_stops == 0);
+}

@@ -211,3 +211,32 @@ TEST_CASE("addContactEvent with a pose history: the pose at the event's time, or
   CHECK(static_cast<long>(nav.volumetricMap().glassVoxelCount()) == before + 1);
   CHECK(nav.volumetricMap().state(Eigen::Vector3d(1.05 + 0.35, 0.10, 1.2)) == VoxelState::Occupied);
 }
+
+TEST_CASE("an opening judged unreachable from a partial view is judged again once it is seen whole") {
+  // Seen in part (y in [-1.2, 0], cut by the image border), the opening's touch segment at its centroid
+  // (y = -0.6) meets a post behind it: unreachable, an obstacle. Seen whole it closes the corridor and its
+  // centroid moves to y = 0, clear of the post: the verdict is dropped, the touch invalidates it and the
+  // vehicle flies through. Kept unreachable, the corridor would stay closed (no path, hover).
+  Navigator nav(testIntrinsics(), testConfig(kCorridor));
+  nav.volumetricMap().insertPointCloud(boxSurfacePoints({3.4, -0.75, 1.0}, {3.6, -0.45, 1.4}),
+                                       Eigen::Vector3d(3.5, -0.6, 2.3));
+  GlassSurface partial = paneAtX(3.0, -1.2, 0.0, 0.3, 2.1);
+  partial.truncated = true;
+  nav.addDetections({partial});
+  Flight f(nav, kTouchStart);
+  bool seen_whole = false;
+  f.after_step = [&](Flight& g) {
+    if (seen_whole || g.nav.stats().unreachable_surfaces == 0) return;
+    seen_whole = true;
+    g.nav.addDetections({closingPane()});
+  };
+  nav.setGoal(kTouchGoal);
+  REQUIRE(f.runToEnd(90.0));
+  INFO(f.command.reason);
+  CHECK(seen_whole);
+  CHECK(nav.surfaces().size() == 1);  // the whole view updated the partial surface
+  CHECK(nav.stats().reconsidered_surfaces >= 1);
+  REQUIRE(nav.stats().touches.size() == 1);
+  CHECK(nav.stats().touches[0].outcome == TouchOutcome::Invalidated);
+  CHECK(f.command.mode == NavigatorMode::Reached);
+}

@@ -174,7 +174,7 @@ int main(int argc, char** argv) try {
         fail_run(std::to_string(r.collisions) + " collision(s)" + first_collision());
       if (r.method != SimMethod::Proposed) continue;
       if (r.collisions > 0)
-        fail_run(std::to_string(r.collisions) + " collision(s)" + (room ? "" : first_collision()));
+        fail_run(std::to_string(r.collisions) + " collision(s)" + (r.collision_log.empty() ? "" : first_collision()));
       if (r.impacts > 0) fail_run(std::to_string(r.impacts) + " impact(s)");
       for (size_t k = 0; oracle && k < r.goals.size() && k < oracle->goals.size(); ++k)
         if (oracle->goals[k].reached && !r.goals[k].reached) {

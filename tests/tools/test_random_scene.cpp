@@ -111,12 +111,15 @@ bool logSays(const RunResult& r, const std::string& text) {
 // Two soak findings (docs/RELIABILITY.md), kept as regressions: the paper policy missed a goal the
 // oracle reached.
 TEST_CASE("soak seed 164: an opening judged unreachable from a partial view is judged again", "[soak]") {
-  // From the ready pose of the glass beside it, the opening is seen in part; its touch segment then
-  // meets the frame and it becomes an obstacle. Seen whole, it is touched, invalidated and flown through.
+  // From the ready pose of the glass beside it, the opening was seen in part; its touch segment then met
+  // the frame and it became an obstacle; seen whole, it was touched, invalidated and flown through. Since
+  // issue 15's detector changes (the ring strips at the image border) that partial view no longer gives
+  // the unreachable verdict here; the judging again itself is tested in test_navigator_touch.cpp ("an
+  // opening judged unreachable from a partial view is judged again once it is seen whole"). The run's
+  // outcome stays the regression: every goal, no collision, the opening invalidated.
   const RunResult r = runPaper(164);
   CHECK(r.reached_all);
   CHECK(r.collisions == 0);
-  CHECK(logSays(r, "unreachable"));
   bool invalidated = false;
   for (const TouchRecord& t : r.touches) invalidated = invalidated || t.outcome == TouchOutcome::Invalidated;
   CHECK(invalidated);

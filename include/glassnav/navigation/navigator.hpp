@@ -177,6 +177,10 @@ struct NavigatorStats {
   /// Replans because the trajectory being flown lost its verified backup (new depth, new surfaces, or the
   /// commit horizon reaching unobserved space) [-].
   int backup_replans = 0;
+  /// Touch segments stopped because their backup was no longer verified (the segment heading into space
+  /// the camera has not seen, e.g. down toward a floor below its view): invalidated where the vehicle
+  /// had passed the target's plane, aborted (unresolved) before it [-].
+  int touch_safety_stops = 0;
   int slowed_plans = 0;       ///< plans flown slower than planned so that their backup is verified [-]
   int turns_first = 0;        ///< plans that turn on the spot to face their direction of travel first [-]
   int backup_fallbacks = 0;   ///< stops along a verified backup (the committed trajectory, then braking) [-]
