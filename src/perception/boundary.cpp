@@ -21,14 +21,15 @@ void checkDepthImage(const cv::Mat& depth, const PinholeIntrinsics& intrinsics, 
 namespace {
 
 // A pixel within `width` of an image side with the mask beside it toward the image's inside, along the
-// normal to that side, and depth continuing smoothly from it into the mask (|Δz| < 0.1 m + 0.05·z, the
-// depth-cue segmenter's smoothness): the strip between a mask and the border that shows what the mask
-// shows. A frame bar there is nearer than the glass beside it and stays; invalid depth decides nothing.
-bool stripBesideMask(const cv::Mat& mask, const DepthView& depth, int u, int v, int width) {
+// normal to that side, and depth continuing smoothly from it into the mask (|Δz| < jump + jump_rel·z):
+// the strip between a mask and the border that shows what the mask shows. A frame bar there is nearer
+// than the glass beside it and stays; invalid depth decides nothing.
+bool stripBesideMask(const cv::Mat& mask, const DepthView& depth, int u, int v, int width, double jump,
+                     double jump_rel) {
   auto in = [&](int x, int y) { return mask.at<std::uint8_t>(y, x) != 0; };
   auto continuous = [&](int x, int y) {
     const double a = depth.at(u, v), b = depth.at(x, y);
-    return a > 0 && b > 0 && std::abs(a - b) < 0.1 + 0.05 * std::min(a, b);
+    return a > 0 && b > 0 && std::abs(a - b) < jump + jump_rel * std::min(a, b);
   };
   for (int k = 1; k <= width; ++k) {
     if (v < width && v + k < mask.rows && in(u, v + k)) return continuous(u, v + k);
@@ -43,7 +44,7 @@ bool stripBesideMask(const cv::Mat& mask, const DepthView& depth, int u, int v, 
 
 Ring maskRing(const cv::Mat& mask, const cv::Rect& box, int width, const DepthView& depth,
               const PinholeIntrinsics& intrinsics, const std::vector<const GlassInstance*>& exclude,
-              int max_points) {
+              int max_points, double strip_jump, double strip_jump_rel) {
   Ring ring;
   const cv::Rect image(0, 0, mask.cols, mask.rows);
   const cv::Rect roi =
@@ -69,7 +70,7 @@ Ring maskRing(const cv::Mat& mask, const cv::Rect& box, int width, const DepthVi
     for (int c = 0; c < roi.width; ++c) {
       if (!d[c] || m[c]) continue;
       const int u = roi.x + c;
-      if (stripBesideMask(mask, depth, u, v, width)) continue;
+      if (stripBesideMask(mask, depth, u, v, width, strip_jump, strip_jump_rel)) continue;
       bool excluded = false;
       for (const auto* other : near)
         if (other->box.contains(cv::Point(u, v)) && other->mask.at<std::uint8_t>(v, u)) excluded = true;

@@ -43,7 +43,7 @@ struct Ring {
 /// The ring H_i: pixels within `width` (Chebyshev) of the mask, outside it and outside every mask in
 /// `exclude` (a neighbouring pane's glass is not its frame), and not in a strip narrower than the ring
 /// between the mask and an image side (within `width` of the side with the mask beside it toward the
-/// inside) whose depth continues smoothly into the mask. Such a strip is where the mask stops short of
+/// inside) whose depth continues smoothly into the mask (|Δz| < strip_jump + strip_jump_rel·z). Such a strip is where the mask stops short of
 /// the border, and when glass fills the view it is glass, so a plane fitted to it lies on whatever is
 /// seen through (the floor and ceiling rows beyond a pane, at a depth that moves with the camera). A
 /// frame bar in the strip is nearer than the glass beside it and stays, and so does the ring beside a
@@ -51,7 +51,7 @@ struct Ring {
 /// bounding box.
 Ring maskRing(const cv::Mat& mask, const cv::Rect& box, int width, const DepthView& depth,
               const PinholeIntrinsics& intrinsics, const std::vector<const GlassInstance*>& exclude,
-              int max_points);
+              int max_points, double strip_jump, double strip_jump_rel);
 
 /// Convex hull of the mask's pixel squares (corners at ±0.5 px around each outermost pixel of a row),
 /// in pixel coordinates: the outline of the area the mask covers.

@@ -188,7 +188,8 @@ void regionMask(const Region& reg, int r, const DepthPieces& pieces, const std::
 std::optional<double> candidateConfidence(const GlassInstance& inst, const Region& reg, const cv::Mat& z,
                                           const DepthView& view, const PinholeIntrinsics& k,
                                           const DepthCueConfig& c) {
-  const Ring ring = maskRing(inst.mask, inst.box, c.ring_width, view, k, {}, 3000);
+  const Ring ring =
+      maskRing(inst.mask, inst.box, c.ring_width, view, k, {}, 3000, c.jump_threshold, c.jump_threshold_rel);
   const double valid_share =
       ring.ring_pixels > 0 ? static_cast<double>(ring.valid_pixels) / ring.ring_pixels : 0.0;
   if (valid_share < c.min_ring_valid || ring.points.size() < 3) return std::nullopt;

@@ -51,6 +51,10 @@ void GlassDetectorConfig::validate() const {
           max_on_plane_share, "must be in (0, 1] (1: only all-solid interiors are rejected)");
   require(min_interior_points >= 1, "GlassDetectorConfig.min_interior_points", min_interior_points,
           "must be >= 1");
+  require(std::isfinite(border_strip_jump) && border_strip_jump >= 0, "GlassDetectorConfig.border_strip_jump",
+          border_strip_jump, "must be >= 0 m");
+  require(std::isfinite(border_strip_jump_rel) && border_strip_jump_rel >= 0,
+          "GlassDetectorConfig.border_strip_jump_rel", border_strip_jump_rel, "must be >= 0");
   require(max_rim_trim >= 0 && max_rim_trim <= 256, "GlassDetectorConfig.max_rim_trim", max_rim_trim,
           "must be in [0, 256] px");
   require(max_interior_points >= min_interior_points, "GlassDetectorConfig.max_interior_points",
@@ -199,7 +203,8 @@ std::optional<Rejection> fitBoundaryPlane(const GlassInstance& inst, const cv::R
                                           const std::vector<const GlassInstance*>& others,
                                           const DetectionContext& ctx, Ring& ring, PlaneFit& fit) {
   const GlassDetectorConfig& c = ctx.config;
-  ring = maskRing(inst.mask, box, c.ring_width, ctx.view, ctx.intrinsics, others, c.max_boundary_points);
+  ring = maskRing(inst.mask, box, c.ring_width, ctx.view, ctx.intrinsics, others, c.max_boundary_points,
+                  c.border_strip_jump, c.border_strip_jump_rel);
   std::optional<Rejection> why = fitRing(ring, c, fit);
   if (why) why->nearest_support = nearestRange(ring);
   return why;

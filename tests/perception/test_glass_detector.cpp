@@ -461,4 +461,7 @@ TEST_CASE("detector: a mask grown onto the frame is trimmed back to the glass") 
   GlassDetectorConfig bad;
   bad.max_rim_trim = -1;
   CHECK_THROWS_WITH(bad.validate(), "GlassDetectorConfig.max_rim_trim must be in [0, 256] px (got -1)");
+  bad = {};
+  bad.border_strip_jump = -0.1;
+  CHECK_THROWS_WITH(bad.validate(), "GlassDetectorConfig.border_strip_jump must be >= 0 m (got -0.1)");
 }

@@ -53,6 +53,12 @@ struct GlassDetectorConfig {
   double max_view_angle = 1.4;  ///< an outline ray further than this from π_i's normal is grazing [rad]
   double min_area = 0.01;       ///< polygons smaller than this are degenerate: rejected [m²]
   int border_margin = 1;        ///< a mask within this of the image border is truncated [px]
+  /// Ring pixels in a strip narrower than ring_width between the mask and an image side are no frame
+  /// evidence when their depth continues into the mask, |Δz| < border_strip_jump + border_strip_jump_rel·z
+  /// (a mask stopping short of the border; when glass fills the view that strip is glass). A frame bar
+  /// there is nearer than the glass beside it by more. The depth cue's smoothness step [m].
+  double border_strip_jump = 0.1;
+  double border_strip_jump_rel = 0.05;  ///< part of that step growing with depth z [-]
   /// Solid-surface test (beyond the paper): glass shows depth behind its ring's plane or none, so a
   /// proposal whose valid interior depth lies on that plane is a wall, a door or a poster that the
   /// segmenter took for glass. Interior depth within solid_plane_distance + inlier_threshold_quadratic·z²
