@@ -209,9 +209,25 @@ bool CommittedSafety::safeAt(const Eigen::Vector3d& p, const std::vector<GlassSu
     if (problem) *problem = detail::concat("mapped obstacle or bounds at (", p.transpose(), ")");
     return false;
   }
+  // Unresolved glass across the exempt target's plane (strict only: "more glass may stand behind it"):
+  // while the body's centre is short of the plane, a pane behind the target is met by the touch's
+  // modules first, as the target is (their tips lead the body along the touch), and a touch of an
+  // opening must reach the plane to find it open. Once past the plane what lies ahead is not exempt.
+  const GlassSurface* target = nullptr;
+  double target_side = 0.0;
+  if (exempt >= 0 && !unresolved_.empty())
+    for (const GlassSurface& s : surfaces)
+      if (s.id == exempt) {
+        const double d = s.frame.normal.dot(p - s.frame.origin);
+        if (d != 0.0) target = &s, target_side = d;
+      }
   bool observed = true;
   forSphere(p, observed_radius_, [&](long x, long y, long z) {
     if (observedFree(x, y, z)) return true;
+    if (target && unresolved_.count(navigation_detail::pack(x, y, z))) {
+      const Eigen::Vector3d c((x + 0.5) * res_, (y + 0.5) * res_, (z + 0.5) * res_);
+      if (target->frame.normal.dot(c - target->frame.origin) * target_side < 0) return true;
+    }
     if (origin) {
       // An unobserved voxel beside the start: the vehicle is there already; it may not come nearer.
       const Eigen::Vector3d c((x + 0.5) * res_, (y + 0.5) * res_, (z + 0.5) * res_);

@@ -187,8 +187,8 @@ void Navigator::Impl::advance(double t, const VehicleState& state, const std::op
     case NavigatorMode::Touching:
       if (flight.ended(t))
         finishTouchWithoutContact(t, state);
-      else if (const std::string why = monitorTouch(t); !why.empty())
-        stopTouch(t, state, why);
+      else if (const TouchStop stop = monitorTouch(t); !stop.why.empty())
+        stopTouch(t, state, stop);
       break;
     case NavigatorMode::Returning:
       if (flight.ended(t)) finishReturn(t, state);

@@ -213,12 +213,18 @@ struct Navigator::Impl {
   void processEvents(double t, const VehicleState& state);
   void startTouch(double t, const VehicleState& state);
   void finishTouchWithoutContact(double t, const VehicleState& state, const std::string& why = {});
-  /// The committed-safe rule along the touch segment (its target exempt), every collision check: the
-  /// reason it fails, empty while it holds or between checks.
-  std::string monitorTouch(double t);
-  /// Ends a touch whose backup is not verified: beyond the target's plane without contact the surface is
-  /// open (invalidated, as at the end of the segment); before it the touch is aborted (unresolved).
-  void stopTouch(double t, const VehicleState& state, const std::string& why);
+  /// Why the rule failed along a touch, and the first position that failed it [m].
+  struct TouchStop {
+    std::string why;  ///< empty while the rule holds or between checks
+    Eigen::Vector3d where = Eigen::Vector3d::Zero();
+  };
+  /// The committed-safe rule along the touch segment (its target exempt), every collision check.
+  TouchStop monitorTouch(double t);
+  /// Ends a touch whose backup is not verified. When the body is past the target's plane, or what failed
+  /// lies past it (the modules' tips, which lead the body, have crossed the plane without contact), the
+  /// surface is open (invalidated, as at the end of the segment); otherwise the touch is aborted
+  /// (unresolved).
+  void stopTouch(double t, const VehicleState& state, const TouchStop& stop);
   void finishReturn(double t, const VehicleState& state);
   /// Returning to the ready pose of the touch (TouchExecutor::startReturn).
   void startReturn(double t, const VehicleState& state, const std::string& why);

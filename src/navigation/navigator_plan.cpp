@@ -210,7 +210,7 @@ std::string Navigator::Impl::monitor(double t, bool approaching) {
   return monitorChanges(t, approaching);
 }
 
-std::string Navigator::Impl::monitorTouch(double t) {
+Navigator::Impl::TouchStop Navigator::Impl::monitorTouch(double t) {
   // The segment was checked against the map when it was chosen, with unknown space free; what it enters
   // since must be seen before the vehicle is there, as on any other trajectory.
   if (!config.safety.enabled || !flight.trajectory() || !touch.action() ||
@@ -236,7 +236,7 @@ std::string Navigator::Impl::monitorTouch(double t) {
       std::abs(plane.signedDistance(v.where)) < mc.collision_radius + mc.resolution)
     return {};
   ++stats.touch_safety_stops;
-  return "no verified backup (" + v.problem + ")";
+  return {"no verified backup (" + v.problem + ")", v.where};
 }
 
 std::string Navigator::Impl::monitorChanges(double t, bool approaching) {

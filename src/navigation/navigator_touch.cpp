@@ -105,12 +105,15 @@ void Navigator::Impl::finishTouchWithoutContact(double t, const VehicleState& st
   decide(t, state, why);
 }
 
-void Navigator::Impl::stopTouch(double t, const VehicleState& state, const std::string& why) {
+void Navigator::Impl::stopTouch(double t, const VehicleState& state, const TouchStop& stop) {
   const TouchAction& a = *touch.action();
   const int id = touch.targetId();
+  const std::string& why = stop.why;
   // The modules reach past the body, so a body centre beyond the plane has passed the aim point
-  // without contact: nothing is there.
-  if (Plane::fromPointNormal(a.target, a.normal).signedDistance(state.position) < 0) {
+  // without contact: nothing is there. A failure past the plane is within the commit horizon and the
+  // braking distance at v_touch (centimetres) ahead of the body, so the tips are past the plane too.
+  const Plane plane = Plane::fromPointNormal(a.target, a.normal);
+  if (plane.signedDistance(state.position) < 0 || plane.signedDistance(stop.where) < 0) {
     finishTouchWithoutContact(t, state,
                               detail::concat("touch of surface ", id, " stopped: ", why,
                                              "; past its plane without contact: invalidated"));

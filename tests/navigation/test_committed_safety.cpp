@@ -465,3 +465,33 @@ TEST_CASE("A touch segment is stopped where it would enter space the camera has 
   CHECK(farthest < 4.4);
   CHECK(nav.stats().last_resort_stops == 0);
 }
+
+TEST_CASE("A touch stopped by what lies past the target's plane invalidates it, even before the body is past") {
+  // As above, with less range: the space seen from the ready pose (x = 3) ends near the opening's plane
+  // (x = 4), so the rule fails on the committed piece or the backup a few centimetres ahead, past the
+  // plane, while the body may still be short of it. The modules' tips (0.35 m ahead of the body) have
+  // crossed the plane without contact by then: the opening is invalidated, not aborted. (With 1.0-1.1 m
+  // of range the failure lies short of the plane and the touch is aborted, as it should be.)
+  int short_of_plane = 0;
+  for (const double range : {1.15, 1.2, 1.25, 1.5}) {
+    Navigator nav(testIntrinsics(), safeTestConfig(range));
+    nav.addDetections({paneAtX(4.0, -1.4, 1.4, 0.1, 2.5)});
+    Flight f(nav, {0.0, 0.0, 1.2});
+    bool dropped = false;
+    f.before_step = [&](Flight& g) {
+      dropped = dropped || g.nav.mode() == NavigatorMode::Touching;
+      if (!dropped) feedHallDepth(g);
+    };
+    double farthest = 0.0;
+    f.after_step = [&](Flight& g) { farthest = std::max(farthest, g.state.position.x()); };
+    nav.setGoal({8.0, 0.0, 1.2});
+    const bool touched = f.runUntil([](const Flight& g) { return !g.nav.stats().touches.empty(); }, 120.0);
+    INFO("range " << range << " m, farthest x = " << farthest << "; " << lastReasons(f, 12));
+    REQUIRE(touched);
+    CHECK(nav.stats().touches[0].outcome == TouchOutcome::Invalidated);
+    CHECK(nav.stats().last_resort_stops == 0);
+    CHECK(farthest < 4.4);
+    if (farthest < 4.0) ++short_of_plane;
+  }
+  CHECK(short_of_plane >= 1);  // the case this test is for: invalidated with the body short of the plane
+}

@@ -172,7 +172,10 @@ class CommittedSafety {
 
   /// True when the sphere at `p` is free in the map, every voxel whose centre lies within observedRadius()
   /// + res/2 of `p` is observed free or swept, and `p` is at least surfaceClearance() from every
-  /// surface polygon in `surfaces` except the one with id `exempt`. Sets `problem` when not.
+  /// surface polygon in `surfaces` except the one with id `exempt`. For the exempt surface (a touch's
+  /// target) unresolved voxels across its plane from `p` are not required either: a pane behind the
+  /// target is met by the touch's modules first, and a touch of an opening must reach the plane. Sets
+  /// `problem` when not.
   /// `unobserved`, when given, gets the centre of the unobserved voxel that failed it [m].
   bool isSafe(const Eigen::Vector3d& p, const std::vector<GlassSurface>& surfaces, int exempt = -1,
               std::string* problem = nullptr, Eigen::Vector3d* unobserved = nullptr) const;
