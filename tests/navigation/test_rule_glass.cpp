@@ -197,26 +197,38 @@ TEST_CASE("Glass segmented without a plane is unresolved along its rays until a 
     CHECK_FALSE(other.isUnresolved(kEye + Eigen::Vector3d(3.0, 0, 0)));
     CHECK(other.isUnresolved(kEye + Eigen::Vector3d(1.5, 0, 0)));
   }
-  SECTION("touching known glass: what may stand behind it is exempt only while the body is short of it") {
-    CommittedSafety fresh(map, PlanningConfig{}, config);
-    GlassSurface pane = paneAtX(kEye.x() + 2.0, -1.5, 1.5, 0.0, 3.0);
-    pane.id = 7;
-    fresh.markSwept(kEye);
-    fresh.observeUnresolved(view, support.data(), k, T, {pane});
-    const Eigen::Vector3d behind = kEye + Eigen::Vector3d(2.15, 0, 0);  // the first voxel beyond the pane
-    REQUIRE(fresh.isUnresolved(behind));
-    // The body 0.15 m short of the pane: its observed sphere reaches the voxel behind it.
-    const Eigen::Vector3d short_of = kEye + Eigen::Vector3d(1.85, 0, 0);
-    std::string why;
-    CHECK_FALSE(fresh.isSafe(short_of, {pane}, -1, &why));
-    CHECK_THAT(why, Catch::Contains("unresolved glass"));
-    CHECK(fresh.isSafe(short_of, {pane}, 7));     // the touch of this pane
-    CHECK_FALSE(fresh.isSafe(short_of, {pane}, 3));  // a touch of another surface
-    // Past the plane the voxels ahead are on the body's side: not exempt.
-    CHECK_FALSE(fresh.isSafe(kEye + Eigen::Vector3d(2.05, 0, 0), {pane}, 7, &why));
-    CHECK_THAT(why, Catch::Contains("unresolved glass"));
-  }
   CHECK_THROWS_AS(rule.observeUnresolved(DepthImageView::fromFloat(depth.data(), 10, 10), nullptr, k, T), Error);
+}
+
+TEST_CASE("Touching known glass, what may stand behind it is exempt only while the body is short of it") {
+  const VolumetricMap map = openMap();
+  CommittedSafetyConfig config = strict();
+  config.unresolved_pixel_stride = 1;
+  const PinholeIntrinsics k = testIntrinsics();
+  const Eigen::Isometry3d T = cameraAlongX();
+  // The centre 20 x 20 px glass without a plane, a wall 4 m away behind it, a known pane 2 m ahead.
+  std::vector<float> depth(static_cast<size_t>(k.width * k.height), 4.0f);
+  std::vector<float> support(depth.size(), 0.0f);
+  for (int v = k.height / 2 - 10; v < k.height / 2 + 10; ++v)
+    for (int u = k.width / 2 - 10; u < k.width / 2 + 10; ++u) support[static_cast<size_t>(v * k.width + u)] = 2.0f;
+  const DepthImageView view = DepthImageView::fromFloat(depth.data(), k.width, k.height);
+  CommittedSafety fresh(map, PlanningConfig{}, config);
+  GlassSurface pane = paneAtX(kEye.x() + 2.0, -1.5, 1.5, 0.0, 3.0);
+  pane.id = 7;
+  fresh.markSwept(kEye);
+  fresh.observeUnresolved(view, support.data(), k, T, {pane});
+  const Eigen::Vector3d behind = kEye + Eigen::Vector3d(2.15, 0, 0);  // the first voxel beyond the pane
+  REQUIRE(fresh.isUnresolved(behind));
+  // The body 0.15 m short of the pane: its observed sphere reaches the voxel behind it.
+  const Eigen::Vector3d short_of = kEye + Eigen::Vector3d(1.85, 0, 0);
+  std::string why;
+  CHECK_FALSE(fresh.isSafe(short_of, {pane}, -1, &why));
+  CHECK_THAT(why, Catch::Contains("unresolved glass"));
+  CHECK(fresh.isSafe(short_of, {pane}, 7));     // the touch of this pane
+  CHECK_FALSE(fresh.isSafe(short_of, {pane}, 3));  // a touch of another surface
+  // Past the plane the voxels ahead are on the body's side: not exempt.
+  CHECK_FALSE(fresh.isSafe(kEye + Eigen::Vector3d(2.05, 0, 0), {pane}, 7, &why));
+  CHECK_THAT(why, Catch::Contains("unresolved glass"));
 }
 
 TEST_CASE("The navigator counts glass rejected for want of a plane as unresolved, and only that") {
