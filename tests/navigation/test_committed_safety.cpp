@@ -438,12 +438,19 @@ TEST_CASE("The take-off cylinder covers the observed sphere plus a voxel vertica
   CHECK(rule.sweptVoxelCount() == 81u * 9u);
 }
 
-TEST_CASE("A touch segment is stopped where it would enter space the camera has not seen") {
-  // An opening across the hall at x = 4, seen as potential glass, and a camera that stops delivering
-  // depth once the touch has begun (a dropout), with 1.5 m of range before: the touch segment runs
-  // δ_e = 1 m past the plane, into space nobody has seen. Past the plane it may go only as far as it
-  // could stop in observed space; past the plane without contact the opening is invalidated there.
-  Navigator nav(testIntrinsics(), safeTestConfig(1.5));
+namespace {
+
+// An opening across the hall at x = 4, seen as potential glass, and a camera with `range` of depth that
+// stops delivering it once the touch has begun (a dropout). Flies toward x = 8 until the first touch ends.
+struct DropoutTouch {
+  bool touched = false;
+  double farthest = 0.0;  // the largest x the body reached [m]
+  NavigatorStats stats;
+  std::string reasons;
+};
+
+DropoutTouch touchWithDropout(double range) {
+  Navigator nav(testIntrinsics(), safeTestConfig(range));
   nav.addDetections({paneAtX(4.0, -1.4, 1.4, 0.1, 2.5)});
   Flight f(nav, {0.0, 0.0, 1.2});
   bool dropped = false;
@@ -451,19 +458,31 @@ TEST_CASE("A touch segment is stopped where it would enter space the camera has 
     dropped = dropped || g.nav.mode() == NavigatorMode::Touching;
     if (!dropped) feedHallDepth(g);
   };
-  double farthest = 0.0;
-  f.after_step = [&](Flight& g) { farthest = std::max(farthest, g.state.position.x()); };
+  DropoutTouch out;
+  f.after_step = [&](Flight& g) { out.farthest = std::max(out.farthest, g.state.position.x()); };
   nav.setGoal({8.0, 0.0, 1.2});
-  const bool touched = f.runUntil([](const Flight& g) { return !g.nav.stats().touches.empty(); }, 120.0);
-  INFO(lastReasons(f, 12));
-  REQUIRE(touched);
-  CHECK(nav.stats().touches[0].outcome == TouchOutcome::Invalidated);
-  CHECK(nav.stats().touch_safety_stops == 1);
+  out.touched = f.runUntil([](const Flight& g) { return !g.nav.stats().touches.empty(); }, 120.0);
+  out.stats = nav.stats();
+  out.reasons = lastReasons(f, 12);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("A touch segment is stopped where it would enter space the camera has not seen") {
+  // With 1.5 m of range: the touch segment runs δ_e = 1 m past the plane, into space nobody has seen.
+  // Past the plane it may go only as far as it could stop in observed space; past the plane without
+  // contact the opening is invalidated there.
+  const DropoutTouch r = touchWithDropout(1.5);
+  INFO(r.reasons);
+  REQUIRE(r.touched);
+  CHECK(r.stats.touches[0].outcome == TouchOutcome::Invalidated);
+  CHECK(r.stats.touch_safety_stops == 1);
   // Stopped just past the plane, where its sphere still lies in the space seen from the ready pose
   // (x = 3, 1.5 m of range), not at the segment's end at x = 5; the stop itself verified (no last resort).
-  CHECK(farthest > 4.0);
-  CHECK(farthest < 4.4);
-  CHECK(nav.stats().last_resort_stops == 0);
+  CHECK(r.farthest > 4.0);
+  CHECK(r.farthest < 4.4);
+  CHECK(r.stats.last_resort_stops == 0);
 }
 
 TEST_CASE("A touch stopped by what lies past the target's plane invalidates it, even before the body is past") {
@@ -474,24 +493,13 @@ TEST_CASE("A touch stopped by what lies past the target's plane invalidates it, 
   // of range the failure lies short of the plane and the touch is aborted, as it should be.)
   int short_of_plane = 0;
   for (const double range : {1.15, 1.2, 1.25, 1.5}) {
-    Navigator nav(testIntrinsics(), safeTestConfig(range));
-    nav.addDetections({paneAtX(4.0, -1.4, 1.4, 0.1, 2.5)});
-    Flight f(nav, {0.0, 0.0, 1.2});
-    bool dropped = false;
-    f.before_step = [&](Flight& g) {
-      dropped = dropped || g.nav.mode() == NavigatorMode::Touching;
-      if (!dropped) feedHallDepth(g);
-    };
-    double farthest = 0.0;
-    f.after_step = [&](Flight& g) { farthest = std::max(farthest, g.state.position.x()); };
-    nav.setGoal({8.0, 0.0, 1.2});
-    const bool touched = f.runUntil([](const Flight& g) { return !g.nav.stats().touches.empty(); }, 120.0);
-    INFO("range " << range << " m, farthest x = " << farthest << "; " << lastReasons(f, 12));
-    REQUIRE(touched);
-    CHECK(nav.stats().touches[0].outcome == TouchOutcome::Invalidated);
-    CHECK(nav.stats().last_resort_stops == 0);
-    CHECK(farthest < 4.4);
-    if (farthest < 4.0) ++short_of_plane;
+    const DropoutTouch r = touchWithDropout(range);
+    INFO("range " << range << " m, farthest x = " << r.farthest << "; " << r.reasons);
+    REQUIRE(r.touched);
+    CHECK(r.stats.touches[0].outcome == TouchOutcome::Invalidated);
+    CHECK(r.stats.last_resort_stops == 0);
+    CHECK(r.farthest < 4.4);
+    if (r.farthest < 4.0) ++short_of_plane;
   }
   CHECK(short_of_plane >= 1);  // the case this test is for: invalidated with the body short of the plane
 }

@@ -54,6 +54,14 @@ Eigen::Isometry3d cameraAlongX() {
   return T;
 }
 
+// Support image flagging the centre 20 x 20 px as glass without a plane, its frame `range` away [m].
+std::vector<float> centreSupport(const PinholeIntrinsics& k, float range) {
+  std::vector<float> support(static_cast<size_t>(k.width * k.height), 0.0f);
+  for (int v = k.height / 2 - 10; v < k.height / 2 + 10; ++v)
+    for (int u = k.width / 2 - 10; u < k.width / 2 + 10; ++u) support[static_cast<size_t>(v * k.width + u)] = range;
+  return support;
+}
+
 NavigatorConfig ruleConfig() {
   NavigatorConfig c = testConfig({Eigen::Vector3d(-3, -2, 0.05), Eigen::Vector3d(8, 2, 2.55)});
   c.safety.enabled = true;
@@ -129,9 +137,7 @@ TEST_CASE("Glass segmented without a plane is unresolved along its rays until a 
   // Depth 4 m everywhere (a wall seen through the glass); the centre 20 × 20 px is glass without a plane,
   // its frame's nearest point 2 m away: unresolved from 1 m (unresolved_near_fraction 0.5) to the wall.
   std::vector<float> depth(static_cast<size_t>(k.width * k.height), 4.0f);
-  std::vector<float> support(depth.size(), 0.0f);
-  for (int v = k.height / 2 - 10; v < k.height / 2 + 10; ++v)
-    for (int u = k.width / 2 - 10; u < k.width / 2 + 10; ++u) support[static_cast<size_t>(v * k.width + u)] = 2.0f;
+  const std::vector<float> support = centreSupport(k, 2.0f);
   const DepthImageView view = DepthImageView::fromFloat(depth.data(), k.width, k.height);
   rule.observeUnresolved(view, support.data(), k, T);
   CHECK(rule.unresolvedVoxelCount() > 0);
@@ -208,9 +214,7 @@ TEST_CASE("Touching known glass, what may stand behind it is exempt only while t
   const Eigen::Isometry3d T = cameraAlongX();
   // The centre 20 x 20 px glass without a plane, a wall 4 m away behind it, a known pane 2 m ahead.
   std::vector<float> depth(static_cast<size_t>(k.width * k.height), 4.0f);
-  std::vector<float> support(depth.size(), 0.0f);
-  for (int v = k.height / 2 - 10; v < k.height / 2 + 10; ++v)
-    for (int u = k.width / 2 - 10; u < k.width / 2 + 10; ++u) support[static_cast<size_t>(v * k.width + u)] = 2.0f;
+  const std::vector<float> support = centreSupport(k, 2.0f);
   const DepthImageView view = DepthImageView::fromFloat(depth.data(), k.width, k.height);
   CommittedSafety fresh(map, PlanningConfig{}, config);
   GlassSurface pane = paneAtX(kEye.x() + 2.0, -1.5, 1.5, 0.0, 3.0);
