@@ -221,7 +221,7 @@ struct Navigator::Impl {
   /// The committed-safe rule along the touch segment (its target exempt), every collision check.
   TouchStop monitorTouch(double t);
   /// Ends a touch whose backup is not verified. When the body is past the target's plane, or what failed
-  /// lies past it (the modules' tips, which lead the body, have crossed the plane without contact), the
+  /// lies past it and every module's tip (they lead the body) has crossed the plane without contact, the
   /// surface is open (invalidated, as at the end of the segment); otherwise the touch is aborted
   /// (unresolved).
   void stopTouch(double t, const VehicleState& state, const TouchStop& stop);

@@ -4,6 +4,8 @@
 #include "glassnav/error.hpp"
 #include "navigator_impl.hpp"
 
+#include <algorithm>
+
 namespace glassnav {
 
 void Navigator::Impl::record(TouchOutcome outcome, const Eigen::Vector3d& point, double t) {
@@ -110,10 +112,15 @@ void Navigator::Impl::stopTouch(double t, const VehicleState& state, const Touch
   const int id = touch.targetId();
   const std::string& why = stop.why;
   // The modules reach past the body, so a body centre beyond the plane has passed the aim point
-  // without contact: nothing is there. A failure past the plane is within the commit horizon and the
-  // braking distance at v_touch (centimetres) ahead of the body, so the tips are past the plane too.
+  // without contact: nothing is there. So has a touch stopped by what lies past the plane once every
+  // module's tip is past it too (the failure may lie farther ahead than the tips at a fast v_touch).
   const Plane plane = Plane::fromPointNormal(a.target, a.normal);
-  if (plane.signedDistance(state.position) < 0 || plane.signedDistance(stop.where) < 0) {
+  const Eigen::Isometry3d T_world_body = TouchActionPlanner::bodyPose(state.position, state.yaw);
+  const std::vector<Eigen::Vector3d>& tips = config.contact.tips;
+  const bool tips_past = !tips.empty() && std::all_of(tips.begin(), tips.end(), [&](const Eigen::Vector3d& tip) {
+    return plane.signedDistance(T_world_body * tip) < 0;
+  });
+  if (plane.signedDistance(state.position) < 0 || (plane.signedDistance(stop.where) < 0 && tips_past)) {
     finishTouchWithoutContact(t, state,
                               detail::concat("touch of surface ", id, " stopped: ", why,
                                              "; past its plane without contact: invalidated"));

@@ -449,8 +449,10 @@ struct DropoutTouch {
   std::string reasons;
 };
 
-DropoutTouch touchWithDropout(double range) {
-  Navigator nav(testIntrinsics(), safeTestConfig(range));
+DropoutTouch touchWithDropout(double range, double touch_velocity = 0.2) {
+  NavigatorConfig config = safeTestConfig(range);
+  config.planning.touch.touch_velocity = touch_velocity;
+  Navigator nav(testIntrinsics(), config);
   nav.addDetections({paneAtX(4.0, -1.4, 1.4, 0.1, 2.5)});
   Flight f(nav, {0.0, 0.0, 1.2});
   bool dropped = false;
@@ -502,4 +504,19 @@ TEST_CASE("A touch stopped by what lies past the target's plane invalidates it, 
     if (r.farthest < 4.0) ++short_of_plane;
   }
   CHECK(short_of_plane >= 1);  // the case this test is for: invalidated with the body short of the plane
+}
+
+TEST_CASE("A fast touch stopped by what lies past the plane is invalidated only once the modules' tips are past it") {
+  // At v_touch = 1 m/s the braking candidates reach far ahead of the modules' tips (0.35 m ahead of the
+  // body): a failure past the plane alone does not show that the tips found nothing there. Here every
+  // touch stops with the body about 0.6-0.8 m short of the plane, so every one must end aborted.
+  const double tip_lead = ContactGeometryConfig{}.tips.front().x();
+  for (const double range : {1.15, 1.25, 1.5}) {
+    const DropoutTouch r = touchWithDropout(range, 1.0);
+    INFO("range " << range << " m, farthest x = " << r.farthest << "; " << r.reasons);
+    REQUIRE(r.touched);
+    CHECK(r.stats.last_resort_stops == 0);
+    CHECK(r.farthest + tip_lead < 4.0);
+    CHECK(r.stats.touches[0].outcome == TouchOutcome::Aborted);
+  }
 }
