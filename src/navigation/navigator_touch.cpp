@@ -4,8 +4,6 @@
 #include "glassnav/error.hpp"
 #include "navigator_impl.hpp"
 
-#include <algorithm>
-
 namespace glassnav {
 
 void Navigator::Impl::record(TouchOutcome outcome, const Eigen::Vector3d& point, double t) {
@@ -116,10 +114,9 @@ void Navigator::Impl::stopTouch(double t, const VehicleState& state, const Touch
   // module's tip is past it too (the failure may lie farther ahead than the tips at a fast v_touch).
   const Plane plane = Plane::fromPointNormal(a.target, a.normal);
   const Eigen::Isometry3d T_world_body = TouchActionPlanner::bodyPose(state.position, state.yaw);
-  const std::vector<Eigen::Vector3d>& tips = config.contact.tips;
-  const bool tips_past = !tips.empty() && std::all_of(tips.begin(), tips.end(), [&](const Eigen::Vector3d& tip) {
-    return plane.signedDistance(T_world_body * tip) < 0;
-  });
+  bool tips_past = true;  // the config has at least one module (ContactGeometryConfig::validate)
+  for (int m = 0; m < contact.modules(); ++m)
+    tips_past = tips_past && plane.signedDistance(contact.contactPoint(T_world_body, m)) < 0;
   if (plane.signedDistance(state.position) < 0 || (plane.signedDistance(stop.where) < 0 && tips_past)) {
     finishTouchWithoutContact(t, state,
                               detail::concat("touch of surface ", id, " stopped: ", why,
