@@ -220,4 +220,19 @@ PlaneFit fitRingPlane(const std::vector<Eigen::Vector3d>& points, RansacConfig r
   return fitPlaneRansac(points, ransac);
 }
 
+SideShares sideShares(const std::vector<Eigen::Vector3d>& points, const Plane& plane, double threshold) {
+  SideShares out;
+  if (points.empty()) return out;
+  const double side = plane.offset >= 0 ? 1.0 : -1.0;  // the camera (origin) is at distance `offset`
+  int front = 0, behind = 0;
+  for (const auto& p : points) {
+    const double d = side * plane.signedDistance(p);
+    front += d > threshold;
+    behind += d < -threshold;
+  }
+  out.front = static_cast<double>(front) / static_cast<double>(points.size());
+  out.behind = static_cast<double>(behind) / static_cast<double>(points.size());
+  return out;
+}
+
 }  // namespace glassnav::perception_detail

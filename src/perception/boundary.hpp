@@ -63,6 +63,13 @@ double medianDepth(const std::vector<Eigen::Vector3d>& points);
 /// RANSAC on ring points with the inlier threshold base + quadratic·z̄² (z̄ the median depth).
 PlaneFit fitRingPlane(const std::vector<Eigen::Vector3d>& points, RansacConfig ransac, double quadratic);
 
+/// Shares of `points` (camera frame) beyond `threshold` of `plane` on the camera's side and on the far side.
+struct SideShares {
+  double front = 0.0;   ///< nearer the camera than the plane [-]
+  double behind = 0.0;  ///< farther [-]
+};
+SideShares sideShares(const std::vector<Eigen::Vector3d>& points, const Plane& plane, double threshold);
+
 /// Valid depth inside a mask measured against a plane.
 struct InteriorDepth {
   int valid = 0;     ///< sampled mask pixels with valid depth [-]

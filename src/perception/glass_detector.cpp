@@ -55,6 +55,8 @@ void GlassDetectorConfig::validate() const {
           border_strip_jump, "must be >= 0 m");
   require(std::isfinite(border_strip_jump_rel) && border_strip_jump_rel >= 0,
           "GlassDetectorConfig.border_strip_jump_rel", border_strip_jump_rel, "must be >= 0");
+  require(split_ring_share >= 0 && split_ring_share <= 1, "GlassDetectorConfig.split_ring_share",
+          split_ring_share, "must be in [0, 1]");
   require(max_rim_trim >= 0 && max_rim_trim <= 256, "GlassDetectorConfig.max_rim_trim", max_rim_trim,
           "must be in [0, 256] px");
   require(max_interior_points >= min_interior_points, "GlassDetectorConfig.max_interior_points",
@@ -177,10 +179,13 @@ struct DetectionContext {
   const Eigen::Isometry3d& T_world_camera;
   const Eigen::Matrix3d& R;  // T_world_camera.linear()
   double cos_grazing;
+  std::size_t& split_rings;  // GlassDetectorStats::split_rings
 };
 
-// The ring's plane, with enough well-spread support.
-std::optional<Rejection> fitRing(const Ring& ring, const GlassDetectorConfig& c, PlaneFit& fit) {
+// The ring's plane, with enough well-spread support, and not a plane between the frame and what the
+// ring sees through the glass (GlassDetectorConfig::split_ring_share).
+std::optional<Rejection> fitRing(const Ring& ring, const GlassDetectorConfig& c, PlaneFit& fit,
+                                 std::size_t& split_rings) {
   if (static_cast<int>(ring.points.size()) < c.min_boundary_points)
     return Rejection{DetectionRejection::TooFewBoundaryPoints,
                      detail::concat(ring.points.size(), " boundary points with valid depth of ",
@@ -191,6 +196,18 @@ std::optional<Rejection> fitRing(const Ring& ring, const GlassDetectorConfig& c,
   if (fit.inlier_ratio < c.min_inlier_ratio)
     return Rejection{DetectionRejection::LowInlierRatio,
                      detail::concat("inlier ratio ", fit.inlier_ratio, " (< ", c.min_inlier_ratio, ")")};
+  if (c.split_ring_share < 1.0) {
+    const double z = medianDepth(ring.points);
+    const double threshold = c.ransac.inlier_threshold + c.inlier_threshold_quadratic * z * z;
+    const SideShares off = sideShares(ring.points, fit.plane, threshold);
+    if (off.front > c.split_ring_share && off.behind > c.split_ring_share) {
+      ++split_rings;
+      return Rejection{DetectionRejection::LowInlierRatio,
+                       detail::concat("split ring: ", off.front, " of it in front of its plane and ", off.behind,
+                                      " behind (> ", c.split_ring_share,
+                                      " each), a plane between the frame and what is seen through the glass")};
+    }
+  }
   const double spread = supportSpread(ring.points, fit.inliers);
   if (spread < c.min_support_spread)
     return Rejection{DetectionRejection::NarrowSupport,
@@ -205,7 +222,7 @@ std::optional<Rejection> fitBoundaryPlane(const GlassInstance& inst, const cv::R
   const GlassDetectorConfig& c = ctx.config;
   ring = maskRing(inst.mask, box, c.ring_width, ctx.view, ctx.intrinsics, others, c.max_boundary_points,
                   c.border_strip_jump, c.border_strip_jump_rel);
-  std::optional<Rejection> why = fitRing(ring, c, fit);
+  std::optional<Rejection> why = fitRing(ring, c, fit, ctx.split_rings);
   if (why) why->nearest_support = nearestRange(ring);
   return why;
 }
@@ -331,7 +348,8 @@ FrameDetections GlassDetector::detectScaled(const cv::Mat& depth, double depth_s
   ++stats_.frames;
   const DepthView view{depth, depth_scale, config_.min_depth, config_.max_depth};
   const Eigen::Matrix3d R = T_world_camera.linear();
-  const DetectionContext ctx{view, intrinsics_, config_, T_world_camera, R, std::cos(config_.max_view_angle)};
+  const DetectionContext ctx{
+      view, intrinsics_, config_, T_world_camera, R, std::cos(config_.max_view_angle), stats_.split_rings};
 
   FrameDetections out;
   for (size_t i = 0; i < instances.size(); ++i) {

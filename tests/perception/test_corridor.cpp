@@ -22,8 +22,11 @@ TEST_CASE("corridor: every pane becomes one accurate surface from the given mask
   MaskSegmenter seg;
   CorridorRun run = runCorridor(corridorPoses(), [&](const RgbdFrame& f) { return seg.segment(f); });
   REQUIRE(run.truth.size() == 5);
-  std::printf("corridor (given masks): %zu detections, %zu rim-trimmed (%zu px)\n", run.detector_stats.accepted,
-              run.detector_stats.rim_trimmed, run.detector_stats.rim_trimmed_pixels);
+  std::printf("corridor (given masks): %zu detections, %zu rim-trimmed (%zu px), %zu split rings\n",
+              run.detector_stats.accepted, run.detector_stats.rim_trimmed, run.detector_stats.rim_trimmed_pixels,
+              run.detector_stats.split_rings);
+  // Exact masks: the ring holds the frame and the wall round it, nothing seen through the glass.
+  CHECK(run.detector_stats.split_rings == 0);
   std::vector<int> surfaces_per_pane(run.truth.size(), 0);
   for (const auto& s : run.map.surfaces()) {
     const int k = matchPane(s, run.truth);

@@ -406,6 +406,9 @@ TEST_CASE("detector: solid-surface fields are validated") {
   c.max_interior_points = 10;
   CHECK_THROWS_WITH(c.validate(),
                     "GlassDetectorConfig.max_interior_points must be >= min_interior_points (got 10)");
+  c = {};
+  c.split_ring_share = -0.1;
+  CHECK_THROWS_WITH(c.validate(), "GlassDetectorConfig.split_ring_share must be in [0, 1] (got -0.1)");
 }
 
 TEST_CASE("detector: a mask grown onto the frame is trimmed back to the glass") {

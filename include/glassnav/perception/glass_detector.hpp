@@ -44,6 +44,13 @@ struct GlassDetectorConfig {
   /// inlier_threshold + inlier_threshold_quadratic·z̄², because stereo depth noise grows with z².
   RansacConfig ransac;
   double inlier_threshold_quadratic = 0.004;           ///< growth of the inlier threshold with z̄² [1/m]
+  /// Split ring (beyond the paper): a ring that lies partly inside the glass (a mask shrunk by a few
+  /// pixels) also holds what is seen through it, behind the frame, where a loose threshold at range fits
+  /// a plane between the two, with ring on both sides of it. More than this share of the ring in front of
+  /// π_i and more than this share behind it (beyond the inlier threshold): rejected as low_inlier_ratio,
+  /// the ring is not one plane. One side alone is no sign: a recessed frame has the wall face in front,
+  /// an occluder stands in front, a pane shows the room behind. 1 turns it off [-].
+  double split_ring_share = 0.02;
   OutlineSource outline = OutlineSource::MaskOutline;  ///< frame-width compensation, see OutlineSource
   double cloud_resolution = 0.1;                       ///< spacing of C_i (the map resolution) [m]
   // No depth_scale here: 16-bit depth carries its own (RgbdFrame::depth_scale, or the argument of
@@ -125,6 +132,7 @@ struct GlassDetectorStats {
   std::size_t truncated = 0;  ///< of which partial views (mask on the image border) [-]
   std::size_t rim_trimmed = 0;         ///< accepted detections whose mask lost a solid rim [-]
   std::size_t rim_trimmed_pixels = 0;  ///< mask pixels those trims removed [-]
+  std::size_t split_rings = 0;  ///< of the low_inlier_ratio rejections, split rings (split_ring_share) [-]
   std::array<std::size_t, kDetectionRejectionCount> rejected{};  ///< by DetectionRejection [-]
   std::size_t rejectedTotal() const;
 };
