@@ -287,10 +287,12 @@ class TimeScaler {
     record(1.0, unit);
     // A hair above the prediction so that round-off cannot leave it just above the limit.
     const double predicted = unit.alpha * (1 + 1e-6);
-    if (std::abs(predicted - 1.0) > 1e-6) record(predicted, evaluate(predicted));
+    if (std::abs(predicted - 1.0) > 1e-6 && predicted <= config_.max_time_scale)
+      record(predicted, evaluate(predicted));
     const int budget = config_.max_scaling_iterations;
-    while (hi_ == 0.0 && iterations_ < budget) {
-      const double s = std::max(2.0 * std::max(lo_, 1.0), lo_ * unit.alpha);
+    const double max_scale = config_.max_time_scale;
+    while (hi_ == 0.0 && iterations_ < budget && lo_ < max_scale) {
+      const double s = std::min(max_scale, std::max(2.0 * std::max(lo_, 1.0), lo_ * unit.alpha));
       record(s, evaluate(s));
     }
     if (hi_ > 0.0 && lo_ == 0.0) {
@@ -306,6 +308,7 @@ class TimeScaler {
   }
 
   int iterations() const { return iterations_; }
+  bool reachedMaxScale() const { return lo_ >= config_.max_time_scale; }
 
  private:
   Trial evaluate(double scale) {
@@ -374,7 +377,11 @@ TrajectoryResult generateTrajectory(const std::vector<Eigen::Vector3d>& waypoint
   r.scaling_iterations = scaler.iterations();
   if (!best) {
     r.message = detail::concat("time scaling found no duration scale meeting the limits in ",
-                               r.scaling_iterations, " trials");
+                               r.scaling_iterations, " trials",
+                               scaler.reachedMaxScale()
+                                   ? detail::concat(" (up to TimeAllocationConfig.max_time_scale = ",
+                                                    config.max_time_scale, ")")
+                                   : std::string());
     return r;
   }
   r.trajectory = std::move(best->traj);

@@ -192,3 +192,24 @@ TEST_CASE("Time allocation: repeated waypoints are merged, a single point is a h
   CHECK(hover.trajectory.maxVelocity() < 1e-12);
   CHECK(hover.trajectory.position(0.01).isApprox(Eigen::Vector3d(1, 1, 1)));
 }
+
+TEST_CASE("Time allocation: a start at the speed limit that no scale can fix fails in bounded time") {
+  // Cruising at 0.996 m/s (v_m = 1) into a turn: every slower copy still overshoots v_m leaving the
+  // start, so the scale bracket never closes. Before max_time_scale the durations doubled 30 times and
+  // the sampled check allocated gigabytes.
+  const std::vector<Eigen::Vector3d> w{{5.5010718603926998, 3.7944862644129858, 6.4818387330897034},
+                                       {2.1563797098665889, 1.0705425124569279, 0.81644698587256881},
+                                       {4.6895815631249569, 2.940205540295334, 3.211956353774172},
+                                       {7.6319513544067963, 5.3379089224036136, 3.6253613304599406}};
+  EndpointDerivatives start;
+  start.velocity = {-0.1205125479561775, 0.58763940326900732, -0.79220050294080924};
+  start.acceleration = {-0.070443468199714809, 0.17897208967122147, -0.15721768496458371};
+  const TrajectoryResult r = generateTrajectory(w, start, {}, DynamicLimits{});
+  CHECK_FALSE(r.ok());
+  CHECK(r.status == PlanStatus::Infeasible);
+  CHECK(r.message.find("max_time_scale = 1000") != std::string::npos);
+  CHECK(r.scaling_iterations <= TimeAllocationConfig{}.max_scaling_iterations);
+  TimeAllocationConfig bad;
+  bad.max_time_scale = 1.0;
+  CHECK_THROWS_WITH(bad.validate(), "TimeAllocationConfig.max_time_scale must be finite and > 1 (got 1)");
+}

@@ -54,6 +54,10 @@ struct TimeAllocationConfig {
   double check_interval = 0.02;         ///< sampling interval of the final limit check (peaks refined) [s]
   double min_segment_duration = 0.05;   ///< no segment is shorter than this [s]
   int max_scaling_iterations = 30;      ///< trial solves of the final limit check and time scaling [-]
+  /// The time scaling gives up beyond this factor on the refined durations: a start already at the
+  /// limits (cruising at v_m) can make every scale infeasible, and the bracketing would otherwise grow
+  /// the durations without bound, and the sampled check with them [-].
+  double max_time_scale = 1000.0;
   /// The trapezoidal start slows to v_m·(1 + cos θ)/2 at a turn of θ between legs, but not below this
   /// fraction of v_m: a polynomial through a sharp turn still moves, and a stop there would cost a
   /// full deceleration and acceleration [-].

@@ -322,7 +322,9 @@ inline double MinSnapTrajectory::maxNorm(int order, double interval) const {
   std::vector<double> values;
   for (size_t i = 0; i < segments_.size(); ++i) {
     const double t = segments_[i].duration;
-    const int n = std::max(2, static_cast<int>(std::ceil(t / interval)));
+    // At most a million samples a segment: memory and time stay bounded for any duration, and the
+    // golden-section refinement below still finds a peak between samples.
+    const int n = static_cast<int>(std::clamp(std::ceil(t / interval), 2.0, 1e6));
     // Derivative coefficients once per segment, then Horner per sample.
     Eigen::Matrix<double, 3, 8> d = Eigen::Matrix<double, 3, 8>::Zero();
     for (int k = order; k < detail::kOrder; ++k)

@@ -66,6 +66,8 @@ inline void TimeAllocationConfig::validate() const {
           min_segment_duration, "must be finite and > 0 s");
   require(max_scaling_iterations >= 1, "TimeAllocationConfig.max_scaling_iterations", max_scaling_iterations,
           "must be >= 1");
+  require(std::isfinite(max_time_scale) && max_time_scale > 1, "TimeAllocationConfig.max_time_scale",
+          max_time_scale, "must be finite and > 1");
   require(std::isfinite(corner_speed_fraction) && corner_speed_fraction > 0 && corner_speed_fraction <= 1,
           "TimeAllocationConfig.corner_speed_fraction", corner_speed_fraction, "must be in (0, 1]");
   require(detail::positive(refine_log_range), "TimeAllocationConfig.refine_log_range", refine_log_range,
