@@ -69,6 +69,8 @@ struct Refinement {
   const TimeAllocationConfig* config;
   int evaluations = 0;
   std::vector<double> durations;
+  MinSnapTrajectory trajectory;  // of the last evaluation; its memory and the workspace are reused
+  MinSnapWorkspace workspace;
 };
 
 // Refinement parameters: per input leg one log-scale for its first piece, one for its interior pieces
@@ -108,7 +110,8 @@ double refinementObjective(unsigned n, const double* x, double* grad, void* data
       r.durations[i] = std::max(r.config->min_segment_duration, (*r.initial)[i] * std::exp(x[(*r.group)[i]]));
       total += r.durations[i];
     }
-    const MinSnapTrajectory traj = MinSnapTrajectory::solve(*r.waypoints, r.durations, r.start, r.end);
+    MinSnapTrajectory& traj = r.trajectory;
+    MinSnapTrajectory::solve(*r.waypoints, r.durations, r.start, r.end, traj, r.workspace);
     const double s = feasibilityScale(samplePeaks(traj, r.config->refine_samples_per_segment, 0.0), r.limits);
     // Cost of the same shape scaled onto its limits: snap ∝ s⁻⁷, time ∝ s.
     return traj.snapCost() * std::pow(s, -7) + r.config->time_weight * s * total;
@@ -125,7 +128,7 @@ int refine(const std::vector<Eigen::Vector3d>& waypoints, const std::vector<int>
   const std::vector<int> group = parameterGroups(leg_of_segment, &count);
   const unsigned n = static_cast<unsigned>(count);
   const std::vector<double> initial = durations;
-  Refinement data{&waypoints, &initial, &group, start, end, limits, &config, 0, durations};
+  Refinement data{&waypoints, &initial, &group, start, end, limits, &config, 0, durations, {}, {}};
   // BOBYQA (a bound-constrained quadratic model) converges in far fewer evaluations than simplex methods
   // here; it needs at least two parameters.
   nlopt_opt opt = nlopt_create(n >= 2 ? NLOPT_LN_BOBYQA : NLOPT_LN_SBPLX, n);

@@ -161,6 +161,31 @@ TEST_CASE("MinSnapTrajectory: constant velocity line is reproduced with zero sna
 }
 
 TEST_CASE(
+    "MinSnapTrajectory: solve into a reused trajectory and workspace is bit-identical, any size order") {
+  std::mt19937_64 rng(7);
+  MinSnapTrajectory out;
+  MinSnapWorkspace workspace;
+  out.setYaw(YawProfile::constant(0.5, 1.0));
+  for (int segments : {5, 1, 12, 12, 3, 30}) {
+    const auto p = randomProblem(rng, segments);
+    const auto fresh = MinSnapTrajectory::solve(p.waypoints, p.durations, p.start, p.end);
+    MinSnapTrajectory::solve(p.waypoints, p.durations, p.start, p.end, out, workspace);
+    REQUIRE(out.segments().size() == fresh.segments().size());
+    CHECK_FALSE(out.yawProfile().has_value());
+    CHECK(out.duration() == fresh.duration());
+    for (size_t i = 0; i < fresh.segments().size(); ++i) {
+      CHECK(out.segments()[i].duration == fresh.segments()[i].duration);
+      CHECK(out.segments()[i].coefficients == fresh.segments()[i].coefficients);
+      CHECK(out.segmentStart(i) == fresh.segmentStart(i));
+    }
+  }
+  const auto p = randomProblem(rng, 4);
+  std::vector<double> bad = p.durations;
+  bad[2] = -1.0;
+  CHECK_THROWS_AS(MinSnapTrajectory::solve(p.waypoints, bad, p.start, p.end, out, workspace), Error);
+}
+
+TEST_CASE(
     "MinSnapTrajectory: unit Hermite snap matrix is symmetric positive semidefinite with cubic null space") {
   const auto& h = detail::unitHermiteSnapCost();
   CHECK((h - h.transpose()).norm() < 1e-9);

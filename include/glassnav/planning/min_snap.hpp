@@ -27,6 +27,14 @@ struct PolynomialSegment {
   Eigen::Matrix<double, 3, 8> coefficients = Eigen::Matrix<double, 3, 8>::Zero();  ///< rows x, y, z [m/s^k]
 };
 
+/// Scratch memory of MinSnapTrajectory::solve: kept across the solves of one problem size (an
+/// optimiser's evaluations), it lets them allocate nothing. Holds no state between calls.
+class MinSnapWorkspace {
+  friend class MinSnapTrajectory;
+  std::vector<double> band_;                                            // the banded system
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> unknowns_;  // right-hand sides, then solution
+};
+
 /// A piecewise polynomial position trajectory, with an optional yaw profile.
 class MinSnapTrajectory {
  public:
@@ -41,6 +49,11 @@ class MinSnapTrajectory {
   static MinSnapTrajectory solve(const std::vector<Eigen::Vector3d>& waypoints,
                                  const std::vector<double>& durations, const EndpointDerivatives& start = {},
                                  const EndpointDerivatives& end = {});
+  /// The same solve into `out`, reusing its memory and `workspace`'s (bit-identical to the above; `out`
+  /// loses its yaw profile, and is unspecified when this throws).
+  static void solve(const std::vector<Eigen::Vector3d>& waypoints, const std::vector<double>& durations,
+                    const EndpointDerivatives& start, const EndpointDerivatives& end, MinSnapTrajectory& out,
+                    MinSnapWorkspace& workspace);
 
   /// A straight segment from `from` at constant velocity `velocity` for `duration` [s].
   static MinSnapTrajectory constantVelocity(const Eigen::Vector3d& from, const Eigen::Vector3d& velocity,
@@ -82,6 +95,7 @@ class MinSnapTrajectory {
   std::vector<double> starts_;
   double total_duration_ = 0.0;
   std::optional<YawProfile> yaw_;
+  void index();  // starts_ and total_duration_ from segments_, which it checks
   double maxNorm(int order, double interval) const;
 };
 

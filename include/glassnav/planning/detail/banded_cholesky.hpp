@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 namespace glassnav::detail {
@@ -26,6 +27,11 @@ class BandedCholesky {
 
   /// n×n matrix (n = 3·(segments − 1) + 2) with the min-snap layout, all zero.
   explicit BandedCholesky(int n) : n_(n), band_(static_cast<size_t>(n) * kWidth, 0.0) {}
+  /// The same, in `storage`'s memory (moved in, zeroed; release() hands it back for the next solve).
+  BandedCholesky(int n, std::vector<double>&& storage) : n_(n), band_(std::move(storage)) {
+    band_.assign(static_cast<size_t>(n) * kWidth, 0.0);
+  }
+  std::vector<double> release() && { return std::move(band_); }
 
   /// Entry (i, j) of the lower triangle (j ≤ i, i − j ≤ 5).
   double& at(int i, int j) { return band_[static_cast<size_t>(i) * kWidth + (i - j)]; }

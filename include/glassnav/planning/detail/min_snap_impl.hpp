@@ -61,6 +61,12 @@ inline const Eigen::Matrix<double, 8, 8>& unitHermiteSnapCost() {
 
 inline MinSnapTrajectory::MinSnapTrajectory(std::vector<PolynomialSegment> segments)
     : segments_(std::move(segments)) {
+  index();
+}
+
+inline void MinSnapTrajectory::index() {
+  starts_.clear();
+  total_duration_ = 0.0;
   starts_.reserve(segments_.size());
   for (size_t i = 0; i < segments_.size(); ++i) {
     const double t = segments_[i].duration;
@@ -200,10 +206,10 @@ inline Eigen::Matrix<double, 8, 3> scaledEnds(const SnapProblem& p, int i, const
 // Coefficients of segment i from its solved end derivatives: in τ = t / T they are H⁻¹ x, whose
 // first four are x over k! exactly (so p(0) is the waypoint to the last bit rather than up to the
 // round-off of the inverse); only the last four need the product. Then c_k = (·) / T^k.
-inline PolynomialSegment segmentFrom(const SnapProblem& p, int i, const SegmentScale& s, const SnapRhs& rhs) {
+inline void segmentFrom(const SnapProblem& p, int i, const SegmentScale& s, const SnapRhs& rhs,
+                        PolynomialSegment& out) {
   const Eigen::Matrix<double, 8, 3> x = scaledEnds(p, i, s, rhs);
   const Eigen::Matrix<double, 4, 3> high = detail::unitHermiteInverse().bottomRows<4>().lazyProduct(x);
-  PolynomialSegment out;
   out.duration = s.t;
   auto& c = out.coefficients;
   c.col(0) = x.row(0).transpose();               // /0! /T⁰
@@ -211,7 +217,6 @@ inline PolynomialSegment segmentFrom(const SnapProblem& p, int i, const SegmentS
   c.col(2) = (0.5 * x.row(2).transpose()) / s.power[2];
   c.col(3) = (x.row(3).transpose() / 6.0) / s.power[3];
   for (int k = 4; k < kOrder; ++k) c.col(k) = high.row(k - 4).transpose() / s.power[k];
-  return out;
 }
 
 }  // namespace detail
@@ -220,30 +225,41 @@ inline MinSnapTrajectory MinSnapTrajectory::solve(const std::vector<Eigen::Vecto
                                                   const std::vector<double>& durations,
                                                   const EndpointDerivatives& start,
                                                   const EndpointDerivatives& end) {
+  MinSnapTrajectory out;
+  MinSnapWorkspace workspace;
+  solve(waypoints, durations, start, end, out, workspace);
+  return out;
+}
+
+inline void MinSnapTrajectory::solve(const std::vector<Eigen::Vector3d>& waypoints,
+                                     const std::vector<double>& durations, const EndpointDerivatives& start,
+                                     const EndpointDerivatives& end, MinSnapTrajectory& out,
+                                     MinSnapWorkspace& workspace) {
   detail::checkSolveInput(waypoints, durations, start, end);
   const int m = static_cast<int>(durations.size());
   const detail::SnapProblem problem{waypoints, durations, start, end, m};
   const int n = 3 * (m - 1) + 2;
-  detail::SnapSystem system(n);
-  detail::SnapRhs rhs = detail::SnapRhs::Zero(n, 3);
-  std::vector<detail::SegmentScale> scales;
-  scales.reserve(m);
+  detail::SnapSystem system(n, std::move(workspace.band_));
+  detail::SnapRhs& rhs = workspace.unknowns_;
+  rhs.setZero(n, 3);
   for (int i = 0; i < m; ++i) {
-    scales.emplace_back(durations[i]);
-    const Eigen::Matrix<double, 8, 8> h = scales.back().cost();
+    const Eigen::Matrix<double, 8, 8> h = detail::SegmentScale(durations[i]).cost();
     if (i > 0 && i + 1 < m)
       detail::addInteriorSegment(problem, i, h, system, rhs);
     else
       detail::addSegment(problem, i, h, system, rhs);
   }
-  if (!system.factor())
+  const bool factored = system.factor();
+  if (factored) system.solve(rhs);
+  workspace.band_ = std::move(system).release();
+  if (!factored)
     fail("MinSnapTrajectory::solve: the snap system is not positive definite (durations too extreme?)");
-  system.solve(rhs);
 
-  std::vector<PolynomialSegment> segments;
-  segments.reserve(m);
-  for (int i = 0; i < m; ++i) segments.push_back(detail::segmentFrom(problem, i, scales[i], rhs));
-  return MinSnapTrajectory(std::move(segments));
+  out.segments_.resize(static_cast<size_t>(m));
+  for (int i = 0; i < m; ++i)  // the scale again rather than stored: the same products, no allocation
+    detail::segmentFrom(problem, i, detail::SegmentScale(durations[i]), rhs, out.segments_[i]);
+  out.yaw_.reset();
+  out.index();
 }
 
 inline MinSnapTrajectory MinSnapTrajectory::constantVelocity(const Eigen::Vector3d& from,
