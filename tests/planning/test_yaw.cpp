@@ -3,6 +3,10 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 using namespace glassnav;
 
 TEST_CASE("wrapAngle maps angles to the half-open interval from -pi to pi") {
@@ -58,4 +62,26 @@ TEST_CASE("YawProfile: constant profile and interpolation") {
   CHECK(p.maxAcceleration() == Approx(2.0));
   CHECK(p.yaw(10.0) == Approx(1.5));
   CHECK_THROWS_WITH(YawProfile(0.0, {0.0}), Catch::Contains("interval must be finite and > 0 s (got 0)"));
+}
+
+TEST_CASE("wrapAngle: inside [-pi, pi] the angle itself, as the remainder gives it") {
+  for (double a : {0.0, -0.0, 1e-300, -1.0, 2.5, M_PI, -M_PI, std::nextafter(M_PI, 0.0), 3.2, -7.0, 1e6})
+    CHECK(wrapAngle(a) == (std::remainder(a, 2.0 * M_PI) <= -M_PI ? std::remainder(a, 2.0 * M_PI) + 2.0 * M_PI
+                                                                  : std::remainder(a, 2.0 * M_PI)));
+}
+
+TEST_CASE("planYaw's velocity cursor equals MinSnapTrajectory::velocity to the bit for rising times") {
+  const auto r = generateTrajectory({{0, 0, 1}, {4, 0, 1}, {4, 4, 1}, {0, 5, 2}}, {}, {}, DynamicLimits{});
+  REQUIRE(r.ok());
+  detail::VelocityCursor cursor(r.trajectory);
+  const double total = r.trajectory.duration();
+  std::vector<double> times{-1.0, 0.0};
+  for (size_t i = 1; i < r.trajectory.segments().size(); ++i) times.push_back(r.trajectory.segmentStart(i));
+  for (double t = 0.0; t < total; t += 0.0137) times.push_back(t);
+  times.insert(times.end(), {total, total + 1.0});
+  std::sort(times.begin(), times.end());
+  for (double t : times) {
+    INFO("t = " << t);
+    CHECK(cursor(t) == r.trajectory.velocity(t));
+  }
 }

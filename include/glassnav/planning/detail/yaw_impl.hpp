@@ -13,7 +13,8 @@
 namespace glassnav {
 
 inline double wrapAngle(double angle) {
-  double a = std::remainder(angle, 2.0 * M_PI);
+  // Within [−π, π] the remainder is the angle itself (quotient 0, ties to even): skip the libm call.
+  double a = std::abs(angle) <= M_PI ? angle : std::remainder(angle, 2.0 * M_PI);
   if (a <= -M_PI) a += 2.0 * M_PI;
   return a;
 }
@@ -71,6 +72,36 @@ inline double turnTime(double e, double rate, double accel) {
   return e <= rate * rate / accel ? 2.0 * std::sqrt(e / accel) : e / rate + rate / accel;
 }
 
+// trajectory.velocity(t) for t that never decrease: the segment found by stepping on from the last one
+// rather than by bisection, the same local time and the same Horner sums (k·c_k is what
+// fallingFactorial(k, 1)·c_k computes), so the same bits.
+class VelocityCursor {
+ public:
+  explicit VelocityCursor(const MinSnapTrajectory& trajectory) : traj_(trajectory) {}
+  Eigen::Vector3d operator()(double t) {
+    const auto& segments = traj_.segments();
+    size_t i = 0;
+    double tl = 0.0;
+    if (t >= traj_.duration()) {  // as locate(): the end of the last segment
+      i = segments.size() - 1;
+      tl = segments.back().duration;
+    } else if (t > 0) {
+      // locate() takes the last segment starting at or before t.
+      while (i_ + 1 < segments.size() && traj_.segmentStart(i_ + 1) <= t) ++i_;
+      i = i_;
+      tl = std::min(t - traj_.segmentStart(i), segments[i].duration);
+    }
+    const auto& c = segments[i].coefficients;
+    Eigen::Vector3d r = Eigen::Vector3d::Zero();
+    for (int k = kOrder - 1; k >= 1; --k) r = r * tl + static_cast<double>(k) * c.col(k);
+    return r;
+  }
+
+ private:
+  const MinSnapTrajectory& traj_;
+  size_t i_ = 0;
+};
+
 }  // namespace detail
 
 inline YawProfile planYaw(const MinSnapTrajectory& trajectory, double start_yaw, double start_rate,
@@ -87,14 +118,17 @@ inline YawProfile planYaw(const MinSnapTrajectory& trajectory, double start_yaw,
   const int extra_max =
       final_yaw ? static_cast<int>(std::ceil((2.0 * M_PI / w_max + 2.0 * w_max / a_max) / dt)) : 0;
 
-  std::vector<double> yaw{start_yaw};
+  std::vector<double> yaw;
+  yaw.reserve(static_cast<size_t>(n + extra_max) + 1);
+  yaw.push_back(start_yaw);
   double rate = std::clamp(start_rate, -w_max, w_max);
   double heading = start_yaw;
+  detail::VelocityCursor velocity(trajectory);
   for (int k = 0; k < n + extra_max; ++k) {
     const double t = std::min(total, k * dt);
     const double y = yaw.back();
     if (!trajectory.empty() && k < n) {
-      const Eigen::Vector3d v = trajectory.velocity(t);
+      const Eigen::Vector3d v = velocity(t);
       if (std::hypot(v.x(), v.y()) > config.heading_min_speed) heading = std::atan2(v.y(), v.x());
     }
     double desired = heading;
