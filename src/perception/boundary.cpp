@@ -214,9 +214,13 @@ double medianDepth(const std::vector<Eigen::Vector3d>& points) {
   return *mid;
 }
 
-PlaneFit fitRingPlane(const std::vector<Eigen::Vector3d>& points, RansacConfig ransac, double quadratic) {
+double ringThreshold(const std::vector<Eigen::Vector3d>& points, double base, double quadratic) {
   const double z = medianDepth(points);
-  ransac.inlier_threshold += quadratic * z * z;
+  return base + quadratic * z * z;
+}
+
+PlaneFit fitRingPlane(const std::vector<Eigen::Vector3d>& points, RansacConfig ransac, double quadratic) {
+  ransac.inlier_threshold = ringThreshold(points, ransac.inlier_threshold, quadratic);
   return fitPlaneRansac(points, ransac);
 }
 

@@ -60,7 +60,10 @@ std::vector<Eigen::Vector2d> maskOutlineHull(const cv::Mat& mask, const cv::Rect
 /// Median of the points' z (depth) [m]; 0 for no points.
 double medianDepth(const std::vector<Eigen::Vector3d>& points);
 
-/// RANSAC on ring points with the inlier threshold base + quadratic·z̄² (z̄ the median depth).
+/// The ring's inlier threshold base + quadratic·z̄² (z̄ the points' median depth) [m].
+double ringThreshold(const std::vector<Eigen::Vector3d>& points, double base, double quadratic);
+
+/// RANSAC on ring points with the inlier threshold ringThreshold(points, ransac.inlier_threshold, quadratic).
 PlaneFit fitRingPlane(const std::vector<Eigen::Vector3d>& points, RansacConfig ransac, double quadratic);
 
 /// Shares of `points` (camera frame) beyond `threshold` of `plane` on the camera's side and on the far side.

@@ -190,16 +190,17 @@ std::optional<Rejection> fitRing(const Ring& ring, const GlassDetectorConfig& c,
     return Rejection{DetectionRejection::TooFewBoundaryPoints,
                      detail::concat(ring.points.size(), " boundary points with valid depth of ",
                                     ring.ring_pixels, " ring pixels (< ", c.min_boundary_points, ")")};
-  fit = fitRingPlane(ring.points, c.ransac, c.inlier_threshold_quadratic);
+  RansacConfig ransac = c.ransac;
+  ransac.inlier_threshold =
+      ringThreshold(ring.points, c.ransac.inlier_threshold, c.inlier_threshold_quadratic);
+  fit = fitPlaneRansac(ring.points, ransac);
   if (!fit.ok())
     return Rejection{DetectionRejection::PlaneFitFailed, detail::concat("RANSAC: ", toString(fit.status))};
   if (fit.inlier_ratio < c.min_inlier_ratio)
     return Rejection{DetectionRejection::LowInlierRatio,
                      detail::concat("inlier ratio ", fit.inlier_ratio, " (< ", c.min_inlier_ratio, ")")};
   if (c.split_ring_share < 1.0) {
-    const double z = medianDepth(ring.points);
-    const double threshold = c.ransac.inlier_threshold + c.inlier_threshold_quadratic * z * z;
-    const SideShares off = sideShares(ring.points, fit.plane, threshold);
+    const SideShares off = sideShares(ring.points, fit.plane, ransac.inlier_threshold);
     if (off.front > c.split_ring_share && off.behind > c.split_ring_share) {
       ++split_rings;
       return Rejection{DetectionRejection::LowInlierRatio,
