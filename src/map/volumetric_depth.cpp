@@ -14,24 +14,38 @@ namespace glassnav {
 
 namespace {
 
+constexpr double kNoLimit = std::numeric_limits<double>::infinity();
+
 // Sorts one reading (a world point observed from `origin` at ray length `range`) into hits or clipped
-// ends, counting what it skips.
+// ends, counting what it skips. `limit` bounds the space the reading may clear (DepthImageView::
+// clear_limit; +inf: none) [m].
 void classify(VolumetricMap::Impl& m, const VolumetricMapConfig& c, const Eigen::Vector3d& origin,
-              const Eigen::Vector3d& point, double range, InsertStats& st) {
+              const Eigen::Vector3d& point, double range, double limit, InsertStats& st) {
   if (range < c.min_range) {
     ++st.too_close;
     return;
   }
   octomap::OcTreeKey k;
-  if (range > c.max_range) {
-    const Eigen::Vector3d end = origin + (point - origin) * (c.max_range / range);
+  const bool bounded = range > limit;
+  if (bounded) {
+    ++st.bounded;
+    ++st.used;
+    // Its end is not marked either: a reading through glass that later rays could not clear (they are
+    // bounded too) would leave its noise behind the glass as obstacles for good.
+    if (limit < c.min_range) return;
+  }
+  const double reach = bounded ? std::min(limit, c.max_range) : c.max_range;
+  if (range > reach) {
+    const Eigen::Vector3d end = origin + (point - origin) * (reach / range);
     if (!m.tree.coordToKeyChecked(toOcto(end), k)) {
-      ++st.skipped_outside;
+      if (!bounded) ++st.skipped_outside;
       return;
     }
     m.ends.insert(packKey(k));
-    ++st.beyond_range;
-    ++st.used;
+    if (!bounded) {
+      ++st.beyond_range;
+      ++st.used;
+    }
     return;
   }
   if (!m.tree.coordToKeyChecked(toOcto(point), k)) {
@@ -284,7 +298,10 @@ InsertStats VolumetricMap::insertDepth(const DepthImageView& depth, const Pinhol
         continue;
       }
       const Eigen::Vector3d p_cam((u - intrinsics.cx) / intrinsics.fx * z, ry * z, z);
-      classify(m, config_, origin, r * p_cam + origin, p_cam.norm(), st);
+      const double limit =
+          depth.clear_limit ? static_cast<double>(depth.clear_limit[static_cast<long>(v) * depth.width + u])
+                            : kNoLimit;
+      classify(m, config_, origin, r * p_cam + origin, p_cam.norm(), std::isnan(limit) ? kNoLimit : limit, st);
     }
   }
   integrate(m, config_, origin, st);
@@ -316,7 +333,7 @@ InsertStats VolumetricMap::insertPointCloud(const std::vector<Eigen::Vector3d>& 
       ++st.invalid;
       continue;
     }
-    classify(m, config_, sensor_origin, p, (p - sensor_origin).norm(), st);
+    classify(m, config_, sensor_origin, p, (p - sensor_origin).norm(), kNoLimit, st);
   }
   integrate(m, config_, sensor_origin, st);
   return st;

@@ -50,6 +50,10 @@ void CommittedSafetyConfig::validate() const {
           trail_min_move, "must be finite and >= 0 m");
   require(unresolved_pixel_stride >= 1 && unresolved_pixel_stride <= 64,
           "CommittedSafetyConfig.unresolved_pixel_stride", unresolved_pixel_stride, "must be in [1, 64] px");
+  require(std::isfinite(seen_through_depth) && seen_through_depth >= 0 && seen_through_depth <= 10.0,
+          "CommittedSafetyConfig.seen_through_depth", seen_through_depth, "must be in [0, 10] m");
+  require(seen_through_max_voxels >= 0 && seen_through_max_voxels <= 10000000,
+          "CommittedSafetyConfig.seen_through_max_voxels", seen_through_max_voxels, "must be in [0, 1e7]");
   require(std::isfinite(unresolved_near_fraction) && unresolved_near_fraction >= 0 &&
               unresolved_near_fraction <= 1,
           "CommittedSafetyConfig.unresolved_near_fraction", unresolved_near_fraction, "must be in [0, 1]");
@@ -163,6 +167,11 @@ void CommittedSafety::markTakeOff(const Eigen::Vector3d& position) {
   memo_.clear();
 }
 
+void CommittedSafety::markObserved(const std::unordered_set<std::uint64_t>& keys) {
+  swept_.insert(keys.begin(), keys.end());
+  memo_.clear();
+}
+
 void CommittedSafety::clearSwept() {
   swept_.clear();
   memo_.clear();
@@ -178,6 +187,19 @@ bool CommittedSafety::observedFree(long x, long y, long z) const {
   const bool free = map_.state(centre) == VoxelState::Free;
   memo_.emplace(key, free);
   return free;
+}
+
+std::optional<CommittedSafety::Origin> CommittedSafety::startOf(const std::vector<GlassSurface>& surfaces,
+                                                                const Eigen::Vector3d& from) const {
+  if (config_.strict_glass) return origin(surfaces, from);
+  // With glass_bounds_depth the space across a pane the vehicle has just touched (or stopped at) stays
+  // unobserved, and the body's sphere there reaches into it: the vehicle may leave it, never come
+  // nearer. Surfaces keep their clearance (the default rule leaves out those it is already within).
+  if (config_.glass_bounds_depth) {
+    if (!from.allFinite()) fail("CommittedSafety: the start of a check must be finite");
+    return Origin{from, std::vector<double>(surfaces.size(), surfaceClearance())};
+  }
+  return std::nullopt;  // the default rule checks the start like any sample (and pays nothing for it)
 }
 
 CommittedSafety::Origin CommittedSafety::origin(const std::vector<GlassSurface>& surfaces,
@@ -209,24 +231,33 @@ bool CommittedSafety::safeAt(const Eigen::Vector3d& p, const std::vector<GlassSu
     if (problem) *problem = detail::concat("mapped obstacle or bounds at (", p.transpose(), ")");
     return false;
   }
-  // Unresolved glass across the exempt target's plane (strict only: "more glass may stand behind it"):
-  // while the body's centre is short of the plane, a pane behind the target is met by the touch's
-  // modules first, as the target is (their tips lead the body along the touch), and a touch of an
-  // opening must reach the plane to find it open. Once past the plane what lies ahead is not exempt.
+  // Unobserved space across the exempt target's plane: unresolved glass (strict: "more glass may stand
+  // behind it") and, with glass_bounds_depth, space seen only through the target. While the body's
+  // centre is short of the plane, whatever stands behind the target is met by the touch's modules first,
+  // as the target is (their tips lead the body along the touch), and a touch of an opening must reach
+  // the plane to find it open. Once past the plane what lies ahead is not exempt.
   const GlassSurface* target = nullptr;
   double target_side = 0.0;
-  if (exempt >= 0 && !unresolved_.empty())
+  if (exempt >= 0 && (!unresolved_.empty() || config_.glass_bounds_depth))
     for (const GlassSurface& s : surfaces)
       if (s.id == exempt) {
         const double d = s.frame.normal.dot(p - s.frame.origin);
         if (d != 0.0) target = &s, target_side = d;
       }
+  const double straddle = config_.glass_bounds_depth ? 0.5 * std::sqrt(3.0) * res_ : 0.0;
+  // What depth showed through the target: met only once the touch has found it open.
+  const std::unordered_set<std::uint64_t>* through = nullptr;
+  if (target && seen_through_)
+    if (const auto it = seen_through_->find(exempt); it != seen_through_->end()) through = &it->second;
   bool observed = true;
   forSphere(p, observed_radius_, [&](long x, long y, long z) {
     if (observedFree(x, y, z)) return true;
-    if (target && unresolved_.count(navigation_detail::pack(x, y, z))) {
+    if (through && through->count(navigation_detail::pack(x, y, z))) return true;
+    if (target && (config_.glass_bounds_depth || unresolved_.count(navigation_detail::pack(x, y, z)))) {
       const Eigen::Vector3d c((x + 0.5) * res_, (y + 0.5) * res_, (z + 0.5) * res_);
-      if (target->frame.normal.dot(c - target->frame.origin) * target_side < 0) return true;
+      // Across the plane, or holding it (the modules meet what stands there first).
+      if (target->frame.normal.dot(c - target->frame.origin) * std::copysign(1.0, target_side) < straddle)
+        return true;
     }
     if (origin) {
       // An unobserved voxel beside the start: the vehicle is there already; it may not come nearer.
@@ -269,9 +300,7 @@ BackupVerdict CommittedSafety::check(const MinSnapTrajectory& trajectory, double
   const double t0 = std::clamp(tau_now, 0.0, trajectory.duration());
   v.commit_time = std::min(trajectory.duration(), t0 + horizon);
   const double dt = config_.sample_step / planning_.limits.max_velocity;
-  // Strict only: the default rule checks the start like any sample (and pays nothing for it).
-  const std::optional<Origin> from =
-      config_.strict_glass ? std::optional<Origin>(origin(surfaces, trajectory.position(t0))) : std::nullopt;
+  const std::optional<Origin> from = startOf(surfaces, trajectory.position(t0));
   const Origin* start = from ? &*from : nullptr;
   for (double tau = t0;; tau += dt) {
     const double ts = std::min(tau, v.commit_time);
@@ -306,10 +335,7 @@ BackupVerdict CommittedSafety::check(const MinSnapTrajectory& trajectory, double
 StopPlan CommittedSafety::safeStop(const VehicleState& state, const std::vector<GlassSurface>& surfaces,
                                    int exempt) const {
   memo_.clear();
-  const RuleChecker checker(*this, surfaces,
-                            config_.strict_glass ? std::optional<Origin>(origin(surfaces, state.position))
-                                                 : std::nullopt,
-                            exempt, map_.bounds());
+  const RuleChecker checker(*this, surfaces, startOf(surfaces, state.position), exempt, map_.bounds());
   return planStop(state, planning_, &checker, rest_speed_, config_.sample_step);
 }
 

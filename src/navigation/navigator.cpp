@@ -47,7 +47,9 @@ Navigator::Impl::Impl(PinholeIntrinsics intrinsics_, NavigatorConfig config_, Na
       policy(makeTouchPolicy(config.policy, config.detour_advantage, config.weight_by_confidence)),
       touch(config.planning, config.rest_speed),
       planning(vmap, smap, config.planning.vehicle_radius + config.surface_clearance_margin, config.motionPlanner()),
-      safety(vmap, config.planning, config.safety, config.rest_speed) {}
+      safety(vmap, config.planning, config.safety, config.rest_speed) {
+  safety.setSeenThrough(&seen_through);
+}
 
 Navigator::Navigator(PinholeIntrinsics intrinsics, NavigatorConfig config)
     : Navigator(intrinsics, std::move(config), NavigatorParts{}) {}
@@ -78,13 +80,16 @@ void Navigator::addFrame(const RgbdFrame& frame, const std::vector<GlassInstance
   const ScopedTimer total(timing.total);
   const DepthImageView depth = DepthImageView::fromU16(frame.depth.ptr<std::uint16_t>(), frame.depth.cols,
                                                        frame.depth.rows, frame.depth_scale);
-  impl_->insertDepth(depth, *frame.T_world_camera);
-  std::vector<GlassSurface> detections;
+  // Detection first: its planes bound what the depth through the glass may clear.
+  FrameDetections d;
   cv::Mat unresolved;
   {
     const ScopedTimer detect(timing.detection);
-    FrameDetections d = impl_->detector->detect(frame, instances);
-    detections = std::move(d.surfaces);
+    d = impl_->detector->detect(frame, instances);
+  }
+  impl_->insertDepth(depth, *frame.T_world_camera, &instances, &d);
+  {
+    const ScopedTimer detect(timing.detection);
     for (const RejectedInstance& r : d.rejected) {
       ++impl_->stats.rejected_detections[static_cast<size_t>(r.reason)];
       if (!wantsPlane(r.reason)) continue;
@@ -113,7 +118,7 @@ void Navigator::addFrame(const RgbdFrame& frame, const std::vector<GlassInstance
                                     impl_->intrinsics, *frame.T_world_camera,
                                     impl_->knownSurfaces());
   }
-  impl_->integrateDetections(detections);
+  impl_->integrateDetections(d.surfaces);
 }
 
 void Navigator::addDepth(const DepthImageView& depth, const Eigen::Isometry3d& T_world_camera) {

@@ -23,6 +23,7 @@
 #include <deque>
 #include <limits>
 #include <map>
+#include <unordered_set>
 #include <memory>
 #include <set>
 #include <string>
@@ -70,6 +71,10 @@ struct Navigator::Impl {
     Polygon2 polygon;
   };
   mutable std::map<int, Framed> framed;
+  cv::Mat depth_bounds;    // CV_32FC1 scratch of insertDepth: DepthImageView::clear_limit
+  cv::Mat depth_known_by;  // CV_32SC1 scratch: the known surface bounding each pixel, -1 none
+  // What bounded readings showed free behind each unresolved surface (glass_depth_bounds.hpp), by id.
+  std::map<int, std::unordered_set<std::uint64_t>> seen_through;
 
   // Contact events waiting for the next step.
   struct PendingEvent {
@@ -104,7 +109,11 @@ struct Navigator::Impl {
 
   // --- maps and surface lists (navigator_surfaces.cpp) ---
   /// Depth into the volumetric map, then confirmed glass extended to frames mapped only now.
-  void insertDepth(const DepthImageView& depth, const Eigen::Isometry3d& T_world_camera);
+  /// Inserts depth, bounded by glass (CommittedSafetyConfig::glass_bounds_depth): known surfaces, and
+  /// this frame's instances with what the detector made of them when given.
+  void insertDepth(const DepthImageView& depth, const Eigen::Isometry3d& T_world_camera,
+                   const std::vector<GlassInstance>* instances = nullptr,
+                   const FrameDetections* detections = nullptr);
   /// Single-frame detections into the surface map, then grown confirmed surfaces into the glass layer.
   void integrateDetections(const std::vector<GlassSurface>& detections);
   /// Potential or unresolved and seen often enough to act on.
@@ -120,10 +129,10 @@ struct Navigator::Impl {
   /// only), their polygons reaching their frames (framedPolygon).
   std::vector<GlassSurface> safetyList(const ObstacleSet& exclude) const;
   /// What the committed-safe rule keeps clear of: every actionable and every confirmed surface, framed,
-  /// except those the vehicle at `position` is already within the vehicle radius of (it may only leave);
-  /// with safety.strict_glass every blocking surface seen at least once, none left out (the rule lets
+  /// except those the vehicle at `position` is already within the vehicle radius of (it may only leave)
+  /// other than `keep` (the touch target, which the rule exempts itself); with safety.strict_glass every blocking surface seen at least once, none left out (the rule lets
   /// a check that starts near one only leave it).
-  std::vector<GlassSurface> ruleSurfaces(const Eigen::Vector3d& position) const;
+  std::vector<GlassSurface> ruleSurfaces(const Eigen::Vector3d& position, int keep = -1) const;
   /// Every surface of the map in any state, framed and without its cloud: glass whose mask the detector
   /// could not fit a plane to again is not unresolved where it lies on one of these.
   std::vector<GlassSurface> knownSurfaces() const;

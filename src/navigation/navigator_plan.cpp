@@ -114,7 +114,7 @@ bool Navigator::Impl::commit(double t, const VehicleState& state, MinSnapTraject
     return true;
   }
   const double horizon = config.collision_check_interval + config.safety.latency;
-  const std::vector<GlassSurface> surfaces = ruleSurfaces(state.position);
+  const std::vector<GlassSurface> surfaces = ruleSurfaces(state.position, exemptId(new_mode));
   const int exempt = exemptId(new_mode);
   std::string note;
   // Look before moving: from rest, face the direction of travel before leaving.
@@ -197,7 +197,7 @@ std::string Navigator::Impl::monitor(double t, bool approaching) {
     const MinSnapTrajectory& flown = *flight.trajectory();
     const double tau0 = std::max(0.0, t - flight.startTime());
     BackupVerdict v = safety.check(flown, tau0, config.collision_check_interval + config.safety.latency,
-                                   ruleSurfaces(flown.position(tau0)), exemptId(mode()));
+                                   ruleSurfaces(flown.position(tau0), exemptId(mode())), exemptId(mode()));
     if (!v.safe) {
       ++stats.backup_replans;
       return "no verified backup (" + v.problem + ")";
@@ -220,7 +220,7 @@ Navigator::Impl::TouchStop Navigator::Impl::monitorTouch(double t) {
   const MinSnapTrajectory& flown = *flight.trajectory();
   const double tau0 = std::max(0.0, t - flight.startTime());
   BackupVerdict v = safety.check(flown, tau0, config.collision_check_interval + config.safety.latency,
-                                 ruleSurfaces(flown.position(tau0)), exemptId(mode()));
+                                 ruleSurfaces(flown.position(tau0), exemptId(mode())), exemptId(mode()));
   if (v.safe) {
     backup = {flight.version(), v.commit_time, std::move(v.backup)};
     return {};

@@ -1,15 +1,49 @@
 // The navigator's maps and the surface lists its checks use: depth and detections in, confirmed glass
 // into the glass layer, the obstacle sets of the policy, and the light surface lists of the safety check
 // and the committed-safe rule.
+#include "glass_depth_bounds.hpp"
 #include "navigator_impl.hpp"
 
 namespace glassnav {
 
-void Navigator::Impl::insertDepth(const DepthImageView& depth, const Eigen::Isometry3d& T_world_camera) {
+void Navigator::Impl::insertDepth(const DepthImageView& depth, const Eigen::Isometry3d& T_world_camera,
+                                  const std::vector<GlassInstance>* instances,
+                                  const FrameDetections* detections) {
   InsertStats s;
   {
     const ScopedTimer insertion(stats.timing.depth_insertion);
-    s = vmap.insertDepth(depth, intrinsics, T_world_camera);
+    DepthImageView bounded = depth;
+    const bool masks = instances && detections && !instances->empty();
+    if (config.safety.enabled && config.safety.glass_bounds_depth && (masks || !smap.surfaces().empty())) {
+      const std::vector<GlassSurface> known = knownSurfaces();
+      const navigation_detail::GlassDepthBoundsInput in{intrinsics,
+                                                        T_world_camera,
+                                                        vmap.config().pixel_stride,
+                                                        vmap.config().max_range,
+                                                        vmap.config().resolution,
+                                                        config.safety.unresolved_near_fraction,
+                                                        known,
+                                                        masks ? instances : nullptr,
+                                                        masks ? detections : nullptr};
+      if (navigation_detail::glassDepthBounds(in, depth_bounds, depth_known_by) > 0) {
+        bounded.clear_limit = depth_bounds.ptr<float>();
+        // Kept for the surfaces a touch may still find open; the others' sets are dropped.
+        for (auto it = seen_through.begin(); it != seen_through.end();)
+          it = smap.contains(it->first) && blocksTrajectory(smap.surface(it->first).state) &&
+                       smap.surface(it->first).state != SurfaceState::Confirmed
+                   ? std::next(it)
+                   : seen_through.erase(it);
+        for (const GlassSurface& g : known)
+          if (blocksTrajectory(g.state) && g.state != SurfaceState::Confirmed) seen_through[g.id];
+        navigation_detail::collectSeenThrough(in, depth, depth_bounds, depth_known_by,
+                                              config.safety.unresolved_pixel_stride,
+                                              config.safety.seen_through_depth,
+                                              static_cast<std::size_t>(config.safety.seen_through_max_voxels),
+                                              seen_through);
+      }
+    }
+    s = vmap.insertDepth(bounded, intrinsics, T_world_camera);
+    stats.glass_bounded_readings += s.bounded;
   }
   // The frame of a confirmed pane may be mapped only now (it was outside the image at the touch).
   if (s.changed_voxels > 0 && config.confirmed_glass_extension > 0)
@@ -78,7 +112,7 @@ const Polygon2& Navigator::Impl::framedPolygon(const GlassSurface& s) const {
   return f.polygon;
 }
 
-std::vector<GlassSurface> Navigator::Impl::ruleSurfaces(const Eigen::Vector3d& position) const {
+std::vector<GlassSurface> Navigator::Impl::ruleSurfaces(const Eigen::Vector3d& position, int keep) const {
   const bool strict = config.safety.strict_glass;
   std::vector<GlassSurface> out;
   for (const GlassSurface& s : smap.surfaces()) {
@@ -91,7 +125,9 @@ std::vector<GlassSurface> Navigator::Impl::ruleSurfaces(const Eigen::Vector3d& p
     light.polygon = framedPolygon(s);
     // Not strict: a surface the vehicle is already within the radius of is left out (it may only
     // leave); strict, the rule itself lets a check that starts near one only leave it.
-    if (!strict && distanceToSurfacePolygon(light.frame, light.polygon, position) < config.planning.vehicle_radius)
+    // The touch target stays: the rule exempts it, and what lies across its plane, itself.
+    if (!strict && s.id != keep &&
+        distanceToSurfacePolygon(light.frame, light.polygon, position) < config.planning.vehicle_radius)
       continue;
     out.push_back(std::move(light));
   }

@@ -93,6 +93,11 @@ void Navigator::Impl::finishTouchWithoutContact(double t, const VehicleState& st
   const int id = touch.targetId();
   smap.invalidate(id);
   ++surface_version;
+  // What depth showed through it is now known open (CommittedSafetyConfig::seen_through_depth).
+  if (const auto seen = seen_through.find(id); seen != seen_through.end()) {
+    safety.markObserved(seen->second);
+    seen_through.erase(seen);
+  }
   record(TouchOutcome::Invalidated, touch.action()->target, t);
   const std::string why =
       because.empty() ? detail::concat("surface ", id, " invalidated: no contact up to the end position") : because;

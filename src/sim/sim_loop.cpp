@@ -317,6 +317,7 @@ void RunLoop::finishRun() {
   r_.unreachable_surfaces = s.unreachable_surfaces;
   r_.last_resort_stops = s.last_resort_stops;
   r_.rejected_detections = s.rejected_detections;
+  r_.glass_bounded_readings = s.glass_bounded_readings;
   for (const GlassSurface& g : nav_->surfaces().surfaces()) {
     SurfaceRecord rec;
     rec.surface = g;

@@ -493,3 +493,43 @@ TEST_CASE("VolumetricMap: a 16-bit view must carry its depth scale") {
   v.depth_scale = 1000.0;
   CHECK(map.insertDepth(v, k, pose).hit_voxels > 0);
 }
+
+TEST_CASE("VolumetricMap: a clear limit bounds the space each reading clears, and marks nothing beyond it") {
+  const PinholeIntrinsics k = smallCamera();
+  const auto pose = cameraPose(Eigen::Vector3d::Zero(), 0.0);  // optical z = world x; image left = world +y
+  const auto depth = renderDepth({kWall}, k, pose);
+  // The left half of the image looks through glass 1.5 m ahead; one column has a bound below min_range;
+  // NaN and +inf bound nothing.
+  std::vector<float> limit(static_cast<size_t>(k.width * k.height), std::numeric_limits<float>::infinity());
+  long expected = 0;
+  for (int v = 0; v < k.height; ++v)
+    for (int u = 0; u < k.width; ++u) {
+      float& l = limit[static_cast<size_t>(v * k.width + u)];
+      if (u < k.width / 2) l = 1.5f, ++expected;
+      if (u == k.width / 2) l = std::numeric_limits<float>::quiet_NaN();
+      if (u == 0) l = 0.05f;
+    }
+  VolumetricMap map;
+  DepthImageView view = DepthImageView::fromU16(depth.data(), k.width, k.height, 1000.0);
+  view.clear_limit = limit.data();
+  const InsertStats st = map.insertDepth(view, k, pose);
+  CHECK(st.bounded == expected);
+  CHECK(st.used + st.invalid + st.too_close + st.skipped_outside == st.pixels_visited);
+  // Left (world +y): free up to the glass, unknown behind it, the wall behind it not marked.
+  CHECK(map.state({1.0, 0.4, 0.0}) == VoxelState::Free);
+  CHECK(map.state({2.3, 0.8, 0.0}) == VoxelState::Unknown);
+  CHECK(map.state({3.05, 1.0, 0.0}) == VoxelState::Unknown);
+  // Right: the plain frame.
+  CHECK(map.state({2.3, -0.8, 0.0}) == VoxelState::Free);
+  CHECK(map.state({3.05, -1.0, 0.0}) == VoxelState::Occupied);
+
+  // Without a limit the same frame clears the left half too: the bound, not the frame, made it unknown.
+  VolumetricMap plain;
+  plain.insertDepth(depth, 1000.0, k, pose);
+  CHECK(plain.state({2.3, 0.8, 0.0}) == VoxelState::Free);
+  CHECK(plain.state({3.05, 1.0, 0.0}) == VoxelState::Occupied);
+
+  // A later unbounded look clears what the bounded one left.
+  map.insertDepth(depth, 1000.0, k, pose);
+  CHECK(map.state({2.3, 0.8, 0.0}) == VoxelState::Free);
+}

@@ -109,7 +109,7 @@ TEST_CASE("Strict, a check that starts near a surface may leave it, never come n
   CHECK(rule.safeStop(at_rest, {pane}).verified_free);  // holding where it is does not come nearer
 }
 
-TEST_CASE("Strict, an unobserved voxel beside the start fails only samples nearer to it") {
+TEST_CASE("Strict or with depth through glass bounded, an unobserved voxel beside the start fails only samples nearer to it") {
   // Depth all round but from behind (azimuth beyond ±100°): the start sphere's rear is unobserved.
   const VolumetricMap map = rayMap(100.0, 89.5);
   CommittedSafety rule(map, PlanningConfig{}, strict());
@@ -120,10 +120,15 @@ TEST_CASE("Strict, an unobserved voxel beside the start fails only samples neare
   REQUIRE(voxel.x() < start.x());
   CHECK(rule.check(along(start, {0.3, 0, 0}, 3.0), 0.0, 0.3, {}).safe);     // away from it
   CHECK_FALSE(rule.check(along(start, {-0.3, 0, 0}, 3.0), 0.0, 0.3, {}).safe);  // toward it
-  // Not strict, the start is checked like any sample: nothing beside an unobserved voxel is verified.
-  CHECK_FALSE(CommittedSafety(map, PlanningConfig{}, CommittedSafetyConfig{})
-                  .check(along(start, {0.3, 0, 0}, 3.0), 0.0, 0.3, {})
-                  .safe);
+  // The default (glass_bounds_depth) keeps this part of strict glass: a vehicle stopped beside a pane,
+  // whose sphere reaches the space behind it, may leave.
+  CommittedSafety by_default(map, PlanningConfig{}, CommittedSafetyConfig{});
+  CHECK(by_default.check(along(start, {0.3, 0, 0}, 3.0), 0.0, 0.3, {}).safe);
+  CHECK_FALSE(by_default.check(along(start, {-0.3, 0, 0}, 3.0), 0.0, 0.3, {}).safe);
+  // Without either, the start is checked like any sample: nothing beside an unobserved voxel is verified.
+  CommittedSafetyConfig plain;
+  plain.glass_bounds_depth = false;
+  CHECK_FALSE(CommittedSafety(map, PlanningConfig{}, plain).check(along(start, {0.3, 0, 0}, 3.0), 0.0, 0.3, {}).safe);
 }
 
 TEST_CASE("Glass segmented without a plane is unresolved along its rays until a clear look") {

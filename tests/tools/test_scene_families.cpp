@@ -36,6 +36,12 @@ void checkFamilyScene(const std::string& family) {
   const Scene scene = loadScene(std::filesystem::path(GLASSNAV_SOURCE_DIR) / "data" / "scenes" / "families" /
                                 (family + ".json"));
   const std::vector<bool> reachable = reachableGoals(scene, RandomSceneConfig{}.clearance);
+  // Non-contact never passes what its segmenter calls glass (openings are reported as glass), and with
+  // depth through glass bounded it cannot verify a stop beyond one it could not resolve either: its
+  // goals are those reachable with every pane glass.
+  Scene all_glass = scene;
+  for (ScenePane& p : all_glass.panes) p.glass = true;
+  const std::vector<bool> reachable_by_vision = reachableGoals(all_glass, RandomSceneConfig{}.clearance);
   BenchmarkConfig bc;
   bc.runs = 1;
   bc.threads = 2;
@@ -50,16 +56,17 @@ void checkFamilyScene(const std::string& family) {
     INFO(family << ", " << bc.methods[i].label() << ", seed " << r.seed << "\n" << collisionReport(r));
     CHECK(r.error.empty());
     CHECK(r.collisions == 0);
-    REQUIRE(r.goals.size() == reachable.size());
-    for (std::size_t k = 0; k < reachable.size(); ++k) {
-      INFO("goal " << k << " (" << (reachable[k] ? "reachable" : "no path")
+    const std::vector<bool>& goals = bc.methods[i].method == SimMethod::NonContact ? reachable_by_vision : reachable;
+    REQUIRE(r.goals.size() == goals.size());
+    for (std::size_t k = 0; k < goals.size(); ++k) {
+      INFO("goal " << k << " (" << (goals[k] ? "reachable" : "no path")
                    << " in the ground truth): " << toString(r.goals[k].status));
-      if (reachable[k])
+      if (goals[k])
         CHECK(r.goals[k].reached);
       else
         CHECK(r.goals[k].status == GoalStatus::NoPath);  // hovered for no_path_hover_time
     }
-    if (!reachable.back()) CHECK(r.terminated_safely);  // at rest, collision-free
+    if (!goals.back()) CHECK(r.terminated_safely);  // at rest, collision-free
   }
 }
 

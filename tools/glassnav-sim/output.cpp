@@ -141,6 +141,7 @@ nlohmann::json runToJson(const RunResult& r) {
           {"min_clearance_time_s", round3(r.min_clearance_time_s)},
           {"last_resort_stops", r.last_resort_stops},
           {"rejected_detections", rejected},
+          {"glass_bounded_readings", r.glass_bounded_readings},
           {"touches", touches},
           {"surfaces", surfaces},
           {"peak_rss_mb", round3(r.peak_rss_mb)},

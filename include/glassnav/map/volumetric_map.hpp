@@ -58,6 +58,12 @@ struct DepthImageView {
   /// 16-bit units per metre (1000 RealSense, 5000 TUM); no default: a 16-bit view must say (fromU16),
   /// insertDepth rejects 0 [units/m].
   double depth_scale = 0.0;
+  /// Optional, width·height values row-major (no row stride): the range along each pixel's ray beyond
+  /// which its reading clears no space, e.g. where the ray meets glass (depth seen through a pane shows
+  /// what lies behind it, not that the way there is open). A reading beyond its bound clears up to the
+  /// bound and marks nothing occupied (its end is behind the glass too); NaN or +∞: no bound; nullptr:
+  /// none [m].
+  const float* clear_limit = nullptr;
 
   static DepthImageView fromU16(const std::uint16_t* data, int width, int height, double depth_scale);
   static DepthImageView fromFloat(const float* data, int width, int height);
@@ -71,6 +77,9 @@ struct InsertStats {
   long invalid = 0;          ///< zero, NaN or infinite readings [-]
   long too_close = 0;        ///< readings below min_range [-]
   long beyond_range = 0;     ///< rays clipped at max_range (clear space only), included in `used` [-]
+  /// Readings beyond their DepthImageView::clear_limit, included in `used`: they cleared space up to the
+  /// bound only (nothing when it is below min_range) and marked nothing occupied [-].
+  long bounded = 0;
   long skipped_outside = 0;  ///< endpoints outside the octree's key range [-]
   long hit_voxels = 0;       ///< distinct voxels updated as occupied [-]
   long free_voxels = 0;      ///< distinct voxels updated as free [-]

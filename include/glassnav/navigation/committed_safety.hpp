@@ -16,6 +16,7 @@
 #include "glassnav/planning/replanner.hpp"
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -82,6 +83,21 @@ struct CommittedSafetyConfig {
   int trail_length = 200;
   /// ... and a trail point nearer than this is not worth moving to [m].
   double trail_min_move = 0.1;
+  /// Depth through glass: a reading through a known pane (any state but invalidated) or through this
+  /// frame's glass mask clears space only up to the glass: its plane where the detector fitted one, else
+  /// unresolved_near_fraction of the nearest frame point in view (nothing without one); an instance
+  /// seen mostly through a known opening is that opening and bounds nothing. Its end is not marked
+  /// occupied (later rays could not clear its noise). Space behind glass then stays unobserved until seen directly, so no stop reaches past a
+  /// pane the vehicle has not resolved (docs/NAVIGATION.md, "Depth through glass"). Applies while
+  /// `enabled` [-].
+  bool glass_bounds_depth = true;
+  /// What a bounded reading showed free behind a known pane (at most this far past the pane, every
+  /// unresolved_pixel_stride-th pixel) is kept while the pane is unresolved, and counts as observed once a
+  /// touch finds the pane open: the space the vehicle enters through an opening beside and below the
+  /// camera's view [m] ...
+  double seen_through_depth = 1.0;
+  /// ... at most this many voxels per pane (about 4 MB) [-].
+  int seen_through_max_voxels = 100000;
   /// The stricter rule near glass (issue 14's enclosure work), off by default: on the `enclosure` soak it
   /// removes most collisions, and on the bundled benchmark it costs reached goals (docs/RELIABILITY.md,
   /// "Strict glass"). On: the swept volume keeps surface_margin beyond the vehicle radius from glass; a
@@ -95,7 +111,7 @@ struct CommittedSafetyConfig {
   /// later frame sees them through a pixel that is not unresolved, or the body sweeps them. Rays every
   /// this many pixels in u and v: 4 px of a 320 px wide image is 0.12 m at 5 m, near a 0.1 m voxel [px].
   int unresolved_pixel_stride = 4;
-  /// Assumption: glass segmented without a plane is no nearer than this fraction of the range of the
+  /// Assumption (also of glass_bounds_depth): glass segmented without a plane is no nearer than this fraction of the range of the
   /// nearest part of its frame in view (a pane is flat and held by that frame; only a pane seen at a
   /// grazing angle has parts nearer than half its frame's range, and those reach the detector's plane
   /// fit as soon as more of the frame is in view) [-].
@@ -143,6 +159,14 @@ class CommittedSafety {
   /// vertical cylinder of CommittedSafetyConfig::initial_free_radius and initial_free_half_height (at
   /// least observedRadius() + res when it is not 0) round `position` count as observed free.
   void markTakeOff(const Eigen::Vector3d& position);
+  /// Voxels (navigation_detail keys, voxel_keys.hpp) that count as observed free from now on: what depth
+  /// showed free through a surface that a touch has just found open (the Navigator keeps them, with
+  /// glass_bounds_depth, while the surface is unresolved).
+  void markObserved(const std::unordered_set<std::uint64_t>& keys);
+  /// What depth showed free through each unresolved surface, by id (kept by the caller, which outlives
+  /// this): during the touch of a surface (`exempt`) its voxels count as observed, since the touch gets
+  /// past the plane only where the surface is open (nullptr: none).
+  void setSeenThrough(const std::map<int, std::unordered_set<std::uint64_t>>* seen) { seen_through_ = seen; }
   /// Forgets every swept voxel (a new flight).
   void clearSwept();
   size_t sweptVoxelCount() const { return swept_.size(); }
@@ -204,6 +228,9 @@ class CommittedSafety {
     std::vector<double> clearance;
   };
   Origin origin(const std::vector<GlassSurface>& surfaces, const Eigen::Vector3d& from) const;
+  /// The start of a check: origin() with strict glass; with glass_bounds_depth only its unobserved-voxel
+  /// part (every surface at surfaceClearance()); else none.
+  std::optional<Origin> startOf(const std::vector<GlassSurface>& surfaces, const Eigen::Vector3d& from) const;
   /// isSafe() from `origin` (nullptr: no start, surfaceClearance() for every surface).
   bool safeAt(const Eigen::Vector3d& p, const std::vector<GlassSurface>& surfaces, const Origin* origin,
               int exempt, std::string* problem, Eigen::Vector3d* unobserved) const;
@@ -222,6 +249,7 @@ class CommittedSafety {
   double observed_radius_;
   double res_;
   std::unordered_set<std::uint64_t> swept_;
+  const std::map<int, std::unordered_set<std::uint64_t>>* seen_through_ = nullptr;
   std::unordered_set<std::uint64_t> unresolved_;
   mutable std::unordered_map<std::uint64_t, bool> memo_;
 };

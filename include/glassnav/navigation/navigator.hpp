@@ -191,6 +191,9 @@ struct NavigatorStats {
   /// Rejected instances of addFrame whose glass had no plane (wantsPlane); with
   /// safety.strict_glass their rays are marked unresolved glass for the committed-safe rule [-].
   int unresolved_instances = 0;
+  /// Depth readings through glass that cleared space only up to it (CommittedSafetyConfig::
+  /// glass_bounds_depth; InsertStats::bounded) [-].
+  long glass_bounded_readings = 0;
   /// Glass instances the detector rejected in addFrame, by DetectionRejection (index = its value) [-].
   std::array<int, kDetectionRejectionCount> rejected_detections{};
   std::vector<SmartDecision> smart_decisions;  ///< every Smart touch-or-detour decision

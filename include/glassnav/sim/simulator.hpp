@@ -205,6 +205,9 @@ struct RunResult {
   int last_resort_stops = 0;
   /// NavigatorStats::rejected_detections: glass instances the detector rejected, by reason [-].
   std::array<int, kDetectionRejectionCount> rejected_detections{};
+  /// NavigatorStats::glass_bounded_readings: depth readings through glass that cleared space only up
+  /// to it (CommittedSafetyConfig::glass_bounds_depth) [-].
+  long glass_bounded_readings = 0;
   std::vector<TouchRecord> touches;     ///< touch actions (Proposed) with their outcome
   std::vector<SurfaceRecord> surfaces;  ///< final glass map (empty for ContactBased)
   std::vector<ContactRecord> contact_log;

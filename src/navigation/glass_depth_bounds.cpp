@@ -1,0 +1,291 @@
+// Per-pixel bounds of the space a depth reading may clear, from known glass and this frame's masks.
+#include "glass_depth_bounds.hpp"
+
+#include "glassnav/geometry/polygon.hpp"
+#include "glassnav/navigation/surface_obstacles.hpp"
+
+#include "voxel_keys.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <optional>
+
+namespace glassnav::navigation_detail {
+
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// Range along the unit ray `dir` from `eye` to the plane of `frame`, if ahead.
+std::optional<double> toPlane(const PlaneFrame& frame, const Eigen::Vector3d& eye, const Eigen::Vector3d& dir) {
+  const double along = frame.normal.dot(dir);
+  if (std::abs(along) < 1e-9) return std::nullopt;
+  const double at = frame.normal.dot(frame.origin - eye) / along;
+  if (!(at > 0)) return std::nullopt;
+  return at;
+}
+
+// A surface prepared for many rays from one eye: the polygon's box grown by the tolerance rejects most
+// rays before the polygon test.
+struct Crosser {
+  const GlassSurface& g;
+  Eigen::Vector3d eye;
+  double reach, tolerance;
+  double offset;  // n·(origin − eye)
+  Eigen::Vector2d lo, hi;
+
+  Crosser(const GlassSurface& surface, const Eigen::Vector3d& e, double r, double tol)
+      : g(surface), eye(e), reach(r), tolerance(tol), offset(surface.frame.normal.dot(surface.frame.origin - e)) {
+    lo = hi = g.polygon.front();
+    for (const Eigen::Vector2d& q : g.polygon) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+    lo.array() -= tol;
+    hi.array() += tol;
+  }
+  // Range to the polygon (grown by the tolerance) along the unit ray `dir`, if within reach.
+  std::optional<double> operator()(const Eigen::Vector3d& dir) const {
+    const double along = g.frame.normal.dot(dir);
+    if (std::abs(along) < 1e-9) return std::nullopt;
+    const double at = offset / along;
+    if (!(at > 0) || at > reach) return std::nullopt;
+    const Eigen::Vector2d q = g.frame.to2d(eye + at * dir);
+    if ((q.array() < lo.array()).any() || (q.array() > hi.array()).any()) return std::nullopt;
+    if (!inside(q) && !nearBoundary(q)) return std::nullopt;
+    return at;
+  }
+  // Even-odd rule only: the boundary is nearBoundary's (polygon.hpp's contains() measures the distance
+  // to every edge for it, too slow per pixel).
+  bool inside(const Eigen::Vector2d& q) const {
+    bool in = false;
+    const size_t n = g.polygon.size();
+    for (size_t i = 0, j = n - 1; i < n; j = i++) {
+      const Eigen::Vector2d& a = g.polygon[i];
+      const Eigen::Vector2d& b = g.polygon[j];
+      if ((a.y() > q.y()) != (b.y() > q.y()) && q.x() < (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x())
+        in = !in;
+    }
+    return in;
+  }
+  // Within the tolerance of an edge (squared distances; most edges rejected by their box).
+  bool nearBoundary(const Eigen::Vector2d& q) const {
+    const double t2 = tolerance * tolerance;
+    const size_t n = g.polygon.size();
+    for (size_t i = 0; i < n; ++i) {
+      const Eigen::Vector2d& a = g.polygon[i];
+      const Eigen::Vector2d& b = g.polygon[(i + 1) % n];
+      if (q.x() < std::min(a.x(), b.x()) - tolerance || q.x() > std::max(a.x(), b.x()) + tolerance ||
+          q.y() < std::min(a.y(), b.y()) - tolerance || q.y() > std::max(a.y(), b.y()) + tolerance)
+        continue;
+      const Eigen::Vector2d ab = b - a;
+      const double len2 = ab.squaredNorm();
+      const double f = len2 > 0 ? std::clamp((q - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+      if ((a + f * ab - q).squaredNorm() <= t2) return true;
+    }
+    return false;
+  }
+};
+
+// The pixel window a surface can cover: its polygon's projection, the whole image when part of it lies
+// behind the camera, nothing when all of it does or it is out of range.
+cv::Rect window(const GlassDepthBoundsInput& in, const Eigen::Isometry3d& T_camera_world, const GlassSurface& g) {
+  const cv::Rect image(0, 0, in.k.width, in.k.height);
+  if (distanceToSurfacePolygon(g.frame, g.polygon, in.T_world_camera.translation()) > in.max_range)
+    return cv::Rect();
+  double lo_u = 1e18, lo_v = 1e18, hi_u = -1e18, hi_v = -1e18;
+  int behind = 0;
+  for (const Eigen::Vector2d& q : g.polygon) {
+    const Eigen::Vector3d c = T_camera_world * g.frame.to3d(q);
+    if (c.z() < 0.05) {
+      ++behind;
+      continue;
+    }
+    const Eigen::Vector2d px = *in.k.project(c);
+    lo_u = std::min(lo_u, px.x()), hi_u = std::max(hi_u, px.x());
+    lo_v = std::min(lo_v, px.y()), hi_v = std::max(hi_v, px.y());
+  }
+  if (behind == static_cast<int>(g.polygon.size())) return cv::Rect();
+  if (behind > 0) return image;
+  const int margin = 2 + in.pixel_stride;  // the polygon grown by a voxel, and its edges between pixels
+  const auto clampd = [](double x, double lo, double hi) { return std::max(lo, std::min(hi, x)); };
+  const int u0 = static_cast<int>(std::floor(clampd(lo_u, -1e6, 1e6))) - margin;
+  const int v0 = static_cast<int>(std::floor(clampd(lo_v, -1e6, 1e6))) - margin;
+  const int u1 = static_cast<int>(std::ceil(clampd(hi_u, -1e6, 1e6))) + margin;
+  const int v1 = static_cast<int>(std::ceil(clampd(hi_v, -1e6, 1e6))) + margin;
+  if (u1 < 0 || v1 < 0 || u0 >= in.k.width || v0 >= in.k.height) return cv::Rect();
+  return cv::Rect(u0, v0, u1 - u0, v1 - v0) & image;
+}
+
+// One frame's bounds: the images, the unit rays of the pixels at the stride, and the two passes.
+class Bounder {
+ public:
+  Bounder(const GlassDepthBoundsInput& in, cv::Mat& limit, cv::Mat& known_by)
+      : in_(in), limit_(limit), known_by_(known_by), step_(std::max(1, in.pixel_stride)),
+        cols_((in.k.width + step_ - 1) / step_), eye_(in.T_world_camera.translation()) {
+    limit_.create(in.k.height, in.k.width, CV_32FC1);
+    limit_.setTo(cv::Scalar(kInf));
+    known_by_.create(in.k.height, in.k.width, CV_32SC1);
+    known_by_.setTo(cv::Scalar(-1));
+    const Eigen::Matrix3d R = in.T_world_camera.linear();
+    rays_.resize(static_cast<size_t>(cols_) * static_cast<size_t>((in.k.height + step_ - 1) / step_));
+    for (int v = 0; v < in.k.height; v += step_)
+      for (int u = 0; u < in.k.width; u += step_)
+        rays_[index(u, v)] = (R * Eigen::Vector3d((u - in.k.cx) / in.k.fx, (v - in.k.cy) / in.k.fy, 1.0)).normalized();
+    masks_ = in.instances && in.detections && !in.instances->empty();
+    if (masks_) opening_ = cv::Mat::zeros(in.k.height, in.k.width, CV_8UC1);
+  }
+
+  // Known glass bounds every ray through it, whatever this frame's masks say (a missed mask, an eroded
+  // one, a pane seen edge-on); known openings are noted for the instances.
+  void known() {
+    const Eigen::Isometry3d T_camera_world = in_.T_world_camera.inverse();
+    for (const GlassSurface& g : in_.known) {
+      const bool open = g.state == SurfaceState::Invalidated;
+      if (g.polygon.size() < 3 || (open && !masks_)) continue;
+      const cv::Rect w = window(in_, T_camera_world, g);
+      if (w.area() == 0) continue;
+      const Crosser crossing(g, eye_, in_.max_range, in_.resolution);
+      for (int v = (w.y + step_ - 1) / step_ * step_; v < w.y + w.height; v += step_)
+        for (int u = (w.x + step_ - 1) / step_ * step_; u < w.x + w.width; u += step_) {
+          const std::optional<double> at = crossing(rays_[index(u, v)]);
+          if (!at) continue;
+          if (open) {
+            opening_.at<std::uint8_t>(v, u) = 1;
+          } else if (*at < limit_.at<float>(v, u)) {
+            known_by_.at<int>(v, u) = g.id;
+            lower(u, v, *at);
+          }
+        }
+    }
+  }
+
+  // Segmented glass bounds its own pixels at its plane: the detector's, or that of the known surface
+  // most of its pixels look through (the instance is that pane, e.g. up close with its frame out of
+  // view). Without either (its frame seen in part, or edge-on) at near_fraction of the nearest frame
+  // point in view, or at the camera when no frame was in view. An instance seen mostly through a known
+  // opening is that opening (a touch found it open).
+  void instances() {
+    if (!masks_) return;
+    for (const GlassInstance& inst : *in_.instances) instance(inst);
+  }
+
+  long bounded() const {
+    long n = 0;
+    for (int v = 0; v < limit_.rows; v += step_) {
+      const float* row = limit_.ptr<float>(v);
+      for (int u = 0; u < limit_.cols; u += step_) n += std::isfinite(row[u]);
+    }
+    return n;
+  }
+
+ private:
+  size_t index(int u, int v) const { return static_cast<size_t>(v / step_) * cols_ + u / step_; }
+  void lower(int u, int v, double range) {
+    float& l = limit_.at<float>(v, u);
+    l = std::min(l, static_cast<float>(std::max(0.0, range)));
+  }
+
+  void instance(const GlassInstance& inst) {
+    if (inst.mask.empty()) return;
+    const FrameDetections& d = *in_.detections;
+    const PlaneFrame* plane = nullptr;
+    for (size_t j = 0; j < d.labels.size() && j < d.surfaces.size(); ++j)
+      if (d.labels[j] == inst.label) plane = &d.surfaces[j].frame;
+    double fixed = 0.0;
+    if (!plane) {
+      const auto r = std::find_if(d.rejected.begin(), d.rejected.end(),
+                                  [&](const RejectedInstance& x) { return x.label == inst.label; });
+      // Not glass by the detector's own tests: below τ_s, or depth on its plane (a solid surface).
+      if (r == d.rejected.end() || r->reason == DetectionRejection::LowConfidence ||
+          r->reason == DetectionRejection::SolidSurface || r->reason == DetectionRejection::EmptyMask)
+        return;
+      if (std::isfinite(r->nearest_support)) fixed = in_.near_fraction * r->nearest_support;
+    }
+    pixels_.clear();
+    std::map<int, long> through_known;
+    long through_opening = 0;
+    // The whole mask, not its box: a segmenter's box need not bound a perturbed or dilated mask.
+    for (int v = 0; v < std::min(inst.mask.rows, in_.k.height); v += step_) {
+      const std::uint8_t* m = inst.mask.ptr<std::uint8_t>(v);
+      for (int u = 0; u < std::min(inst.mask.cols, in_.k.width); u += step_) {
+        if (!m[u]) continue;
+        pixels_.emplace_back(u, v);
+        through_opening += opening_.at<std::uint8_t>(v, u);
+        if (known_by_.at<int>(v, u) >= 0) ++through_known[known_by_.at<int>(v, u)];
+      }
+    }
+    const long n = static_cast<long>(pixels_.size());
+    if (n == 0 || 2 * through_opening >= n) return;
+    if (!plane) {
+      const auto best = std::max_element(through_known.begin(), through_known.end(),
+                                         [](const auto& a, const auto& b) { return a.second < b.second; });
+      if (best != through_known.end() && 2 * best->second >= n)
+        for (const GlassSurface& g : in_.known)
+          if (g.id == best->first) plane = &g.frame;
+    }
+    for (const cv::Point& p : pixels_) {
+      if (!plane) {
+        lower(p.x, p.y, fixed);
+        continue;
+      }
+      const std::optional<double> at = toPlane(*plane, eye_, rays_[index(p.x, p.y)]);
+      lower(p.x, p.y, at ? *at : 0.0);
+    }
+  }
+
+  const GlassDepthBoundsInput& in_;
+  cv::Mat& limit_;
+  cv::Mat& known_by_;
+  int step_, cols_;
+  Eigen::Vector3d eye_;
+  std::vector<Eigen::Vector3d> rays_;
+  bool masks_ = false;
+  cv::Mat opening_;  // CV_8UC1: the ray crosses a known opening
+  std::vector<cv::Point> pixels_;
+};
+
+}  // namespace
+
+long glassDepthBounds(const GlassDepthBoundsInput& in, cv::Mat& limit, cv::Mat& known_by) {
+  Bounder b(in, limit, known_by);
+  b.known();
+  b.instances();
+  return b.bounded();
+}
+
+void collectSeenThrough(const GlassDepthBoundsInput& in, const DepthImageView& depth, const cv::Mat& limit,
+                        const cv::Mat& known_by, int stride, double depth_beyond, std::size_t cap,
+                        std::map<int, std::unordered_set<std::uint64_t>>& out) {
+  const int step = std::max(1, stride);
+  const long row = depth.row_stride == 0 ? depth.width : depth.row_stride;
+  const double inv_scale = depth.data16 ? 1.0 / depth.depth_scale : 1.0;
+  const Eigen::Vector3d eye = in.T_world_camera.translation();
+  const Eigen::Matrix3d R = in.T_world_camera.linear();
+  for (int v = 0; v < limit.rows; v += step) {
+    const float* lim = limit.ptr<float>(v);
+    const int* id = known_by.ptr<int>(v);
+    for (int u = 0; u < limit.cols; u += step) {
+      if (id[u] < 0) continue;
+      const auto it = out.find(id[u]);
+      if (it == out.end() || it->second.size() >= cap) continue;  // only the surfaces the caller keeps
+      const long i = static_cast<long>(v) * row + u;
+      const double z = depth.data16 ? depth.data16[i] * inv_scale : static_cast<double>(depth.data32f[i]);
+      if (!(std::isfinite(z) && z > 0)) continue;
+      const Eigen::Vector3d ray_c((u - in.k.cx) / in.k.fx, (v - in.k.cy) / in.k.fy, 1.0);
+      const double range = z * ray_c.norm();
+      const double from = lim[u];
+      // A reading within range showed free space up to its own voxel (occupied); a longer one, up to
+      // max_range and through that voxel, as the map clears it.
+      const double shown = range > in.max_range ? in.max_range : range - 0.5 * in.resolution;
+      const double to = std::min(shown, from + depth_beyond);
+      if (!(to > from)) continue;
+      const Eigen::Vector3d dir = R * ray_c.normalized();
+      for (double r = from;; r = std::min(to, r + 0.5 * in.resolution)) {
+        it->second.insert(keyOf(eye + r * dir, in.resolution));
+        if (r >= to) break;
+      }
+    }
+  }
+}
+
+}  // namespace glassnav::navigation_detail

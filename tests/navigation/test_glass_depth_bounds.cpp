@@ -1,0 +1,226 @@
+// Depth through glass (CommittedSafetyConfig::glass_bounds_depth): which rays a known pane or this
+// frame's glass masks bound, and where; what the bounded readings showed free behind a pane, kept for
+// the touch that may find it open.
+#include "glassnav/navigation/committed_safety.hpp"
+#include "nav_fixtures.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+
+#include "../../src/navigation/glass_depth_bounds.hpp"
+#include "../../src/navigation/voxel_keys.hpp"
+
+using namespace glassnav;
+using namespace glassnav::test;
+using navigation_detail::GlassDepthBoundsInput;
+
+namespace {
+
+const Eigen::Vector3d kEye(0.0, 0.0, 1.5);
+
+// A camera at kEye looking along +x (optical z = world x, optical x = −world y, optical y = −world z).
+Eigen::Isometry3d alongX() {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  T.translation() = kEye;
+  return T;
+}
+
+// The pixel whose ray meets the plane x = kEye.x + 1 at (y, z) [px].
+cv::Point pixelOf(const PinholeIntrinsics& k, double y, double z) {
+  return {static_cast<int>(std::lround(k.cx - k.fx * y)), static_cast<int>(std::lround(k.cy - k.fy * (z - kEye.z())))};
+}
+
+// Range along pixel p's ray to the plane x = kEye.x + x [m].
+double rangeTo(const PinholeIntrinsics& k, cv::Point p, double x) {
+  return x * Eigen::Vector3d((p.x - k.cx) / k.fx, (p.y - k.cy) / k.fy, 1.0).norm();
+}
+
+GlassSurface knownPane(int id, double x, SurfaceState state) {
+  GlassSurface s = paneAtX(x, -0.5, 0.5, 1.0, 2.0);
+  s.id = id;
+  s.state = state;
+  return s;
+}
+
+GlassInstance centreMask(const PinholeIntrinsics& k, int label, int half) {
+  GlassInstance g;
+  g.mask = cv::Mat::zeros(k.height, k.width, CV_8UC1);
+  g.box = cv::Rect(k.width / 2 - half, k.height / 2 - half, 2 * half, 2 * half);
+  g.mask(g.box).setTo(255);
+  g.label = label;
+  g.confidence = 0.9;
+  return g;
+}
+
+struct Bounds {
+  cv::Mat limit, known_by;
+  long n = 0;
+  float at(cv::Point p) const { return limit.at<float>(p); }
+  int by(cv::Point p) const { return known_by.at<int>(p); }
+};
+
+Bounds run(const std::vector<GlassSurface>& known, const std::vector<GlassInstance>* instances = nullptr,
+           const FrameDetections* d = nullptr) {
+  const PinholeIntrinsics k = testIntrinsics();
+  const Eigen::Isometry3d T = alongX();
+  const GlassDepthBoundsInput in{k, T, 1, 5.0, 0.1, 0.5, known, instances, d};
+  Bounds b;
+  b.n = navigation_detail::glassDepthBounds(in, b.limit, b.known_by);
+  return b;
+}
+
+}  // namespace
+
+TEST_CASE("A known pane bounds the rays through it at its plane; an opening bounds nothing") {
+  const PinholeIntrinsics k = testIntrinsics();
+  const cv::Point centre = pixelOf(k, 0.0, 1.5), beside = pixelOf(k, 0.2, 1.5), off = pixelOf(k, 0.6, 1.5);
+  const Bounds b = run({knownPane(3, 2.0, SurfaceState::Potential)});
+  CHECK(b.at(centre) == Approx(rangeTo(k, centre, 2.0)).margin(1e-4));
+  CHECK(b.by(centre) == 3);
+  CHECK(b.at(beside) == Approx(rangeTo(k, beside, 2.0)).margin(1e-4));  // (2, 0.38): inside the half-width
+  CHECK(std::isinf(b.at(off)));  // (2, 1.2): beyond the polygon and its voxel of tolerance
+  CHECK(b.by(off) == -1);
+  CHECK(b.n > 0);
+  // Confirmed glass bounds too; an invalidated pane (an opening) and a pane beyond max_range do not.
+  CHECK(run({knownPane(3, 2.0, SurfaceState::Confirmed)}).at(centre) == Approx(rangeTo(k, centre, 2.0)).margin(1e-4));
+  CHECK(run({knownPane(3, 2.0, SurfaceState::Invalidated)}).n == 0);
+  CHECK(run({knownPane(3, 6.0, SurfaceState::Potential)}).n == 0);
+  // The nearer of two panes bounds the ray.
+  const Bounds two = run({knownPane(4, 3.0, SurfaceState::Potential), knownPane(3, 2.0, SurfaceState::Potential)});
+  CHECK(two.at(centre) == Approx(rangeTo(k, centre, 2.0)).margin(1e-4));
+  CHECK(two.by(centre) == 3);
+}
+
+TEST_CASE("A glass mask bounds its own pixels: at its plane, at the known pane it looks through, or near") {
+  const PinholeIntrinsics k = testIntrinsics();
+  const std::vector<GlassInstance> masks{centreMask(k, 1, 10)};
+  const cv::Point centre(k.width / 2, k.height / 2), outside(2, 2);
+  FrameDetections d;
+  SECTION("accepted: at the detector's plane") {
+    GlassSurface plane = paneAtX(3.0, -0.2, 0.2, 1.3, 1.7);
+    d.surfaces.push_back(plane);
+    d.labels.push_back(1);
+    const Bounds b = run({}, &masks, &d);
+    CHECK(b.at(centre) == Approx(rangeTo(k, centre, 3.0)).margin(1e-4));
+    CHECK(std::isinf(b.at(outside)));
+  }
+  SECTION("rejected without a plane: near_fraction of its nearest frame point, or 0 with none in view") {
+    RejectedInstance r;
+    r.label = 1;
+    r.reason = DetectionRejection::NarrowSupport;
+    r.nearest_support = 2.4;
+    d.rejected.push_back(r);
+    CHECK(run({}, &masks, &d).at(centre) == Approx(1.2));
+    d.rejected[0].nearest_support = std::numeric_limits<double>::infinity();
+    CHECK(run({}, &masks, &d).at(centre) == 0.0f);
+    d.rejected[0].reason = DetectionRejection::GrazingView;  // edge-on glass is still glass
+    CHECK(run({}, &masks, &d).at(centre) == 0.0f);
+  }
+  SECTION("not glass by the detector's own tests: no bound") {
+    RejectedInstance r;
+    r.label = 1;
+    r.nearest_support = 2.4;
+    for (const DetectionRejection reason : {DetectionRejection::SolidSurface, DetectionRejection::LowConfidence}) {
+      r.reason = reason;
+      d.rejected = {r};
+      CHECK(run({}, &masks, &d).n == 0);
+    }
+  }
+  SECTION("rejected, but mostly through a known pane: that pane's plane, also beyond its polygon") {
+    RejectedInstance r;
+    r.label = 1;
+    r.reason = DetectionRejection::TooFewBoundaryPoints;
+    r.nearest_support = std::numeric_limits<double>::infinity();  // up close: its frame out of view
+    d.rejected.push_back(r);
+    // The pane covers y, z within ±0.3 m at x = 2 (the mask's 10 px reach 0.4 m): most of the mask.
+    GlassSurface pane = paneAtX(2.0, -0.3, 0.3, 1.2, 1.8);
+    pane.id = 9;
+    const std::vector<GlassInstance> wide{centreMask(k, 1, 10)};
+    const Bounds b = run({pane}, &wide, &d);
+    CHECK(b.at(centre) == Approx(rangeTo(k, centre, 2.0)).margin(1e-4));
+    const cv::Point corner(k.width / 2 - 10, k.height / 2 - 10);  // (2, 0.38, 1.88): beside the polygon
+    CHECK(b.by(corner) == -1);
+    CHECK(b.at(corner) == Approx(rangeTo(k, corner, 2.0)).margin(1e-4));
+  }
+  SECTION("an instance seen mostly through a known opening is that opening") {
+    GlassSurface plane = paneAtX(2.0, -0.2, 0.2, 1.3, 1.7);
+    d.surfaces.push_back(plane);
+    d.labels.push_back(1);
+    CHECK(run({knownPane(5, 2.0, SurfaceState::Invalidated)}, &masks, &d).n == 0);
+  }
+}
+
+TEST_CASE("Readings bounded by a pane keep what they showed free behind it, for the touch that opens it") {
+  const PinholeIntrinsics k = testIntrinsics();
+  const Eigen::Isometry3d T = alongX();
+  const std::vector<GlassSurface> known{knownPane(3, 2.0, SurfaceState::Potential)};
+  const GlassDepthBoundsInput in{k, T, 1, 5.0, 0.1, 0.5, known, nullptr, nullptr};
+  cv::Mat limit, known_by;
+  REQUIRE(navigation_detail::glassDepthBounds(in, limit, known_by) > 0);
+  std::vector<float> depth(static_cast<size_t>(k.width * k.height), 4.0f);  // a wall 4 m away
+  const DepthImageView view = DepthImageView::fromFloat(depth.data(), k.width, k.height);
+  std::map<int, std::unordered_set<std::uint64_t>> seen;
+  navigation_detail::collectSeenThrough(in, view, limit, known_by, 1, 1.0, 100000, seen);
+  CHECK(seen.empty());  // only the surfaces the caller keeps
+  seen[3];
+  navigation_detail::collectSeenThrough(in, view, limit, known_by, 1, 1.0, 100000, seen);
+  const auto key = [](double x) { return navigation_detail::keyOf(kEye + Eigen::Vector3d(x, 0, 0), 0.1); };
+  CHECK(seen[3].count(key(2.05)));
+  CHECK(seen[3].count(key(2.95)));
+  CHECK_FALSE(seen[3].count(key(3.25)));  // beyond seen_through_depth
+  CHECK_FALSE(seen[3].count(key(1.85)));  // in front: the map has it already
+  std::map<int, std::unordered_set<std::uint64_t>> capped{{3, {}}};
+  navigation_detail::collectSeenThrough(in, view, limit, known_by, 1, 1.0, 50, capped);
+  CHECK(capped[3].size() <= 60);  // stops growing at the cap (one ray's keys past it at most)
+
+  // Made observed, they let the body's sphere reach across the pane's plane.
+  VolumetricMapConfig c;
+  c.bounds = {Eigen::Vector3d(-6, -6, 0), Eigen::Vector3d(6, 6, 3)};
+  VolumetricMap map(c);
+  map.insertDepth(view, k, T);  // depth 4 m everywhere, unbounded: the reference
+  VolumetricMap bounded_map(c);
+  DepthImageView bounded = view;
+  bounded.clear_limit = limit.ptr<float>();
+  bounded_map.insertDepth(bounded, k, T);
+  CommittedSafety rule(bounded_map, PlanningConfig{}, CommittedSafetyConfig{});
+  // 5 cm short of the pane: the sphere reaches the voxels behind the one the bounded rays end in.
+  const Eigen::Vector3d short_of = kEye + Eigen::Vector3d(1.95, 0, 0);
+  std::string why;
+  CHECK(map.state(kEye + Eigen::Vector3d(2.15, 0, 0)) == VoxelState::Free);
+  CHECK(bounded_map.state(kEye + Eigen::Vector3d(2.15, 0, 0)) == VoxelState::Unknown);
+  CHECK_FALSE(rule.isSafe(short_of, {}, -1, &why));
+  CHECK_THAT(why, Catch::Contains("unobserved"));
+  CHECK(rule.isSafe(short_of, known, 3));  // the touch of that pane: across its plane is exempt
+  rule.markObserved(seen[3]);
+  CHECK(rule.isSafe(short_of, {}, -1, &why));
+}
+
+TEST_CASE("The navigator keeps the space behind segmented glass unobserved, and only with the rule's bound") {
+  const PinholeIntrinsics k = testIntrinsics();
+  auto [frame, g] = ringlessGlass();  // a wall 3 m away; glass over the centre whose frame has no depth
+  const Eigen::Isometry3d& T = *frame.T_world_camera;
+  const Eigen::Vector3d through = T * k.backProject(k.cx, k.cy, 2.0);  // behind the glass's pixels
+  const Eigen::Vector3d beside = T * k.backProject(5.0, 5.0, 2.0);    // outside the mask
+  NavigatorConfig c = testConfig({Eigen::Vector3d(-3, -3, 0.05), Eigen::Vector3d(8, 3, 2.55)});
+  c.safety.enabled = true;
+  {
+    Navigator nav(k, c);
+    nav.addFrame(frame, {g});
+    CHECK(nav.stats().glass_bounded_readings > 0);
+    CHECK(nav.volumetricMap().state(through) == VoxelState::Unknown);
+    CHECK(nav.volumetricMap().state(beside) == VoxelState::Free);
+  }
+  for (const bool bound : {false, true}) {
+    NavigatorConfig off = c;
+    off.safety.glass_bounds_depth = bound;
+    GlassInstance unsure = g;
+    unsure.confidence = 0.1;  // below τ_s: not glass to the detector, so it bounds nothing either
+    Navigator nav(k, off);
+    nav.addFrame(frame, {bound ? unsure : g});
+    CHECK(nav.stats().glass_bounded_readings == 0);
+    CHECK(nav.volumetricMap().state(through) == VoxelState::Free);
+  }
+}
