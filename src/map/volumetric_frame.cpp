@@ -33,7 +33,15 @@ void marchToFrame(const VolumetricMap::Impl& map, const GlassSurface& surface, d
         octomap::OcTreeKey k;
         if (!p.allFinite() || !map.tree.coordToKeyChecked(toOcto(p), k)) continue;
         const std::uint64_t packed = packKey(k);
-        if (map.glass.contains(packed)) continue;
+        // A glass voxel is passed over unless depth itself found it solid: the frame holding the pane's
+        // edge is in the glass layer too (the detected outline reaches into it), and marching past it
+        // would bridge an opening beside the pane to whatever stands across it.
+        if (map.glass.contains(packed)) {
+          const octomap::OcTreeNode* node = map.tree.search(k);
+          if (node == nullptr || !map.tree.isNodeOccupied(node)) continue;
+          framed(q, out, d);
+          break;
+        }
         if (map.occupied.contains(packed)) {
           framed(q, out, d);
           break;

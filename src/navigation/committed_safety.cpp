@@ -191,14 +191,11 @@ bool CommittedSafety::observedFree(long x, long y, long z) const {
 
 std::optional<CommittedSafety::Origin> CommittedSafety::startOf(const std::vector<GlassSurface>& surfaces,
                                                                 const Eigen::Vector3d& from) const {
-  if (config_.strict_glass) return origin(surfaces, from);
   // With glass_bounds_depth the space across a pane the vehicle has just touched (or stopped at) stays
   // unobserved, and the body's sphere there reaches into it: the vehicle may leave it, never come
-  // nearer. Surfaces keep their clearance (the default rule leaves out those it is already within).
-  if (config_.glass_bounds_depth) {
-    if (!from.allFinite()) fail("CommittedSafety: the start of a check must be finite");
-    return Origin{from, std::vector<double>(surfaces.size(), surfaceClearance())};
-  }
+  // nearer; the same holds for a surface it is already within surfaceClearance() of (it touched it, or
+  // the surface grew or moved with new detections).
+  if (config_.strict_glass || config_.glass_bounds_depth) return origin(surfaces, from);
   return std::nullopt;  // the default rule checks the start like any sample (and pays nothing for it)
 }
 

@@ -70,6 +70,7 @@ Navigator::Impl::Choice Navigator::Impl::chooseAim(double t, const VehicleState&
   if (config.planning.touch.target == TouchTarget::Crossing) aims.push_back(crossing.point);
   aims.push_back(std::nullopt);
   std::string problem;
+  bool no_approach = false;  // a ready pose on this side that could be touched from but has no path to it
   for (const auto& aim : aims) {
     bool braked = false;
     try {
@@ -89,7 +90,36 @@ Navigator::Impl::Choice Navigator::Impl::chooseAim(double t, const VehicleState&
       return Choice::Touch;
     }
     problem = problem.empty() ? found : problem + "; at the centroid: " + found;
+    no_approach = no_approach || (found.rfind("its approach failed", 0) == 0 && approach.status == PlanStatus::NoPath);
   }
+  // The ready pose lies on the vehicle's side of the surface. A far pane seen through a near one (an
+  // enclosure's far side) has that side inside, behind glass, and no path to it; its other side may be
+  // reachable round it. (Where this side's ready pose or segment is blocked, or the approach only fails
+  // the limits, the surface is left to be flown round as an obstacle: once round it, no touch is needed.)
+  if (!no_approach) {
+    markUnreachable(surface.id);
+    why = detail::concat("surface ", surface.id, " unreachable (", problem, "): an obstacle");
+    return Choice::Unreachable;
+  }
+  const Plane plane = Plane::fromPointNormal(surface.centroid, surface.normal);
+  const Eigen::Vector3d across = state.position - 2.0 * plane.signedDistance(state.position) * plane.normal;
+  bool braked = false;
+  std::string found;
+  try {
+    action = touch.planner().prepare(surface, across, std::nullopt);
+    found = tryAim(t, state, surface, action, blocked, approach_set, approach, braked);
+  } catch (const Error& e) {
+    found = e.what();
+  }
+  if (braked) {
+    why = flight.reason();
+    return Choice::Brake;
+  }
+  if (found.empty()) {
+    used_aim = std::nullopt;
+    return Choice::Touch;
+  }
+  problem += "; from its other side: " + found;
   markUnreachable(surface.id);
   why = detail::concat("surface ", surface.id, " unreachable (", problem, "): an obstacle");
   return Choice::Unreachable;

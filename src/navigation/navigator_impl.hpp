@@ -118,7 +118,13 @@ struct Navigator::Impl {
   void integrateDetections(const std::vector<GlassSurface>& detections);
   /// Potential or unresolved and seen often enough to act on.
   bool actionable(const GlassSurface& s) const;
-  /// Surfaces the standard trajectory treats as obstacles under the policy and sensor state.
+  /// Potential or unresolved but seen fewer than min_observations times (not yet acted on).
+  bool sighting(const GlassSurface& s) const;
+  /// Whether the committed-safe rule keeps clear of sightings (safety on with glass_bounds_depth or
+  /// strict_glass), so that the planner must avoid them too.
+  bool keepsSightings() const;
+  /// Surfaces the standard trajectory treats as obstacles under the policy and sensor state, and every
+  /// sighting where keepsSightings().
   ObstacleSet obstacleIds() const;
   /// Every actionable surface plus `ids`.
   ObstacleSet withAllActionable(ObstacleSet ids) const;
@@ -128,10 +134,11 @@ struct Navigator::Impl {
   /// Actionable surfaces not in `exclude`, without their point clouds (the safety check needs polygons
   /// only), their polygons reaching their frames (framedPolygon).
   std::vector<GlassSurface> safetyList(const ObstacleSet& exclude) const;
-  /// What the committed-safe rule keeps clear of: every actionable and every confirmed surface, framed,
-  /// except those the vehicle at `position` is already within the vehicle radius of (it may only leave)
-  /// other than `keep` (the touch target, which the rule exempts itself); with safety.strict_glass every blocking surface seen at least once, none left out (the rule lets
-  /// a check that starts near one only leave it).
+  /// What the committed-safe rule keeps clear of, framed: where keepsSightings() every blocking surface
+  /// seen at least once and every confirmed one, none left out (the rule lets a check that starts near
+  /// one only leave it); else every actionable and confirmed surface except those the vehicle at
+  /// `position` is already within the vehicle radius of (it may only leave) other than `keep` (the touch
+  /// target, which the rule exempts itself).
   std::vector<GlassSurface> ruleSurfaces(const Eigen::Vector3d& position, int keep = -1) const;
   /// Every surface of the map in any state, framed and without its cloud: glass whose mask the detector
   /// could not fit a plane to again is not unresolved where it lies on one of these.
@@ -170,7 +177,8 @@ struct Navigator::Impl {
   /// Brakes to rest (checked against `ids` as obstacles) as a Following trajectory: its end decides again.
   void brake(double t, const VehicleState& state, const ObstacleSet& ids, const std::string& why);
   /// firstSurfaceApproach of `trajectory` to the actionable surfaces not in `exclude`, within the
-  /// vehicle radius: a pane's edge passed too closely.
+  /// vehicle radius + surface_clearance_margin (what an obstacle surface is grown by, and what the
+  /// committed-safe rule keeps): a pane's edge passed too closely.
   std::optional<SurfaceApproach> firstGraze(const MinSnapTrajectory& trajectory, const ObstacleSet& exclude,
                                             double t_begin) const;
   /// Collision check against new depth and safety check against new surfaces of the trajectory being

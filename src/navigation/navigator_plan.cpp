@@ -33,7 +33,8 @@ ReplanResult Navigator::Impl::planTo(const ObstacleSet& obstacles, const Vehicle
 
 std::optional<SurfaceApproach> Navigator::Impl::firstGraze(const MinSnapTrajectory& trajectory,
                                                            const ObstacleSet& exclude, double t_begin) const {
-  return firstSurfaceApproach(trajectory, safetyList(exclude), config.planning.vehicle_radius,
+  return firstSurfaceApproach(trajectory, safetyList(exclude),
+                              config.planning.vehicle_radius + config.surface_clearance_margin,
                               config.planning.safety_sample_interval, t_begin, true);
 }
 

@@ -64,10 +64,25 @@ bool Navigator::Impl::actionable(const GlassSurface& s) const {
   return blocksTrajectory(s.state) && s.observations >= config.min_observations && !isDegenerate(s.polygon);
 }
 
+bool Navigator::Impl::keepsSightings() const {
+  return config.safety.enabled && (config.safety.strict_glass || config.safety.glass_bounds_depth);
+}
+
+bool Navigator::Impl::sighting(const GlassSurface& s) const {
+  return blocksTrajectory(s.state) && s.observations < config.min_observations && !isDegenerate(s.polygon);
+}
+
 ObstacleSet Navigator::Impl::obstacleIds() const {
   ObstacleSet ids;
   const bool all = !policy->touches() || faulted();
+  const bool sightings = keepsSightings();
   for (const GlassSurface& s : smap.surfaces()) {
+    // A pane seen too few times to be touched is avoided: the committed-safe rule keeps clear of it, and a
+    // plan through it would have no verified backup (and the vehicle dither in front of it).
+    if (sightings && sighting(s)) {
+      ids.insert(s.id);
+      continue;
+    }
     if (!actionable(s)) continue;
     if (all || unreachable.count(s.id) || detoured.count(s.id)) ids.insert(s.id);
   }
@@ -116,17 +131,18 @@ std::vector<GlassSurface> Navigator::Impl::ruleSurfaces(const Eigen::Vector3d& p
   const bool strict = config.safety.strict_glass;
   std::vector<GlassSurface> out;
   for (const GlassSurface& s : smap.surfaces()) {
-    // Strict: every blocking surface seen at least once: a pane seen once is not yet acted on, but where
-    // the vehicle could be before it could stop must stay clear of it.
-    const bool kept = strict ? blocksTrajectory(s.state) || s.state == SurfaceState::Confirmed
-                             : actionable(s) || s.state == SurfaceState::Confirmed;
+    // Every blocking surface seen at least once: a pane seen once is not yet acted on (obstacleIds
+    // avoids it), but where the vehicle could be before it could stop must stay clear of it.
+    const bool kept = keepsSightings() ? blocksTrajectory(s.state) || s.state == SurfaceState::Confirmed
+                                       : actionable(s) || s.state == SurfaceState::Confirmed;
     if (!kept || isDegenerate(s.polygon)) continue;
     GlassSurface light = s.withoutCloud();
     light.polygon = framedPolygon(s);
-    // Not strict: a surface the vehicle is already within the radius of is left out (it may only
-    // leave); strict, the rule itself lets a check that starts near one only leave it.
-    // The touch target stays: the rule exempts it, and what lies across its plane, itself.
-    if (!strict && s.id != keep &&
+    // Without an origin (neither strict glass nor glass_bounds_depth) a surface the vehicle is already
+    // within the radius of is left out (it may only leave); with one, the rule itself lets a check that
+    // starts near a surface only leave it. The touch target stays: the rule exempts it, and what lies
+    // across its plane, itself.
+    if (!strict && !config.safety.glass_bounds_depth && s.id != keep &&
         distanceToSurfacePolygon(light.frame, light.polygon, position) < config.planning.vehicle_radius)
       continue;
     out.push_back(std::move(light));

@@ -453,6 +453,33 @@ TEST_CASE("VolumetricMap: a confirmed pane seen in part is extended in its plane
   CHECK_THROWS_WITH(map.extendGlassToFrame(seen, -1.0), Catch::Contains("reach"));
 }
 
+TEST_CASE("VolumetricMap: a pane's outline reaching into its frame post does not bridge the opening beside it") {
+  // A pane in the plane x = 5 whose detected outline ends at y = 0.53, inside the voxel of its +y frame
+  // post (y = 0.55, seen by depth); beyond the post an opening up to a wall at y = 1.55 (l-corner soak
+  // seed 5106). The post's voxel is in the glass layer too: the march must stop there, not at the wall.
+  VolumetricMapConfig c;
+  c.unknown_is_free = true;
+  VolumetricMap map(c);
+  std::vector<Eigen::Vector3d> solid;
+  for (double z = -1.05; z <= 1.05; z += 0.02) {
+    solid.emplace_back(5.0, 0.55, z);  // the post
+    solid.emplace_back(5.0, 1.55, z);  // the wall across the opening
+  }
+  map.insertPointCloud(solid, {3.0, 0.0, 0.0});
+  GlassSurface seen = pane(5.0, 0.5);
+  seen.polygon = counterClockwise(seen.frame.to2d(std::vector<Eigen::Vector3d>{
+      {5.0, -0.5, -0.5}, {5.0, 0.53, -0.5}, {5.0, 0.53, 0.5}, {5.0, -0.5, 0.5}}));
+  map.insertConfirmedGlass(seen);
+  REQUIRE(map.isGlass({5.0, 0.55, 0.0}));  // the post's voxel holds the outline's edge
+  double reach_y = -1e9;
+  for (const Eigen::Vector2d& q : map.framedPolygon(seen, 1.2)) reach_y = std::max(reach_y, seen.frame.to3d(q).y());
+  CHECK(reach_y > 0.54);  // into the post
+  CHECK(reach_y < 0.65);  // and no further: not across the opening to the wall
+  map.extendGlassToFrame(seen, 1.2);
+  CHECK_FALSE(map.isGlass({5.0, 1.0, 0.0}));
+  CHECK_FALSE(map.isGlass({5.0, 1.4, 0.3}));
+}
+
 TEST_CASE("VolumetricMap: revision grows with every change of occupancy, and only then") {
   VolumetricMap map;
   const PinholeIntrinsics k = smallCamera();

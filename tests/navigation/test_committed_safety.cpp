@@ -520,3 +520,20 @@ TEST_CASE("A fast touch stopped by what lies past the plane is invalidated only 
     CHECK(r.stats.touches[0].outcome == TouchOutcome::Aborted);
   }
 }
+
+TEST_CASE("A pane seen too few times to touch is avoided and kept clear of") {
+  // A real pane may be seen once before its masks are rejected (too close to show its frame): l-corner
+  // soak seed 5106 flew into one at 0.15 m/s. It stands across most of the hall at x = 4, with room on
+  // the +y side.
+  NavigatorConfig config = safeTestConfig(5.0);
+  config.min_observations = 2;
+  Navigator nav(testIntrinsics(), config);
+  Flight f(nav, {0.0, 0.0, 1.2});
+  const GlassSurface pane = paneAtX(4.0, -1.9, 0.3, 0.3, 2.2);
+  f.glass = {pane};
+  nav.addDetections({pane});
+  REQUIRE(nav.surfaces().surface(0).observations == 1);
+  requireReached(f, {8.0, 0.0, 1.2}, 90.0);
+  CHECK(nav.stats().touches_started == 0);  // not acted on: avoided
+  CHECK(f.min_glass_distance >= config.planning.vehicle_radius + config.safety.surface_margin - 0.02);
+}

@@ -76,16 +76,19 @@ CommittedSafetyConfig strict() {
   return c;
 }
 
-TEST_CASE("Strict, the rule keeps the vehicle radius plus the surface margin from glass") {
+TEST_CASE("The rule keeps the vehicle radius plus the surface margin from glass, strict or not") {
+  // A detected plane is centimetres off the pane: the body sphere alone let a vehicle rest 0.256 m from
+  // a fitted plane 1.8 cm behind the real pane, 1.2 cm into it (l-corner soak seed 5106).
   const VolumetricMap map = openMap();
-  CommittedSafety rule(map, PlanningConfig{}, strict());
   const double r = PlanningConfig{}.vehicle_radius;
-  REQUIRE(rule.surfaceClearance() == Approx(r + 0.05));
-  CHECK(CommittedSafety(map, PlanningConfig{}, CommittedSafetyConfig{}).surfaceClearance() == Approx(r));
   GlassSurface pane = paneAtX(1.0, -1.0, 1.0, 0.5, 2.5);
   pane.id = 4;
-  CHECK_FALSE(rule.isSafe({1.0 - r - 0.03, 0.0, 1.5}, {pane}));  // outside the body, inside the margin
-  CHECK(rule.isSafe({1.0 - r - 0.06, 0.0, 1.5}, {pane}));
+  for (const CommittedSafetyConfig& config : {strict(), CommittedSafetyConfig{}}) {
+    CommittedSafety rule(map, PlanningConfig{}, config);
+    REQUIRE(rule.surfaceClearance() == Approx(r + 0.05));
+    CHECK_FALSE(rule.isSafe({1.0 - r - 0.03, 0.0, 1.5}, {pane}));  // outside the body, inside the margin
+    CHECK(rule.isSafe({1.0 - r - 0.06, 0.0, 1.5}, {pane}));
+  }
   CommittedSafetyConfig none = strict();
   none.surface_margin = 0.0;
   CHECK(CommittedSafety(map, PlanningConfig{}, none).isSafe({1.0 - r - 0.03, 0.0, 1.5}, {pane}));
@@ -93,20 +96,27 @@ TEST_CASE("Strict, the rule keeps the vehicle radius plus the surface margin fro
   CHECK_THROWS_WITH(none.validate(), Catch::Contains("CommittedSafetyConfig.surface_margin"));
 }
 
-TEST_CASE("Strict, a check that starts near a surface may leave it, never come nearer") {
+TEST_CASE("Strict or with depth through glass bounded, a check that starts near a surface may leave it, never come nearer") {
   const VolumetricMap map = openMap();
-  CommittedSafety rule(map, PlanningConfig{}, strict());
   GlassSurface pane = paneAtX(1.0, -1.0, 1.0, 0.5, 2.5);
   pane.id = 2;
   const Eigen::Vector3d near(1.0 - 0.27, 0.0, 1.5);  // inside the clearance already (after a touch)
-  rule.markSwept(near);
-  CHECK(rule.check(along(near, {-0.3, 0, 0}, 3.0), 0.0, 0.3, {pane}).safe);
-  const BackupVerdict closer = rule.check(along(near, {0.2, 0, 0}, 3.0), 0.0, 0.3, {pane});
-  CHECK_FALSE(closer.safe);
-  CHECK_THAT(closer.problem, Catch::Contains("surface 2"));
-  VehicleState at_rest;
-  at_rest.position = near;
-  CHECK(rule.safeStop(at_rest, {pane}).verified_free);  // holding where it is does not come nearer
+  CommittedSafetyConfig plain;
+  plain.glass_bounds_depth = false;
+  for (const CommittedSafetyConfig& config : {strict(), CommittedSafetyConfig{}, plain}) {
+    CommittedSafety rule(map, PlanningConfig{}, config);
+    rule.markSwept(near);
+    const BackupVerdict away = rule.check(along(near, {-0.3, 0, 0}, 3.0), 0.0, 0.3, {pane});
+    // Without an origin the start is checked like any sample: the navigator leaves such a surface out.
+    CHECK(away.safe == config.glass_bounds_depth);
+    const BackupVerdict closer = rule.check(along(near, {0.2, 0, 0}, 3.0), 0.0, 0.3, {pane});
+    CHECK_FALSE(closer.safe);
+    CHECK_THAT(closer.problem, Catch::Contains("surface 2"));
+    VehicleState at_rest;
+    at_rest.position = near;
+    // Holding where it is does not come nearer.
+    CHECK(rule.safeStop(at_rest, {pane}).verified_free == config.glass_bounds_depth);
+  }
 }
 
 TEST_CASE("Strict or with depth through glass bounded, an unobserved voxel beside the start fails only samples nearer to it") {

@@ -36,9 +36,11 @@ void checkFamilyScene(const std::string& family) {
   const Scene scene = loadScene(std::filesystem::path(GLASSNAV_SOURCE_DIR) / "data" / "scenes" / "families" /
                                 (family + ".json"));
   const std::vector<bool> reachable = reachableGoals(scene, RandomSceneConfig{}.clearance);
-  // Non-contact never passes what its segmenter calls glass (openings are reported as glass), and with
-  // depth through glass bounded it cannot verify a stop beyond one it could not resolve either: its
-  // goals are those reachable with every pane glass.
+  // Non-contact never passes what its detector made a surface of (openings are reported as glass), and
+  // with depth through glass bounded it cannot verify a stop beyond one it could not resolve either: it
+  // must reach the goals reachable with every pane glass. A goal reachable only through openings it may
+  // still reach through one whose masks never gave a surface (the bundled enclosure's north opening,
+  // seen only edge-on and through the near panes): it reaches it, or hovers (no_path), never more.
   Scene all_glass = scene;
   for (ScenePane& p : all_glass.panes) p.glass = true;
   const std::vector<bool> reachable_by_vision = reachableGoals(all_glass, RandomSceneConfig{}.clearance);
@@ -56,17 +58,20 @@ void checkFamilyScene(const std::string& family) {
     INFO(family << ", " << bc.methods[i].label() << ", seed " << r.seed << "\n" << collisionReport(r));
     CHECK(r.error.empty());
     CHECK(r.collisions == 0);
-    const std::vector<bool>& goals = bc.methods[i].method == SimMethod::NonContact ? reachable_by_vision : reachable;
+    const bool vision_only = bc.methods[i].method == SimMethod::NonContact;
+    const std::vector<bool>& goals = vision_only ? reachable_by_vision : reachable;
     REQUIRE(r.goals.size() == goals.size());
     for (std::size_t k = 0; k < goals.size(); ++k) {
       INFO("goal " << k << " (" << (goals[k] ? "reachable" : "no path")
                    << " in the ground truth): " << toString(r.goals[k].status));
       if (goals[k])
         CHECK(r.goals[k].reached);
+      else if (vision_only && reachable[k])
+        CHECK((r.goals[k].reached || r.goals[k].status == GoalStatus::NoPath));
       else
         CHECK(r.goals[k].status == GoalStatus::NoPath);  // hovered for no_path_hover_time
     }
-    if (!goals.back()) CHECK(r.terminated_safely);  // at rest, collision-free
+    if (!r.goals.back().reached) CHECK(r.terminated_safely);  // at rest, collision-free
   }
 }
 

@@ -35,10 +35,11 @@ struct CommittedSafetyConfig {
   double latency = 0.1;
   /// Spacing of the swept-volume samples along the committed piece and the backup [m].
   double sample_step = 0.05;
-  /// strict_glass: the swept volume keeps the vehicle radius plus this from every surface polygon: a detected plane
-  /// is a few centimetres off the pane (fitted to its frame's depth), so the body sphere alone would let
-  /// the vehicle stop touching the real pane [m]. A check that starts nearer than that to a surface
-  /// (it got there touching, or the surface grew) may only move away from it.
+  /// The swept volume keeps the vehicle radius plus this from every surface polygon: a detected plane is
+  /// a few centimetres off the pane (fitted to its frame's depth; l-corner soak seed 5106: 1.8 cm behind
+  /// it), so the body sphere alone would let the vehicle stop touching the real pane [m]. With
+  /// glass_bounds_depth or strict_glass a check that starts nearer than that to a surface (it got there
+  /// touching, or the surface grew) may only move away from it.
   double surface_margin = 0.05;
   /// Duration scales of the slower plans tried when a plan has no verified backup, in order [-] (> 1).
   std::vector<double> slowdown_scales{1.5, 2.0, 3.0, 4.0};
@@ -100,10 +101,9 @@ struct CommittedSafetyConfig {
   int seen_through_max_voxels = 100000;
   /// The stricter rule near glass (issue 14's enclosure work), off by default: on the `enclosure` soak it
   /// removes most collisions, and on the bundled benchmark it costs reached goals (docs/RELIABILITY.md,
-  /// "Strict glass"). On: the swept volume keeps surface_margin beyond the vehicle radius from glass; a
-  /// check starting near a surface or beside unobserved space may only leave (Origin); the navigator
-  /// keeps clear of surfaces seen once and of the unresolved-glass layer below (observeUnresolved). Off:
-  /// the vehicle radius, and surfaces the vehicle is already within it of are left out [-].
+  /// "Strict glass"). On: with glass_bounds_depth off too, a check starting near a surface or beside
+  /// unobserved space may still only leave (Origin) and surfaces seen once are still kept clear of; and
+  /// the unresolved-glass layer below (observeUnresolved) [-].
   bool strict_glass = false;
   /// Unresolved glass: where the segmenter reports glass but no plane could be fitted (too little of its
   /// frame in view), the pane may stand anywhere along those pixels' rays, so the voxels they cross (up
@@ -190,9 +190,8 @@ class CommittedSafety {
   bool isUnresolved(const Eigen::Vector3d& p) const;
   size_t unresolvedVoxelCount() const { return unresolved_.size(); }
 
-  /// The least distance the swept volume keeps from a surface polygon: the vehicle radius, + surface_margin
-  /// with strict_glass [m].
-  double surfaceClearance() const { return radius_ + (config_.strict_glass ? config_.surface_margin : 0.0); }
+  /// The least distance the swept volume keeps from a surface polygon: the vehicle radius + surface_margin [m].
+  double surfaceClearance() const { return radius_ + config_.surface_margin; }
 
   /// True when the sphere at `p` is free in the map, every voxel whose centre lies within observedRadius()
   /// + res/2 of `p` is observed free or swept, and `p` is at least surfaceClearance() from every
@@ -228,8 +227,7 @@ class CommittedSafety {
     std::vector<double> clearance;
   };
   Origin origin(const std::vector<GlassSurface>& surfaces, const Eigen::Vector3d& from) const;
-  /// The start of a check: origin() with strict glass; with glass_bounds_depth only its unobserved-voxel
-  /// part (every surface at surfaceClearance()); else none.
+  /// The start of a check: origin() with strict glass or glass_bounds_depth; else none.
   std::optional<Origin> startOf(const std::vector<GlassSurface>& surfaces, const Eigen::Vector3d& from) const;
   /// isSafe() from `origin` (nullptr: no start, surfaceClearance() for every surface).
   bool safeAt(const Eigen::Vector3d& p, const std::vector<GlassSurface>& surfaces, const Origin* origin,

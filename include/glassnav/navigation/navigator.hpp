@@ -70,7 +70,10 @@ struct NavigatorConfig : FlightConfig {
   /// touch it replaces. Detours cross space not seen yet, where invisible glass lengthens them more
   /// often than it lengthens flying on through a touched opening [-].
   double detour_advantage = 0.8;
-  /// Surfaces seen fewer times than this are not yet acted on (the safety check ignores them) [-].
+  /// Surfaces seen fewer times than this are not yet acted on (never touched, no graze test); while the
+  /// committed-safe rule is on with glass_bounds_depth (or strict_glass) they are avoided as obstacles
+  /// and kept clear of by the rule, since a real pane may be seen only once before its masks are
+  /// rejected (too close to show its frame) [-].
   int min_observations = 1;
   /// While hovering for want of a path, planning is retried this often (new depth, detections or a
   /// sensor recovery may open a way) [s].
