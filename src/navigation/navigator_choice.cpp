@@ -90,7 +90,8 @@ Navigator::Impl::Choice Navigator::Impl::chooseAim(double t, const VehicleState&
       return Choice::Touch;
     }
     problem = problem.empty() ? found : problem + "; at the centroid: " + found;
-    no_approach = no_approach || (found.rfind("its approach failed", 0) == 0 && approach.status == PlanStatus::NoPath);
+    no_approach =
+        no_approach || (found.rfind("its approach failed", 0) == 0 && approach.status == PlanStatus::NoPath);
   }
   // The ready pose lies on the vehicle's side of the surface. A far pane seen through a near one (an
   // enclosure's far side) has that side inside, behind glass, and no path to it; its other side may be

@@ -472,7 +472,8 @@ TEST_CASE("VolumetricMap: a pane's outline reaching into its frame post does not
   map.insertConfirmedGlass(seen);
   REQUIRE(map.isGlass({5.0, 0.55, 0.0}));  // the post's voxel holds the outline's edge
   double reach_y = -1e9;
-  for (const Eigen::Vector2d& q : map.framedPolygon(seen, 1.2)) reach_y = std::max(reach_y, seen.frame.to3d(q).y());
+  for (const Eigen::Vector2d& q : map.framedPolygon(seen, 1.2))
+    reach_y = std::max(reach_y, seen.frame.to3d(q).y());
   CHECK(reach_y > 0.54);  // into the post
   CHECK(reach_y < 0.65);  // and no further: not across the opening to the wall
   map.extendGlassToFrame(seen, 1.2);

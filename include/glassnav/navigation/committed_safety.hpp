@@ -190,7 +190,7 @@ class CommittedSafety {
   bool isUnresolved(const Eigen::Vector3d& p) const;
   size_t unresolvedVoxelCount() const { return unresolved_.size(); }
 
-  /// The least distance the swept volume keeps from a surface polygon: the vehicle radius + surface_margin [m].
+  /// The least distance the swept volume keeps from a surface polygon: vehicle radius + surface_margin [m].
   double surfaceClearance() const { return radius_ + config_.surface_margin; }
 
   /// True when the sphere at `p` is free in the map, every voxel whose centre lies within observedRadius()
