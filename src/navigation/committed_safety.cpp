@@ -276,10 +276,7 @@ bool CommittedSafety::safeAt(const Eigen::Vector3d& p, const std::vector<GlassSu
     if (s.id == exempt) continue;
     const double clearance = origin ? origin->clearance[i] : surfaceClearance();
     if (distanceToSurfacePolygon(s.frame, s.polygon, p) < clearance) {
-      if (problem)
-        *problem = config_.strict_glass
-                       ? detail::concat("surface ", s.id, " within ", clearance, " m at (", p.transpose(), ")")
-                       : detail::concat("surface ", s.id, " within the vehicle radius at (", p.transpose(), ")");
+      if (problem) *problem = detail::concat("surface ", s.id, " within ", clearance, " m at (", p.transpose(), ")");
       return false;
     }
   }

@@ -69,18 +69,23 @@ Navigator::Impl::Choice Navigator::Impl::chooseAim(double t, const VehicleState&
   std::vector<std::optional<Eigen::Vector3d>> aims;
   if (config.planning.touch.target == TouchTarget::Crossing) aims.push_back(crossing.point);
   aims.push_back(std::nullopt);
+  // One try: the touch seen from `from`, flown at `aim`. Empty when it can be flown; the problem else.
+  bool braked = false;
+  auto attempt = [&](const Eigen::Vector3d& from, const std::optional<Eigen::Vector3d>& aim) {
+    action = touch.planner().prepare(surface, from, aim);
+    return tryAim(t, state, surface, action, blocked, approach_set, approach, braked);
+  };
   std::string problem;
   bool no_approach = false;  // a ready pose on this side that could be touched from but has no path to it
   for (const auto& aim : aims) {
-    bool braked = false;
+    std::string found;
     try {
-      action = touch.planner().prepare(surface, state.position, aim);
+      found = attempt(state.position, aim);
     } catch (const Error& e) {
       markUnreachable(surface.id);
       why = detail::concat("surface ", surface.id, " cannot be touched (", e.what(), "): an obstacle");
       return Choice::Unreachable;
     }
-    const std::string found = tryAim(t, state, surface, action, blocked, approach_set, approach, braked);
     if (braked) {
       why = flight.reason();
       return Choice::Brake;
@@ -97,30 +102,24 @@ Navigator::Impl::Choice Navigator::Impl::chooseAim(double t, const VehicleState&
   // enclosure's far side) has that side inside, behind glass, and no path to it; its other side may be
   // reachable round it. (Where this side's ready pose or segment is blocked, or the approach only fails
   // the limits, the surface is left to be flown round as an obstacle: once round it, no touch is needed.)
-  if (!no_approach) {
-    markUnreachable(surface.id);
-    why = detail::concat("surface ", surface.id, " unreachable (", problem, "): an obstacle");
-    return Choice::Unreachable;
+  if (no_approach) {
+    const Plane plane = Plane::fromPointNormal(surface.centroid, surface.normal);
+    std::string found;
+    try {
+      found = attempt(state.position - 2.0 * plane.signedDistance(state.position) * plane.normal, std::nullopt);
+    } catch (const Error& e) {
+      found = e.what();
+    }
+    if (braked) {
+      why = flight.reason();
+      return Choice::Brake;
+    }
+    if (found.empty()) {
+      used_aim = std::nullopt;
+      return Choice::Touch;
+    }
+    problem += "; from its other side: " + found;
   }
-  const Plane plane = Plane::fromPointNormal(surface.centroid, surface.normal);
-  const Eigen::Vector3d across = state.position - 2.0 * plane.signedDistance(state.position) * plane.normal;
-  bool braked = false;
-  std::string found;
-  try {
-    action = touch.planner().prepare(surface, across, std::nullopt);
-    found = tryAim(t, state, surface, action, blocked, approach_set, approach, braked);
-  } catch (const Error& e) {
-    found = e.what();
-  }
-  if (braked) {
-    why = flight.reason();
-    return Choice::Brake;
-  }
-  if (found.empty()) {
-    used_aim = std::nullopt;
-    return Choice::Touch;
-  }
-  problem += "; from its other side: " + found;
   markUnreachable(surface.id);
   why = detail::concat("surface ", surface.id, " unreachable (", problem, "): an obstacle");
   return Choice::Unreachable;
