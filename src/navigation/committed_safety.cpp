@@ -195,7 +195,7 @@ std::optional<CommittedSafety::Origin> CommittedSafety::startOf(const std::vecto
   // unobserved, and the body's sphere there reaches into it: the vehicle may leave it, never come
   // nearer; the same holds for a surface it is already within surfaceClearance() of (it touched it, or
   // the surface grew or moved with new detections).
-  if (config_.strict_glass || config_.glass_bounds_depth) return origin(surfaces, from);
+  if (keepsOrigin()) return origin(surfaces, from);
   return std::nullopt;  // the default rule checks the start like any sample (and pays nothing for it)
 }
 

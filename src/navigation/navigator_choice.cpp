@@ -38,12 +38,15 @@ bool Navigator::Impl::touchSegmentClear(const TouchAction& action, const Obstacl
   return true;
 }
 
-std::string Navigator::Impl::tryAim(double t, const VehicleState& state, const GlassSurface& surface,
-                                    const TouchAction& action, const ObstacleSet& blocked,
-                                    const ObstacleSet& approach_set, ReplanResult& approach, bool& braked) {
-  if (!planning.bounds().contains(action.ready_position)) return "its ready pose is outside the bounds";
-  if (!planning.checker(approach_set).isFree(action.ready_position)) return "its ready pose is in an obstacle";
-  if (!touchSegmentClear(action, blocked)) return "its touch segment runs into an obstacle";
+Navigator::Impl::AimTry Navigator::Impl::tryAim(double t, const VehicleState& state, const GlassSurface& surface,
+                                                const TouchAction& action, const ObstacleSet& blocked,
+                                                const ObstacleSet& approach_set, ReplanResult& approach) {
+  using Outcome = AimTry::Outcome;
+  if (!planning.bounds().contains(action.ready_position))
+    return {Outcome::ReadyOutside, "its ready pose is outside the bounds"};
+  if (!planning.checker(approach_set).isFree(action.ready_position))
+    return {Outcome::ReadyBlocked, "its ready pose is in an obstacle"};
+  if (!touchSegmentClear(action, blocked)) return {Outcome::SegmentBlocked, "its touch segment runs into an obstacle"};
   approach = planApproach(action, approach_set, state);
   const bool dynamics = approach.status == PlanStatus::Infeasible || approach.status == PlanStatus::InCollision;
   if (!approach.ok() && dynamics && state.velocity.norm() > config.rest_speed) {
@@ -52,10 +55,11 @@ std::string Navigator::Impl::tryAim(double t, const VehicleState& state, const G
     brake(t, state, approach_set,
           detail::concat("the approach to surface ", surface.id, " is not feasible at ", state.velocity.norm(),
                          " m/s (", describe(approach), "): braking first"));
-    braked = true;
-    return {};
+    return {Outcome::Braked, {}};
   }
-  if (!approach.ok()) return "its approach failed: " + describe(approach);
+  if (!approach.ok())
+    return {approach.status == PlanStatus::NoPath ? Outcome::NoPath : Outcome::ApproachFailed,
+            "its approach failed: " + describe(approach)};
   return {};
 }
 
@@ -69,16 +73,16 @@ Navigator::Impl::Choice Navigator::Impl::chooseAim(double t, const VehicleState&
   std::vector<std::optional<Eigen::Vector3d>> aims;
   if (config.planning.touch.target == TouchTarget::Crossing) aims.push_back(crossing.point);
   aims.push_back(std::nullopt);
-  // One try: the touch seen from `from`, flown at `aim`. Empty when it can be flown; the problem else.
-  bool braked = false;
+  // One try: the touch seen from `from`, flown at `aim`.
+  using Outcome = AimTry::Outcome;
   auto attempt = [&](const Eigen::Vector3d& from, const std::optional<Eigen::Vector3d>& aim) {
     action = touch.planner().prepare(surface, from, aim);
-    return tryAim(t, state, surface, action, blocked, approach_set, approach, braked);
+    return tryAim(t, state, surface, action, blocked, approach_set, approach);
   };
   std::string problem;
   bool no_approach = false;  // a ready pose on this side that could be touched from but has no path to it
   for (const auto& aim : aims) {
-    std::string found;
+    AimTry found;
     try {
       found = attempt(state.position, aim);
     } catch (const Error& e) {
@@ -86,17 +90,16 @@ Navigator::Impl::Choice Navigator::Impl::chooseAim(double t, const VehicleState&
       why = detail::concat("surface ", surface.id, " cannot be touched (", e.what(), "): an obstacle");
       return Choice::Unreachable;
     }
-    if (braked) {
+    if (found.outcome == Outcome::Braked) {
       why = flight.reason();
       return Choice::Brake;
     }
-    if (found.empty()) {
+    if (found.outcome == Outcome::Flyable) {
       used_aim = aim;
       return Choice::Touch;
     }
-    problem = problem.empty() ? found : problem + "; at the centroid: " + found;
-    no_approach =
-        no_approach || (found.rfind("its approach failed", 0) == 0 && approach.status == PlanStatus::NoPath);
+    problem = problem.empty() ? found.problem : problem + "; at the centroid: " + found.problem;
+    no_approach = no_approach || found.outcome == Outcome::NoPath;
   }
   // The ready pose lies on the vehicle's side of the surface. A far pane seen through a near one (an
   // enclosure's far side) has that side inside, behind glass, and no path to it; its other side may be
@@ -104,21 +107,21 @@ Navigator::Impl::Choice Navigator::Impl::chooseAim(double t, const VehicleState&
   // the limits, the surface is left to be flown round as an obstacle: once round it, no touch is needed.)
   if (no_approach) {
     const Plane plane = Plane::fromPointNormal(surface.centroid, surface.normal);
-    std::string found;
+    AimTry found;
     try {
       found = attempt(state.position - 2.0 * plane.signedDistance(state.position) * plane.normal, std::nullopt);
     } catch (const Error& e) {
-      found = e.what();
+      found = {Outcome::ApproachFailed, e.what()};
     }
-    if (braked) {
+    if (found.outcome == Outcome::Braked) {
       why = flight.reason();
       return Choice::Brake;
     }
-    if (found.empty()) {
+    if (found.outcome == Outcome::Flyable) {
       used_aim = std::nullopt;
       return Choice::Touch;
     }
-    problem += "; from its other side: " + found;
+    problem += "; from its other side: " + found.problem;
   }
   markUnreachable(surface.id);
   why = detail::concat("surface ", surface.id, " unreachable (", problem, "): an obstacle");

@@ -268,11 +268,23 @@ struct Navigator::Impl {
   Choice chooseAim(double t, const VehicleState& state, const GlassSurface& surface, const GlassCrossing& crossing,
                    const ObstacleSet& blocked, const ObstacleSet& approach_set, TouchAction& action,
                    ReplanResult& approach, std::optional<Eigen::Vector3d>& aim, std::string& why);
-  /// Whether the prepared `action` can be flown: an empty string and its `approach` when it can, else
-  /// why not; `braked` when too fast to approach (it braked already).
-  std::string tryAim(double t, const VehicleState& state, const GlassSurface& surface, const TouchAction& action,
-                     const ObstacleSet& blocked, const ObstacleSet& approach_set, ReplanResult& approach,
-                     bool& braked);
+  /// What one try of a prepared touch found.
+  struct AimTry {
+    enum class Outcome {
+      Flyable,         ///< `approach` holds the approach to fly
+      Braked,          ///< too fast to approach from here: it braked already
+      ReadyOutside,    ///< the ready pose lies outside the bounds
+      ReadyBlocked,    ///< the ready pose lies in an obstacle
+      SegmentBlocked,  ///< the touch segment runs into an obstacle
+      NoPath,          ///< no path to the ready pose
+      ApproachFailed,  ///< the approach was found but fails the limits or the collision check
+    };
+    Outcome outcome = Outcome::Flyable;
+    std::string problem;  ///< why not, for the log (empty when Flyable or Braked)
+  };
+  /// Whether the prepared `action` can be flown, and its `approach` when it can.
+  AimTry tryAim(double t, const VehicleState& state, const GlassSurface& surface, const TouchAction& action,
+                const ObstacleSet& blocked, const ObstacleSet& approach_set, ReplanResult& approach);
   bool touchSegmentClear(const TouchAction& action, const ObstacleSet& blocked);
   /// Commits the approach of `action` (Touch; its slower versions checked against `checked`), or brakes
   /// / looks back when it has no verified backup.

@@ -65,7 +65,7 @@ bool Navigator::Impl::actionable(const GlassSurface& s) const {
 }
 
 bool Navigator::Impl::keepsSightings() const {
-  return config.safety.enabled && (config.safety.strict_glass || config.safety.glass_bounds_depth);
+  return config.safety.enabled && safety.keepsOrigin();
 }
 
 bool Navigator::Impl::sighting(const GlassSurface& s) const {
@@ -128,7 +128,6 @@ const Polygon2& Navigator::Impl::framedPolygon(const GlassSurface& s) const {
 }
 
 std::vector<GlassSurface> Navigator::Impl::ruleSurfaces(const Eigen::Vector3d& position, int keep) const {
-  const bool strict = config.safety.strict_glass;
   std::vector<GlassSurface> out;
   for (const GlassSurface& s : smap.surfaces()) {
     // Every blocking surface seen at least once: a pane seen once is not yet acted on (obstacleIds
@@ -138,11 +137,10 @@ std::vector<GlassSurface> Navigator::Impl::ruleSurfaces(const Eigen::Vector3d& p
     if (!kept || isDegenerate(s.polygon)) continue;
     GlassSurface light = s.withoutCloud();
     light.polygon = framedPolygon(s);
-    // Without an origin (neither strict glass nor glass_bounds_depth) a surface the vehicle is already
-    // within the radius of is left out (it may only leave); with one, the rule itself lets a check that
-    // starts near a surface only leave it. The touch target stays: the rule exempts it, and what lies
-    // across its plane, itself.
-    if (!strict && !config.safety.glass_bounds_depth && s.id != keep &&
+    // Without an origin a surface the vehicle is already within the radius of is left out (it may only
+    // leave); with one, the rule itself lets a check that starts near a surface only leave it. The touch
+    // target stays: the rule exempts it, and what lies across its plane, itself.
+    if (!safety.keepsOrigin() && s.id != keep &&
         distanceToSurfacePolygon(light.frame, light.polygon, position) < config.planning.vehicle_radius)
       continue;
     out.push_back(std::move(light));

@@ -190,6 +190,11 @@ class CommittedSafety {
   bool isUnresolved(const Eigen::Vector3d& p) const;
   size_t unresolvedVoxelCount() const { return unresolved_.size(); }
 
+  /// Whether a check that starts near a surface may only leave it (strict_glass or glass_bounds_depth:
+  /// across a touched pane space stays unobserved). Without, the caller leaves out the surfaces the
+  /// vehicle is already within the radius of, and a check's start is tested like any sample.
+  bool keepsOrigin() const { return config_.strict_glass || config_.glass_bounds_depth; }
+
   /// The least distance the swept volume keeps from a surface polygon: vehicle radius + surface_margin [m].
   double surfaceClearance() const { return radius_ + config_.surface_margin; }
 
