@@ -159,11 +159,12 @@ class Bounder {
     }
   }
 
-  // Segmented glass bounds its own pixels at its plane: the detector's, or that of the known surface
-  // most of its pixels look through (the instance is that pane, e.g. up close with its frame out of
-  // view). Without either (its frame seen in part, or edge-on) at near_fraction of the nearest frame
-  // point in view, or at the camera when no frame was in view. An instance seen mostly through a known
-  // opening is that opening (a touch found it open).
+  // Segmented glass bounds its own pixels at its plane: the detector's, or, with no frame in view (up
+  // close), that of the known surface most of its pixels look through (the instance is taken for that
+  // pane). Without either, at the camera: with its frame seen in part (narrow support, too few ring
+  // points) or edge-on, the pane may stand anywhere along its rays, nearer than any share of its
+  // frame's range (seen obliquely, a pane passes far nearer than the part of its frame in view). An
+  // instance seen mostly through a known opening is that opening (a touch found it open).
   void instances() {
     if (!masks_) return;
     for (const GlassInstance& inst : *in_.instances) instance(inst);
@@ -191,7 +192,7 @@ class Bounder {
     const PlaneFrame* plane = nullptr;
     for (size_t j = 0; j < d.labels.size() && j < d.surfaces.size(); ++j)
       if (d.labels[j] == inst.label) plane = &d.surfaces[j].frame;
-    double fixed = 0.0;
+    const RejectedInstance* rejected = nullptr;
     if (!plane) {
       const auto r = std::find_if(d.rejected.begin(), d.rejected.end(),
                                   [&](const RejectedInstance& x) { return x.label == inst.label; });
@@ -199,7 +200,7 @@ class Bounder {
       if (r == d.rejected.end() || r->reason == DetectionRejection::LowConfidence ||
           r->reason == DetectionRejection::SolidSurface || r->reason == DetectionRejection::EmptyMask)
         return;
-      if (std::isfinite(r->nearest_support)) fixed = in_.near_fraction * r->nearest_support;
+      rejected = &*r;
     }
     pixels_.clear();
     std::map<int, long> through_known;
@@ -216,7 +217,10 @@ class Bounder {
     }
     const long n = static_cast<long>(pixels_.size());
     if (n == 0 || 2 * through_opening >= n) return;
-    if (!plane) {
+    // With part of its frame in view a rejected instance that looks through a known pane may be a
+    // nearer pane in front of it (an enclosure's panes share frame posts, so a frame point on the
+    // known plane would not tell which): only with none in view is it taken for the known pane.
+    if (!plane && !std::isfinite(rejected->nearest_support)) {
       const auto best = std::max_element(through_known.begin(), through_known.end(),
                                          [](const auto& a, const auto& b) { return a.second < b.second; });
       if (best != through_known.end() && 2 * best->second >= n)
@@ -224,11 +228,7 @@ class Bounder {
           if (g.id == best->first) plane = &g.frame;
     }
     for (const cv::Point& p : pixels_) {
-      if (!plane) {
-        lower(p.x, p.y, fixed);
-        continue;
-      }
-      const std::optional<double> at = toPlane(*plane, eye_, rays_[index(p.x, p.y)]);
+      const std::optional<double> at = plane ? toPlane(*plane, eye_, rays_[index(p.x, p.y)]) : std::nullopt;
       lower(p.x, p.y, at ? *at : 0.0);
     }
   }

@@ -23,10 +23,9 @@ namespace glassnav::navigation_detail {
 struct GlassDepthBoundsInput {
   const PinholeIntrinsics& k;
   const Eigen::Isometry3d& T_world_camera;
-  int pixel_stride;      // the map's: only these pixels are read [px]
-  double max_range;      // the map's: crossings beyond it bound nothing the map would clear [m]
-  double resolution;     // the map's voxel: a ray within it of a polygon crosses it [m]
-  double near_fraction;  // glass without a plane is no nearer than this share of its frame's range [-]
+  int pixel_stride;   // the map's: only these pixels are read [px]
+  double max_range;   // the map's: crossings beyond it bound nothing the map would clear [m]
+  double resolution;  // the map's voxel: a ray within it of a polygon crosses it [m]
   // Known surfaces with the polygons the safety check uses: every state but Invalidated bounds the rays
   // crossing it; an instance seen mostly through an Invalidated one is that opening.
   const std::vector<GlassSurface>& known;

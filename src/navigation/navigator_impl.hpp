@@ -73,6 +73,8 @@ struct Navigator::Impl {
   mutable std::map<int, Framed> framed;
   cv::Mat depth_bounds;    // CV_32FC1 scratch of insertDepth: DepthImageView::clear_limit
   cv::Mat depth_known_by;  // CV_32SC1 scratch: the known surface bounding each pixel, -1 none
+  // The pose of the last frame, when depth_bounds bounded its readings (behindGlass).
+  std::optional<Eigen::Isometry3d> bounds_pose;
   // What bounded readings showed free behind each unresolved surface (glass_depth_bounds.hpp), by id.
   std::map<int, std::unordered_set<std::uint64_t>> seen_through;
 
@@ -143,6 +145,9 @@ struct Navigator::Impl {
   /// Every surface of the map in any state, framed and without its cloud: glass whose mask the detector
   /// could not fit a plane to again is not unresolved where it lies on one of these.
   std::vector<GlassSurface> knownSurfaces() const;
+  /// True when the last frame's reading toward `p` was bounded by glass short of it: `p` stays
+  /// unobserved from there, however near the vehicle comes, until a view shows that glass's frame.
+  bool behindGlass(const Eigen::Vector3d& p) const;
   const Polygon2& framedPolygon(const GlassSurface& s) const;
   /// Writes grown confirmed surfaces into the glass layer again.
   void refreshConfirmedGlass();

@@ -73,8 +73,10 @@ bool Navigator::Impl::lookBack(double t, const VehicleState& state, const Eigen:
   Eigen::Vector3d look = where;
   if (target && backNeeded(*target, state.position, view, res) > backNeeded(where, state.position, view, res))
     look = *target;
-  // Unresolved glass is in view already; what the detector lacks is its frame, seen from farther back.
-  const double min_back = safety.isUnresolved(where) ? sc.glass_look_back : 0.0;
+  // Unresolved glass is in view already, and so is glass that bounded the last reading toward `where`
+  // short of it (its mask rejected: too little of its frame in view). What the detector lacks is the
+  // frame, seen from farther back.
+  const double min_back = safety.isUnresolved(where) || behindGlass(where) ? sc.glass_look_back : 0.0;
   const double back = std::clamp(std::max(backNeeded(look, state.position, view, res), min_back),
                                  sc.look_back_min, sc.look_back_max);
   const double away_heading = [&] {

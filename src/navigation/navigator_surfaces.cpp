@@ -13,6 +13,7 @@ void Navigator::Impl::insertDepth(const DepthImageView& depth, const Eigen::Isom
   {
     const ScopedTimer insertion(stats.timing.depth_insertion);
     DepthImageView bounded = depth;
+    bounds_pose.reset();
     const bool masks = instances && detections && !instances->empty();
     if (config.safety.enabled && config.safety.glass_bounds_depth && (masks || !smap.surfaces().empty())) {
       const std::vector<GlassSurface> known = knownSurfaces();
@@ -21,12 +22,12 @@ void Navigator::Impl::insertDepth(const DepthImageView& depth, const Eigen::Isom
                                                         vmap.config().pixel_stride,
                                                         vmap.config().max_range,
                                                         vmap.config().resolution,
-                                                        config.safety.unresolved_near_fraction,
                                                         known,
                                                         masks ? instances : nullptr,
                                                         masks ? detections : nullptr};
       if (navigation_detail::glassDepthBounds(in, depth_bounds, depth_known_by) > 0) {
         bounded.clear_limit = depth_bounds.ptr<float>();
+        bounds_pose = T_world_camera;
         // Kept for the surfaces a touch may still find open; the others' sets are dropped.
         for (auto it = seen_through.begin(); it != seen_through.end();)
           it = smap.contains(it->first) && blocksTrajectory(smap.surface(it->first).state) &&
@@ -146,6 +147,19 @@ std::vector<GlassSurface> Navigator::Impl::ruleSurfaces(const Eigen::Vector3d& p
     out.push_back(std::move(light));
   }
   return out;
+}
+
+bool Navigator::Impl::behindGlass(const Eigen::Vector3d& p) const {
+  if (!bounds_pose || depth_bounds.empty()) return false;
+  const Eigen::Vector3d c = bounds_pose->inverse() * p;
+  const std::optional<Eigen::Vector2d> px = c.z() > 0 ? intrinsics.project(c) : std::nullopt;
+  if (!px) return false;
+  // The pixel at the map's stride nearest to p's projection: only those carry a bound.
+  const int step = std::max(1, vmap.config().pixel_stride);
+  const int u = static_cast<int>(std::lround(px->x() / step)) * step;
+  const int v = static_cast<int>(std::lround(px->y() / step)) * step;
+  if (u < 0 || v < 0 || u >= depth_bounds.cols || v >= depth_bounds.rows) return false;
+  return depth_bounds.at<float>(v, u) < c.norm();
 }
 
 std::vector<GlassSurface> Navigator::Impl::knownSurfaces() const {

@@ -66,7 +66,7 @@ Bounds run(const std::vector<GlassSurface>& known, const std::vector<GlassInstan
            const FrameDetections* d = nullptr) {
   const PinholeIntrinsics k = testIntrinsics();
   const Eigen::Isometry3d T = alongX();
-  const GlassDepthBoundsInput in{k, T, 1, 5.0, 0.1, 0.5, known, instances, d};
+  const GlassDepthBoundsInput in{k, T, 1, 5.0, 0.1, known, instances, d};
   Bounds b;
   b.n = navigation_detail::glassDepthBounds(in, b.limit, b.known_by);
   return b;
@@ -94,7 +94,7 @@ TEST_CASE("A known pane bounds the rays through it at its plane; an opening boun
   CHECK(two.by(centre) == 3);
 }
 
-TEST_CASE("A glass mask bounds its own pixels: at its plane, at the known pane it looks through, or near") {
+TEST_CASE("A glass mask bounds its own pixels: at its plane, at the known pane it looks through, or at the camera") {
   const PinholeIntrinsics k = testIntrinsics();
   const std::vector<GlassInstance> masks{centreMask(k, 1, 10)};
   const cv::Point centre(k.width / 2, k.height / 2), outside(2, 2);
@@ -107,13 +107,13 @@ TEST_CASE("A glass mask bounds its own pixels: at its plane, at the known pane i
     CHECK(b.at(centre) == Approx(rangeTo(k, centre, 3.0)).margin(1e-4));
     CHECK(std::isinf(b.at(outside)));
   }
-  SECTION("rejected without a plane: near_fraction of its nearest frame point, or 0 with none in view") {
+  SECTION("rejected without a plane: at the camera, whatever part of its frame is in view") {
     RejectedInstance r;
     r.label = 1;
     r.reason = DetectionRejection::NarrowSupport;
-    r.nearest_support = 2.4;
+    r.nearest_support = 2.4;  // seen obliquely, the pane may pass far nearer than its frame in view
     d.rejected.push_back(r);
-    CHECK(run({}, &masks, &d).at(centre) == Approx(1.2));
+    CHECK(run({}, &masks, &d).at(centre) == 0.0f);
     d.rejected[0].nearest_support = std::numeric_limits<double>::infinity();
     CHECK(run({}, &masks, &d).at(centre) == 0.0f);
     d.rejected[0].reason = DetectionRejection::GrazingView;  // edge-on glass is still glass
@@ -145,6 +145,21 @@ TEST_CASE("A glass mask bounds its own pixels: at its plane, at the known pane i
     CHECK(b.by(corner) == -1);
     CHECK(b.at(corner) == Approx(rangeTo(k, corner, 2.0)).margin(1e-4));
   }
+  SECTION("rejected with part of its frame in view, through a known pane: a nearer pane may stand in front") {
+    // Enclosure seed 1002: a side pane seen in front of the far one its pixels look through, its frame
+    // in view only at a post shared with a known pane; bounded at the far pane its rays freed the side
+    // pane's own voxels, and the vehicle flew into it.
+    RejectedInstance r;
+    r.label = 1;
+    r.reason = DetectionRejection::NarrowSupport;
+    r.nearest_support = 1.0;
+    d.rejected.push_back(r);
+    GlassSurface pane = paneAtX(2.0, -0.3, 0.3, 1.2, 1.8);
+    pane.id = 9;
+    const Bounds b = run({pane}, &masks, &d);
+    CHECK(b.at(centre) == 0.0f);
+    CHECK(b.by(centre) == 9);  // known() still records the pane it looks through
+  }
   SECTION("an instance seen mostly through a known opening is that opening") {
     GlassSurface plane = paneAtX(2.0, -0.2, 0.2, 1.3, 1.7);
     d.surfaces.push_back(plane);
@@ -157,7 +172,7 @@ TEST_CASE("Readings bounded by a pane keep what they showed free behind it, for 
   const PinholeIntrinsics k = testIntrinsics();
   const Eigen::Isometry3d T = alongX();
   const std::vector<GlassSurface> known{knownPane(3, 2.0, SurfaceState::Potential)};
-  const GlassDepthBoundsInput in{k, T, 1, 5.0, 0.1, 0.5, known, nullptr, nullptr};
+  const GlassDepthBoundsInput in{k, T, 1, 5.0, 0.1, known, nullptr, nullptr};
   cv::Mat limit, known_by;
   REQUIRE(navigation_detail::glassDepthBounds(in, limit, known_by) > 0);
   std::vector<float> depth(static_cast<size_t>(k.width * k.height), 4.0f);  // a wall 4 m away

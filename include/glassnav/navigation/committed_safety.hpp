@@ -85,12 +85,12 @@ struct CommittedSafetyConfig {
   /// ... and a trail point nearer than this is not worth moving to [m].
   double trail_min_move = 0.1;
   /// Depth through glass: a reading through a known pane (any state but invalidated) or through this
-  /// frame's glass mask clears space only up to the glass: its plane where the detector fitted one, else
-  /// unresolved_near_fraction of the nearest frame point in view (nothing without one); an instance
-  /// seen mostly through a known opening is that opening and bounds nothing. Its end is not marked
-  /// occupied (later rays could not clear its noise). Space behind glass then stays unobserved until seen directly, so no stop reaches past a
-  /// pane the vehicle has not resolved (docs/NAVIGATION.md, "Depth through glass"). Applies while
-  /// `enabled` [-].
+  /// frame's glass mask clears space only up to the glass: its plane where the detector fitted one (or,
+  /// with no frame in view, the known pane it looks through), else nothing; an instance seen mostly
+  /// through a known opening is that opening and bounds nothing. Its end is not marked occupied (later
+  /// rays could not clear its noise). Space behind glass then stays unobserved until seen directly, so
+  /// no stop reaches past a pane the vehicle has not resolved (docs/NAVIGATION.md, "Depth through
+  /// glass"). Applies while `enabled` [-].
   bool glass_bounds_depth = true;
   /// What a bounded reading showed free behind a known pane (at most this far past the pane, every
   /// unresolved_pixel_stride-th pixel) is kept while the pane is unresolved, and counts as observed once a
@@ -111,13 +111,14 @@ struct CommittedSafetyConfig {
   /// later frame sees them through a pixel that is not unresolved, or the body sweeps them. Rays every
   /// this many pixels in u and v: 4 px of a 320 px wide image is 0.12 m at 5 m, near a 0.1 m voxel [px].
   int unresolved_pixel_stride = 4;
-  /// Assumption (also of glass_bounds_depth): glass segmented without a plane is no nearer than this fraction of the range of the
-  /// nearest part of its frame in view (a pane is flat and held by that frame; only a pane seen at a
-  /// grazing angle has parts nearer than half its frame's range, and those reach the detector's plane
-  /// fit as soon as more of the frame is in view) [-].
+  /// Assumption of the unresolved-glass layer (strict_glass): glass segmented without a plane is no
+  /// nearer than this fraction of the range of the nearest part of its frame in view (a pane is flat and
+  /// held by that frame; only a pane seen at a grazing angle has parts nearer than half its frame's
+  /// range, and those reach the detector's plane fit as soon as more of the frame is in view) [-].
   double unresolved_near_fraction = 0.5;
-  /// Backing off to look at unresolved glass goes at least this far (if it can): a view that shows the
-  /// pane's frame is farther back than one that shows a voxel [m].
+  /// Backing off to look at unresolved glass, or at space the last frame's depth saw only through glass
+  /// whose mask had no plane, goes at least this far (if it can): a view that shows the pane's frame is
+  /// farther back than one that shows a voxel [m].
   double glass_look_back = 1.0;
   /// Throws glassnav::Error naming the field and value of the first invalid field.
   void validate() const;
