@@ -59,6 +59,11 @@ void CommittedSafetyConfig::validate() const {
           "CommittedSafetyConfig.unresolved_near_fraction", unresolved_near_fraction, "must be in [0, 1]");
   require(std::isfinite(glass_look_back) && glass_look_back >= 0 && glass_look_back <= 20.0,
           "CommittedSafetyConfig.glass_look_back", glass_look_back, "must be in [0, 20] m");
+  require(veer_angles.size() <= 8, "CommittedSafetyConfig.veer_angles", veer_angles.size(),
+          "angles: at most 8 (each tries up to 16 braking candidates per side)");
+  for (const double a : veer_angles)
+    require(std::isfinite(a) && a > 0 && a <= M_PI / 2, "CommittedSafetyConfig.veer_angles", a,
+            "must be in (0, pi/2] rad");
 }
 
 // The rule as a CollisionChecker, so that planStop picks the first braking candidate it verifies.
@@ -331,6 +336,13 @@ StopPlan CommittedSafety::safeStop(const VehicleState& state, const std::vector<
   memo_.clear();
   const RuleChecker checker(*this, surfaces, startOf(surfaces, state.position), exempt, map_.bounds());
   return planStop(state, planning_, &checker, rest_speed_, config_.sample_step);
+}
+
+std::optional<StopPlan> CommittedSafety::veeringStop(const VehicleState& state,
+                                                    const std::vector<GlassSurface>& surfaces, int exempt) const {
+  memo_.clear();
+  const RuleChecker checker(*this, surfaces, startOf(surfaces, state.position), exempt, map_.bounds());
+  return planVeeringStop(state, planning_, checker, config_.veer_angles, rest_speed_, config_.sample_step);
 }
 
 }  // namespace glassnav

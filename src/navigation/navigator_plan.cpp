@@ -85,6 +85,13 @@ bool Navigator::Impl::verifiedStop(double t, const VehicleState& state, MinSnapT
   } else {
     how = now.message;
   }
+  // Straight on comes nearer to a surface or reaches unobserved space: braking turned away from it.
+  if (std::optional<StopPlan> veer = safety.veeringStop(plannable(state), surfaces)) {
+    out = std::move(veer->trajectory);
+    how = veer->message + ", verified in observed free space";
+    ++stats.veering_stops;
+    return true;
+  }
   return false;
 }
 

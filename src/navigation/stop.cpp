@@ -31,32 +31,25 @@ bool samplesFree(const MinSnapTrajectory& trajectory, const CollisionChecker& ch
   }
 }
 
-}  // namespace
-
-StopPlan planStop(const VehicleState& state, const PlanningConfig& config, const CollisionChecker* checker,
-                  double rest_speed, double check_step) {
+void checkState(const VehicleState& state, const char* who) {
   if (!state.position.allFinite() || !state.velocity.allFinite() || !state.acceleration.allFinite() ||
       !std::isfinite(state.yaw))
-    fail("planStop: vehicle state must be finite");
-  config.braking.validate();  // every candidate must be well-posed, or no fallback would be left
-  StopPlan plan;
-  const double speed = state.velocity.norm();
-  if (speed < rest_speed) {
-    plan.trajectory = holdTrajectory(state.position, state.yaw);
-    plan.stop_position = state.position;
-    plan.verified_free = checker == nullptr || checker->isFree(state.position);
-    plan.within_limits = true;
-    plan.message = "at rest: holding";
-    return plan;
-  }
+    fail(who, ": vehicle state must be finite");
+}
+
+// The braking candidates toward `direction` (unit): the first within the limits whose samples are free
+// in `checker` (when given); else it updates `fallback` (the first within the limits, else the least
+// excess) and returns nothing.
+std::optional<StopPlan> brakeToward(const VehicleState& state, const Eigen::Vector3d& direction,
+                                    const PlanningConfig& config, const CollisionChecker* checker,
+                                    double check_step, std::optional<StopPlan>& fallback,
+                                    double& fallback_excess) {
   const DynamicLimits& limits = config.limits;
+  const double speed = state.velocity.norm();
   // One closed-form minimum-snap segment per candidate (no time scaling: its search is unbounded for
   // a fast start on a short leg). The start may exceed the limits slightly (tracking error).
   const EndpointDerivatives start{state.velocity, state.acceleration};
-  const Eigen::Vector3d direction = state.velocity / speed;
   const double braking = speed * speed / (2.0 * limits.max_acceleration);
-  std::optional<StopPlan> fallback;
-  double fallback_excess = std::numeric_limits<double>::infinity();
   for (const double factor : config.braking.distance_factors) {
     const double distance = std::max(factor * braking, 1e-3);
     const Eigen::Vector3d stop = state.position + distance * direction;
@@ -82,9 +75,55 @@ StopPlan planStop(const VehicleState& state, const PlanningConfig& config, const
       break;  // a longer duration over the same distance is not freer
     }
   }
+  return std::nullopt;
+}
+
+StopPlan holdHere(const VehicleState& state, const CollisionChecker* checker) {
+  StopPlan plan;
+  plan.trajectory = holdTrajectory(state.position, state.yaw);
+  plan.stop_position = state.position;
+  plan.verified_free = checker == nullptr || checker->isFree(state.position);
+  plan.within_limits = true;
+  plan.message = "at rest: holding";
+  return plan;
+}
+
+}  // namespace
+
+StopPlan planStop(const VehicleState& state, const PlanningConfig& config, const CollisionChecker* checker,
+                  double rest_speed, double check_step) {
+  checkState(state, "planStop");
+  config.braking.validate();  // every candidate must be well-posed, or no fallback would be left
+  const double speed = state.velocity.norm();
+  if (speed < rest_speed) return holdHere(state, checker);
+  std::optional<StopPlan> fallback;
+  double fallback_excess = std::numeric_limits<double>::infinity();
+  if (auto stop = brakeToward(state, state.velocity / speed, config, checker, check_step, fallback, fallback_excess))
+    return std::move(*stop);
   fallback->message += fallback->within_limits ? " (its path is not verified free)"
                                                : " (exceeds the dynamics limits: the least excess found)";
   return *fallback;
+}
+
+std::optional<StopPlan> planVeeringStop(const VehicleState& state, const PlanningConfig& config,
+                                        const CollisionChecker& checker, const std::vector<double>& angles,
+                                        double rest_speed, double check_step) {
+  checkState(state, "planVeeringStop");
+  config.braking.validate();
+  const double speed = state.velocity.norm();
+  if (speed < rest_speed) return std::nullopt;  // at rest there is nothing to veer from
+  const Eigen::Vector3d forward = state.velocity / speed;
+  std::optional<StopPlan> fallback;
+  double fallback_excess = std::numeric_limits<double>::infinity();
+  for (const double angle : angles)
+    for (const double side : {1.0, -1.0}) {
+      const Eigen::Vector3d direction = Eigen::AngleAxisd(side * angle, Eigen::Vector3d::UnitZ()) * forward;
+      if (auto stop = brakeToward(state, direction, config, &checker, check_step, fallback, fallback_excess)) {
+        stop->message += detail::concat(", veering ", side * angle * 180.0 / M_PI, " deg off the direction of travel");
+        return stop;
+      }
+    }
+  return std::nullopt;
 }
 
 StopPlan brakeToRest(const VehicleState& state, const CollisionChecker& checker, MotionPlanner& planner,

@@ -63,6 +63,11 @@ TEST_CASE("CommittedSafetyConfig is validated by name and value") {
   c = {};
   c.sample_step = 0.0;
   CHECK_THROWS_AS(c.validate(), Error);
+  c = {};
+  c.veer_angles = {0.35, 2.0};
+  CHECK_THROWS_WITH(c.validate(), Catch::Contains("CommittedSafetyConfig.veer_angles") && Catch::Contains("2"));
+  c.veer_angles.clear();  // none: a stop that straight braking cannot verify stays a last resort
+  CHECK_NOTHROW(c.validate());
 }
 
 TEST_CASE("A backup that stops in observed free space is safe; one reaching unknown space is not") {

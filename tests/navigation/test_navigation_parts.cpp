@@ -128,6 +128,38 @@ TEST_CASE("planStop: holds at rest, brakes to rest within the limits when moving
   CHECK_THROWS_WITH(holdTrajectory(s.position, 0.0, 0.0), Catch::Contains("duration"));
 }
 
+TEST_CASE("planVeeringStop: brakes turned off the direction of travel when straight on is blocked") {
+  PlanningConfig config;
+  VehicleState s;
+  s.position = {0.6, 0, 1};
+  s.velocity = {0.5, 0.1, 0};  // along a wall, drifting toward it (the case of a pane found late)
+  // The wall's clearance begins at y = 0.03: braking straight on drifts past it.
+  BoxWorld world(AxisAlignedBox{}, 0.25);
+  world.addBox({-5, 0.28, -5}, {5, 5, 5});
+  const StopPlan straight = planStop(s, config, &world);
+  REQUIRE_FALSE(straight.verified_free);
+  const std::vector<double> angles{0.35, 0.7, 1.05};
+  const std::optional<StopPlan> veer = planVeeringStop(s, config, world, angles);
+  REQUIRE(veer);
+  CHECK(veer->verified_free);
+  CHECK(veer->within_limits);
+  const auto& t = veer->trajectory;
+  CHECK(t.velocity(t.duration()).norm() < 1e-6);
+  CHECK((t.position(t.duration()) - veer->stop_position).norm() < 1e-9);
+  CHECK(t.maxAcceleration() <= config.limits.max_acceleration * 1.001);
+  for (double tau = 0; tau <= t.duration(); tau += 0.01) REQUIRE(world.isFree(t.position(tau)));
+  const Eigen::Vector3d d = (veer->stop_position - s.position).normalized();
+  const double off = std::acos(d.dot(s.velocity.normalized()));
+  CHECK(off == Approx(0.35).margin(1e-9));                   // the first angle that is free ...
+  CHECK(veer->stop_position.y() < straight.stop_position.y());  // ... turned away from the wall
+  CHECK(std::abs(d.z()) < 1e-12);                             // about the world z axis only
+  CHECK(veer->message.find("veering") != std::string::npos);
+  // No angles, or at rest: nothing.
+  CHECK_FALSE(planVeeringStop(s, config, world, {}));
+  s.velocity.setZero();
+  CHECK_FALSE(planVeeringStop(s, config, world, angles));
+}
+
 TEST_CASE("NavigatorConfig validation names the field and value") {
   auto message = [](auto mutate) {
     NavigatorConfig c;

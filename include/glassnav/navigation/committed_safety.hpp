@@ -116,6 +116,11 @@ struct CommittedSafetyConfig {
   /// held by that frame; only a pane seen at a grazing angle has parts nearer than half its frame's
   /// range, and those reach the detector's plane fit as soon as more of the frame is in view) [-].
   double unresolved_near_fraction = 0.5;
+  /// A stop that would be a last resort (no straight braking and no committed backup verified) is first
+  /// tried turned off the direction of travel by each of these angles, to either side: braking away
+  /// from a surface found within its clearance, or from unobserved space, may be verified where braking
+  /// straight on is not [rad] (each in (0, π/2]).
+  std::vector<double> veer_angles{0.35, 0.7, 1.05};
   /// Backing off to look at unresolved glass, or at space the last frame's depth saw only through glass
   /// whose mask had no plane, goes at least this far (if it can): a view that shows the pane's frame is
   /// farther back than one that shows a voxel [m].
@@ -221,6 +226,10 @@ class CommittedSafety {
   /// not come nearer, as in check().
   StopPlan safeStop(const VehicleState& state, const std::vector<GlassSurface>& surfaces,
                     int exempt = -1) const;
+  /// planVeeringStop over CommittedSafetyConfig::veer_angles with the rule as its check (as safeStop):
+  /// a verified stop turned off the direction of travel, or nothing.
+  std::optional<StopPlan> veeringStop(const VehicleState& state, const std::vector<GlassSurface>& surfaces,
+                                      int exempt = -1) const;
 
  private:
   friend class RuleChecker;

@@ -187,6 +187,7 @@ struct NavigatorStats {
   int slowed_plans = 0;       ///< plans flown slower than planned so that their backup is verified [-]
   int turns_first = 0;        ///< plans that turn on the spot to face their direction of travel first [-]
   int backup_fallbacks = 0;   ///< stops along a verified backup (the committed trajectory, then braking) [-]
+  int veering_stops = 0;      ///< verified stops turned off the direction of travel (veer_angles) [-]
   /// Moves back from rest, facing unobserved space the next plan needs, until the camera sees it [-].
   int look_backs = 0;
   /// Full turns on the spot to observe the space round the body, when backing off was not possible [-].

@@ -10,6 +10,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace glassnav {
 
@@ -35,6 +36,14 @@ struct StopPlan {
 /// stop position afterwards at the current yaw. Bounded work: at most 16 candidate segments.
 StopPlan planStop(const VehicleState& state, const PlanningConfig& config, const CollisionChecker* checker,
                   double rest_speed = 0.05, double check_step = 0.05);
+
+/// The braking of planStop toward directions turned off the direction of travel about the world z axis,
+/// by each of `angles` [rad] to either side in turn: the first candidate within v_m and a_m whose samples
+/// are free in `checker`, or nothing (also at rest). A stop straight on that would come nearer to a
+/// surface, or reach unobserved space, may still end in verified space turned away from it.
+std::optional<StopPlan> planVeeringStop(const VehicleState& state, const PlanningConfig& config,
+                                        const CollisionChecker& checker, const std::vector<double>& angles,
+                                        double rest_speed = 0.05, double check_step = 0.05);
 
 /// planStop against `checker`; when its braking path is not verified free, a stop that `planner` plans
 /// (MotionPlanner::planStopAt, collision-checked) to the braking point, else back to the current
