@@ -98,7 +98,8 @@ StopPlan planStop(const VehicleState& state, const PlanningConfig& config, const
   if (speed < rest_speed) return holdHere(state, checker);
   std::optional<StopPlan> fallback;
   double fallback_excess = std::numeric_limits<double>::infinity();
-  if (auto stop = brakeToward(state, state.velocity / speed, config, checker, check_step, fallback, fallback_excess))
+  if (auto stop =
+          brakeToward(state, state.velocity / speed, config, checker, check_step, fallback, fallback_excess))
     return std::move(*stop);
   fallback->message += fallback->within_limits ? " (its path is not verified free)"
                                                : " (exceeds the dynamics limits: the least excess found)";
@@ -113,13 +114,17 @@ std::optional<StopPlan> planVeeringStop(const VehicleState& state, const Plannin
   const double speed = state.velocity.norm();
   if (speed < rest_speed) return std::nullopt;  // at rest there is nothing to veer from
   const Eigen::Vector3d forward = state.velocity / speed;
+  // Turned about z, a climb or descent stays what planStop already tried.
+  if (forward.head<2>().norm() < 1e-3) return std::nullopt;
+  // Only a verified candidate is flown, so the least-bad one brakeToward keeps is not used.
   std::optional<StopPlan> fallback;
   double fallback_excess = std::numeric_limits<double>::infinity();
   for (const double angle : angles)
     for (const double side : {1.0, -1.0}) {
       const Eigen::Vector3d direction = Eigen::AngleAxisd(side * angle, Eigen::Vector3d::UnitZ()) * forward;
       if (auto stop = brakeToward(state, direction, config, &checker, check_step, fallback, fallback_excess)) {
-        stop->message += detail::concat(", veering ", side * angle * 180.0 / M_PI, " deg off the direction of travel");
+        stop->message +=
+            detail::concat(", veering ", side * angle * 180.0 / M_PI, " deg off the direction of travel");
         return stop;
       }
     }

@@ -154,8 +154,11 @@ TEST_CASE("planVeeringStop: brakes turned off the direction of travel when strai
   CHECK(veer->stop_position.y() < straight.stop_position.y());  // ... turned away from the wall
   CHECK(std::abs(d.z()) < 1e-12);                             // about the world z axis only
   CHECK(veer->message.find("veering") != std::string::npos);
-  // No angles, or at rest: nothing.
+  // No angles, straight up (turning about z changes nothing), or at rest: nothing.
   CHECK_FALSE(planVeeringStop(s, config, world, {}));
+  VehicleState up = s;
+  up.velocity = {0, 0, 0.5};
+  CHECK_FALSE(planVeeringStop(up, config, world, angles));
   s.velocity.setZero();
   CHECK_FALSE(planVeeringStop(s, config, world, angles));
 }

@@ -39,8 +39,9 @@ StopPlan planStop(const VehicleState& state, const PlanningConfig& config, const
 
 /// The braking of planStop toward directions turned off the direction of travel about the world z axis,
 /// by each of `angles` [rad] to either side in turn: the first candidate within v_m and a_m whose samples
-/// are free in `checker`, or nothing (also at rest). A stop straight on that would come nearer to a
-/// surface, or reach unobserved space, may still end in verified space turned away from it.
+/// are free in `checker`, or nothing (also at rest, and when travelling straight up or down). A stop
+/// straight on that would come nearer to a surface, or reach unobserved space, may still end in verified
+/// space turned away from it.
 std::optional<StopPlan> planVeeringStop(const VehicleState& state, const PlanningConfig& config,
                                         const CollisionChecker& checker, const std::vector<double>& angles,
                                         double rest_speed = 0.05, double check_step = 0.05);
