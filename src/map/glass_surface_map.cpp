@@ -283,6 +283,17 @@ void GlassSurfaceMap::resolveDuplicates(std::size_t k) {
       adopt(j, k);
 }
 
+std::vector<int> GlassSurfaceMap::lyingOn(int id) const {
+  checkId(id, "lyingOn");
+  std::vector<int> out;
+  const GlassSurface& target = surfaces_[static_cast<std::size_t>(id)];
+  for (const GlassSurface& s : surfaces_)
+    if (s.id != id && (s.state == SurfaceState::Potential || s.state == SurfaceState::Unresolved) &&
+        isDuplicate(s, target))
+      out.push_back(s.id);
+  return out;
+}
+
 void GlassSurfaceMap::markUnresolved(int id) {
   checkId(id, "markUnresolved");
   surfaces_[static_cast<std::size_t>(id)].state = SurfaceState::Unresolved;

@@ -20,10 +20,77 @@ double durationOf(const ReplanResult& r) {
 
 }  // namespace
 
+bool Navigator::Impl::blockedBesideTips(const TouchAction& action, const GlassSurface& target,
+                                        const Eigen::Vector3d& p, bool plane_only) const {
+  const VolumetricMapConfig& mc = vmap.config();
+  if (!mc.bounds.contains(p)) return true;
+  const Plane plane = Plane::fromPointNormal(action.target, action.normal);
+  // A voxel's centre stands for anything inside it: half its diagonal is added to the reach and kept
+  // from the target's outline.
+  const double half_diagonal = 0.5 * std::sqrt(3.0) * mc.resolution;
+  const double reach = mc.collision_radius + half_diagonal;
+  const double band = mc.collision_radius + mc.resolution;
+  const auto index = [&](double x) { return static_cast<long>(std::floor(x / mc.resolution)); };
+  const long n = static_cast<long>(std::ceil(reach / mc.resolution));
+  const long x0 = index(p.x()), y0 = index(p.y()), z0 = index(p.z());
+  for (long x = x0 - n; x <= x0 + n; ++x)
+    for (long y = y0 - n; y <= y0 + n; ++y)
+      for (long z = z0 - n; z <= z0 + n; ++z) {
+        const Eigen::Vector3d c((x + 0.5) * mc.resolution, (y + 0.5) * mc.resolution,
+                                (z + 0.5) * mc.resolution);
+        if ((c - p).norm() > reach || vmap.state(c) != VoxelState::Occupied) continue;
+        const bool on_plane = std::abs(plane.signedDistance(c)) < band;
+        if (plane_only && !on_plane) continue;
+        // On the plane well inside the target's outline: the pane itself (depth the glass returned),
+        // which the tips meet first.
+        const Eigen::Vector2d q = target.frame.to2d(c);
+        if (on_plane && contains(target.polygon, q) && distanceToBoundary(target.polygon, q) >= half_diagonal)
+          continue;
+        return true;
+      }
+  return false;
+}
+
+bool Navigator::Impl::fitTouchEnd(TouchAction& action, const GlassSurface& target,
+                                  const std::vector<GlassSurface>& others) const {
+  // Past the plane the body follows the tips only where they found it open, and only where it meets
+  // nothing beside them: the frame round a partial polygon's centroid, or another surface in the plane.
+  // The segment ends before the first place where it would, with room to brake from v_touch; when that
+  // leaves the tips short of deciding (past the plane by the surface margin), it cannot be flown.
+  const VolumetricMapConfig& mc = vmap.config();
+  const Plane plane = Plane::fromPointNormal(action.target, action.normal);
+  const double band = mc.collision_radius + mc.resolution;
+  const double step = config.planning.search.check_step;
+  const TouchActionConfig& tc = config.planning.touch;
+  const double braking =
+      tc.touch_velocity * config.safety.latency +
+      0.5 * tc.touch_velocity * tc.touch_velocity / config.planning.limits.max_acceleration;
+  const Eigen::Vector3d from = action.ready_position, to = action.end_position;
+  const int n = std::max(1, static_cast<int>(std::ceil((to - from).norm() / step)));
+  const auto sample = [&](int i) { return from + (to - from) * (static_cast<double>(i) / n); };
+  const double clearance = safety.surfaceClearance();
+  for (int i = 0; i <= n; ++i) {
+    const Eigen::Vector3d p = sample(i);
+    const double d = plane.signedDistance(p);
+    if (d >= band) continue;  // not yet near the plane
+    if (d <= -band) break;    // beyond it: touchSegmentClear's
+    bool met = blockedBesideTips(action, target, p, true);
+    for (const GlassSurface& s : others)
+      met = met || (s.id != target.id && distanceToSurfacePolygon(s.frame, s.polygon, p) < clearance);
+    if (!met) continue;
+    const int last = i - 1 - static_cast<int>(std::ceil(braking / ((to - from).norm() / n)));
+    if (last < 0 || !tipsPast(action, sample(last), config.safety.surface_margin)) return false;
+    action.end_position = sample(last);
+    return true;
+  }
+  return true;
+}
+
 bool Navigator::Impl::touchSegmentClear(const TouchAction& action, const ObstacleSet& blocked) {
   // Where the touch passes the surface itself (within the clearance of its plane) only the safety
-  // check's polygon matters; before and behind it the vehicle must be free, or an opening would lead
-  // it into whatever lies beyond.
+  // check's polygon matters: what stands beside the tips there, the segment ends short of
+  // (fitTouchEnd). Before and behind the plane the vehicle must be free, or an opening would lead it
+  // into whatever lies beyond.
   const SurfaceObstacles& free = planning.checker(blocked);
   const Plane plane = Plane::fromPointNormal(action.target, action.normal);
   const double length = (action.end_position - action.ready_position).norm();
@@ -75,8 +142,12 @@ Navigator::Impl::Choice Navigator::Impl::chooseAim(double t, const VehicleState&
   aims.push_back(std::nullopt);
   // One try: the touch seen from `from`, flown at `aim`.
   using Outcome = AimTry::Outcome;
+  const std::vector<GlassSurface> others = ruleSurfaces(state.position, surface.id);
   auto attempt = [&](const Eigen::Vector3d& from, const std::optional<Eigen::Vector3d>& aim) {
     action = touch.planner().prepare(surface, from, aim);
+    if (!fitTouchEnd(action, surface, others))
+      return AimTry{AimTry::Outcome::SegmentBlocked,
+                    "past its plane the body would meet its frame or another surface before the tips decide"};
     return tryAim(t, state, surface, action, blocked, approach_set, approach);
   };
   std::string problem;

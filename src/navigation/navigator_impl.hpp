@@ -239,7 +239,13 @@ struct Navigator::Impl {
   struct TouchStop {
     std::string why;  ///< empty while the rule holds or between checks
     Eigen::Vector3d where = Eigen::Vector3d::Zero();
+    /// Stopped because the tips are past the target's plane (by the safety's surface margin) without
+    /// contact and the body may not follow them: the surface is open there.
+    bool open = false;
   };
+  /// Whether every module tip of the body at `position` with the touch's yaw lies past the target's
+  /// plane by more than `margin` [m].
+  bool tipsPast(const TouchAction& action, const Eigen::Vector3d& position, double margin) const;
   /// The committed-safe rule along the touch segment (its target exempt), every collision check.
   TouchStop monitorTouch(double t);
   /// Ends a touch whose backup is not verified. When the body is past the target's plane, or what failed
@@ -291,6 +297,16 @@ struct Navigator::Impl {
   AimTry tryAim(double t, const VehicleState& state, const GlassSurface& surface, const TouchAction& action,
                 const ObstacleSet& blocked, const ObstacleSet& approach_set, ReplanResult& approach);
   bool touchSegmentClear(const TouchAction& action, const ObstacleSet& blocked);
+  /// Whether the body at `p` (near the target's plane) would meet a mapped obstacle that the touch's
+  /// tips do not meet first (anything but the pane well inside `target`'s outline; with `plane_only`,
+  /// only what stands on the plane counts), or `p` is outside the bounds.
+  bool blockedBesideTips(const TouchAction& action, const GlassSurface& target, const Eigen::Vector3d& p,
+                         bool plane_only = false) const;
+  /// Ends `action`'s segment before the body would meet what stands beside the tips past the plane
+  /// (blockedBesideTips, or `others` within the surface clearance); false when the tips could not
+  /// decide before that.
+  bool fitTouchEnd(TouchAction& action, const GlassSurface& target,
+                   const std::vector<GlassSurface>& others) const;
   /// Commits the approach of `action` (Touch; its slower versions checked against `checked`), or brakes
   /// / looks back when it has no verified backup.
   Choice commitApproach(double t, const VehicleState& state, const GlassSurface& surface,

@@ -233,18 +233,26 @@ Navigator::Impl::TouchStop Navigator::Impl::monitorTouch(double t) {
     backup = {flight.version(), v.commit_time, std::move(v.backup)};
     return {};
   }
-  // Short of the target's plane, a mapped obstacle on the plane itself (its frame, depth the glass
-  // returned) is what the modules are to meet, as touchSegmentClear leaves the plane's clearance to the
-  // polygon: the touch goes on. Unseen space is never exempt (past the plane with it inside its sphere,
-  // nothing verifies a stop), nor is anything once past the plane.
+  // While the tips are short of the target's plane (by the safety's surface margin: a detected plane is
+  // a few centimetres off its pane), whatever stands on the plane (its frame, depth the glass returned,
+  // another surface beside it) is what they meet first: the touch goes on. Once they are past it
+  // without contact the surface is open there, and the body goes on only where the tips do: past a
+  // mapped obstacle on the plane in front of them, not one beside them (the body would meet the post a
+  // partial polygon's centroid lies near) nor another surface; it stops, and the surface is
+  // invalidated. Unseen space is never exempt (past the plane with it inside its sphere, nothing
+  // verifies a stop), nor is anything once the body is past the plane.
   const TouchAction& a = *touch.action();
   const Plane plane = Plane::fromPointNormal(a.target, a.normal);
   const VolumetricMapConfig& mc = vmap.config();
-  if (!v.unobserved && plane.signedDistance(flown.position(tau0)) > 0 &&
-      std::abs(plane.signedDistance(v.where)) < mc.collision_radius + mc.resolution)
+  const Eigen::Vector3d body = flown.position(tau0);
+  const bool on_plane = !v.unobserved && plane.signedDistance(body) > 0 &&
+                        std::abs(plane.signedDistance(v.where)) < mc.collision_radius + mc.resolution;
+  const bool open = tipsPast(a, body, config.safety.surface_margin);
+  if (on_plane &&
+      (!open || (!vmap.isFree(v.where) && !blockedBesideTips(a, smap.surface(touch.targetId()), v.where))))
     return {};
   ++stats.touch_safety_stops;
-  return {"no verified backup (" + v.problem + ")", v.where};
+  return {"no verified backup (" + v.problem + ")", v.where, on_plane && open};
 }
 
 std::string Navigator::Impl::monitorChanges(double t, bool approaching) {

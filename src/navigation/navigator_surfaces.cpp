@@ -4,6 +4,8 @@
 #include "glass_depth_bounds.hpp"
 #include "navigator_impl.hpp"
 
+#include <algorithm>
+
 namespace glassnav {
 
 void Navigator::Impl::insertDepth(const DepthImageView& depth, const Eigen::Isometry3d& T_world_camera,
@@ -130,7 +132,11 @@ const Polygon2& Navigator::Impl::framedPolygon(const GlassSurface& s) const {
 
 std::vector<GlassSurface> Navigator::Impl::ruleSurfaces(const Eigen::Vector3d& position, int keep) const {
   std::vector<GlassSurface> out;
+  // A second surface of the touch target's pane is the target too: the tips meet their common plane
+  // first, and keeping clear of it would stop every touch of either short of the plane.
+  const std::vector<int> same = keep >= 0 && smap.contains(keep) ? smap.lyingOn(keep) : std::vector<int>{};
   for (const GlassSurface& s : smap.surfaces()) {
+    if (std::find(same.begin(), same.end(), s.id) != same.end()) continue;
     // Every blocking surface seen at least once: a pane seen once is not yet acted on (obstacleIds
     // avoids it), but where the vehicle could be before it could stop must stay clear of it.
     const bool kept = keepsSightings() ? blocksTrajectory(s.state) || s.state == SurfaceState::Confirmed

@@ -117,12 +117,11 @@ void Navigator::Impl::stopTouch(double t, const VehicleState& state, const Touch
   // The modules reach past the body, so a body centre beyond the plane has passed the aim point
   // without contact: nothing is there. So has a touch stopped by what lies past the plane once every
   // module's tip is past it too (the failure may lie farther ahead than the tips at a fast v_touch).
+  // A stop for what the body may not follow the tips into (monitorTouch) comes with the tips past the
+  // plane by the surface margin: open there too.
   const Plane plane = Plane::fromPointNormal(a.target, a.normal);
-  const Eigen::Isometry3d T_world_body = TouchActionPlanner::bodyPose(state.position, state.yaw);
-  bool tips_past = true;  // the config has at least one module (ContactGeometryConfig::validate)
-  for (int m = 0; m < contact.modules(); ++m)
-    tips_past = tips_past && plane.signedDistance(contact.contactPoint(T_world_body, m)) < 0;
-  if (plane.signedDistance(state.position) < 0 || (plane.signedDistance(stop.where) < 0 && tips_past)) {
+  if (stop.open || plane.signedDistance(state.position) < 0 ||
+      (plane.signedDistance(stop.where) < 0 && tipsPast(a, state.position, 0.0))) {
     finishTouchWithoutContact(t, state,
                               detail::concat("touch of surface ", id, " stopped: ", why,
                                              "; past its plane without contact: invalidated"));
@@ -133,6 +132,15 @@ void Navigator::Impl::stopTouch(double t, const VehicleState& state, const Touch
   record(TouchOutcome::Aborted, a.target, t);
   startReturn(t, state, detail::concat("touch of surface ", id, " stopped before its plane: ", why,
                                        "; aborted, unresolved"));
+}
+
+bool Navigator::Impl::tipsPast(const TouchAction& action, const Eigen::Vector3d& position,
+                               double margin) const {
+  const Plane plane = Plane::fromPointNormal(action.target, action.normal);
+  const Eigen::Isometry3d T_world_body = TouchActionPlanner::bodyPose(position, action.yaw);
+  for (int m = 0; m < contact.modules(); ++m)  // at least one (ContactGeometryConfig::validate)
+    if (plane.signedDistance(contact.contactPoint(T_world_body, m)) >= -margin) return false;
+  return true;
 }
 
 void Navigator::Impl::startReturn(double t, const VehicleState& state, const std::string& why) {

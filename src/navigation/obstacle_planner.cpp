@@ -9,7 +9,16 @@ ObstaclePlanner::ObstaclePlanner(const VolumetricMap& map, const GlassSurfaceMap
 const SurfaceObstacles& ObstaclePlanner::checker(const ObstacleSet& obstacles) {
   // Rebuilt for every query: the surfaces of the same ids may have grown since the last one.
   obstacles_.clear();
-  for (int id : obstacles) obstacles_.add(surfaces_.surface(id));
+  for (int id : obstacles) {
+    const GlassSurface& s = surfaces_.surface(id);
+    if (!outline_) {
+      obstacles_.add(s);
+      continue;
+    }
+    GlassSurface outlined = s.withoutCloud();
+    outlined.polygon = outline_(s);
+    obstacles_.add(outlined);
+  }
   return obstacles_;
 }
 

@@ -84,7 +84,10 @@ ReplanResult TouchActionPlanner::planApproach(const TouchAction& action, const V
 
 MinSnapTrajectory TouchActionPlanner::planTouch(const TouchAction& action) const {
   const TouchActionConfig& tc = config_.touch;
-  const double distance = tc.start_distance + tc.end_distance;
+  // To the action's end: δ_s + δ_e, or less where the navigator ended the segment short (the body may
+  // not follow the tips past the plane there).
+  const double distance = std::min(tc.start_distance + tc.end_distance,
+                                   (action.end_position - action.ready_position).norm() + 1e-9);
   const Eigen::Vector3d direction = -action.normal;
   std::vector<PolynomialSegment> segments;
   Eigen::Vector3d from = action.ready_position;

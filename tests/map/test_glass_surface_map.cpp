@@ -306,3 +306,17 @@ TEST_CASE("surface map: neighbouring panes keep their own outcome (sliding windo
   CHECK(map.surface(2).state == SurfaceState::Potential);
   CHECK(map.stats().duplicates_resolved == 0);
 }
+
+TEST_CASE("surface map: lyingOn names the untouched duplicates of a surface, both ways round") {
+  GlassSurfaceMap map = twoPartsOfOnePane();
+  CHECK(map.lyingOn(0).empty());  // disjoint parts: nothing says they are one pane
+  map.integrate(detection(kPoint, kNormal, rectangle(-2, -1, 1, 1)));  // part 0 grows over part 1
+  CHECK(map.lyingOn(0) == std::vector<int>{1});
+  CHECK(map.lyingOn(1) == std::vector<int>{0});
+  map.markUnresolved(1);  // an aborted touch still needs one: still the same pane
+  CHECK(map.lyingOn(0) == std::vector<int>{1});
+  map.invalidate(0);  // unresolved takes no outcome: still one to touch, on 0's plane
+  CHECK(map.lyingOn(0) == std::vector<int>{1});
+  CHECK(map.lyingOn(1).empty());  // 0 is touched: not a duplicate to decide
+  CHECK_THROWS_AS(map.lyingOn(7), Error);
+}

@@ -297,19 +297,28 @@ NavigatorConfig safeTestConfig(double max_range) {
   return c;
 }
 
-// Depth of the hall from the body pose, every 0.2 s, as a 5 Hz camera would give it.
-void feedHallDepth(Flight& f) {
+using Boxes = std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>;
+
+// Depth of the hall (and of `extra` boxes in it) from the body pose, every 0.2 s, as a 5 Hz camera
+// would give it.
+void feedHallDepthWith(Flight& f, const Boxes& extra) {
   if (std::fmod(f.t + 1e-9, 0.2) > f.dt - 1e-6) return;
   const PinholeIntrinsics k = f.nav.detector().intrinsics();
   const Eigen::Isometry3d T =
       TouchActionPlanner::bodyPose(f.state.position, f.state.yaw) * TouchActionConfig::defaultBodyCamera();
   std::vector<float> depth(static_cast<size_t>(k.width * k.height), 0.0f);
-  for (const auto& [lo, hi] : kHallBoxes) {
+  Boxes boxes = kHallBoxes;
+  boxes.insert(boxes.end(), extra.begin(), extra.end());
+  for (const auto& [lo, hi] : boxes) {
     const std::vector<float> d = boxDepth(k, T, lo, hi, 30.0);
     for (size_t i = 0; i < d.size(); ++i)
       if (d[i] > 0 && (depth[i] == 0 || d[i] < depth[i])) depth[i] = d[i];
   }
   f.nav.addDepth(DepthImageView::fromFloat(depth.data(), k.width, k.height), T);
+}
+
+void feedHallDepth(Flight& f) {
+  feedHallDepthWith(f, {});
 }
 
 std::string lastReasons(const Flight& f, size_t n = 6) {
@@ -541,4 +550,57 @@ TEST_CASE("A pane seen too few times to touch is avoided and kept clear of") {
   requireReached(f, {8.0, 0.0, 1.2}, 90.0);
   CHECK(nav.stats().touches_started == 0);  // not acted on: avoided
   CHECK(f.min_glass_distance >= config.planning.vehicle_radius + config.safety.surface_margin - 0.02);
+}
+
+TEST_CASE(
+    "An opening whose aim point lies within the body's radius of a post on its plane is not flown through") {
+  // Enclosure soak seed 1056 (smart): a partial polygon of an opening had its centroid 0.23 m from the
+  // pane's end post; the touch passed the plane and the body met the post, which the touch segment's
+  // check left out because it stands on the target's plane. Only what stands in front of the tips is
+  // theirs to meet; a post beside them, the body meets when the surface is open.
+  NavigatorConfig config = safeTestConfig(5.0);
+  Navigator nav(testIntrinsics(), config);
+  // The polygon ends at the post, its centroid (y = -0.065) 0.185 m from it: an opening (no f.glass).
+  const Eigen::Vector3d post_lo(3.95, 0.12, 0.0), post_hi(4.05, 0.22, 2.6);
+  nav.addDetections({paneAtX(4.0, -0.25, 0.12, 0.6, 1.8)});
+  Flight f(nav, {0.0, 0.0, 1.2});
+  double nearest = 1e9;  // closest approach of the body's centre to the post [m]
+  f.before_step = [&](Flight& g) { feedHallDepthWith(g, {{post_lo, post_hi}}); };
+  f.after_step = [&](Flight& g) {
+    const Eigen::Vector3d q = g.state.position.cwiseMax(post_lo).cwiseMin(post_hi);
+    nearest = std::min(nearest, (g.state.position - q).norm());
+  };
+  nav.setGoal({8.0, 0.0, 1.2});
+  const bool ended = f.runToEnd(120.0);
+  INFO(lastReasons(f, 12) << "\nnearest approach to the post " << nearest << " m");
+  REQUIRE(ended);
+  CHECK(f.command.mode == NavigatorMode::Reached);
+  CHECK(nearest >= config.planning.vehicle_radius);
+  CHECK(nav.stats().last_resort_stops == 0);
+}
+
+TEST_CASE("A touch is not stopped by a second surface of the same pane") {
+  // Enclosure soak seed 1056 (smart, once the post above was kept clear of): a pane seen in parts
+  // farther apart than τ_c became two potential surfaces that grew over each other. Each touch of one
+  // stopped short of the plane because the other stood within the surface clearance of its backup,
+  // and the vehicle touched them in turn until its time ran out. The other is the same pane (the
+  // duplicate test a touch's outcome is copied by): the tips meet their common plane first.
+  NavigatorConfig config = safeTestConfig(5.0);
+  Navigator nav(testIntrinsics(), config);
+  nav.addDetections({paneAtX(4.0, -1.9, 0.0, 0.3, 2.2)});  // part A, centroid y = -0.95
+  nav.addDetections({paneAtX(4.0, -0.9, 1.9, 0.3, 2.2)});  // part B, 1.45 m from A: a second surface
+  // A grows over B: each one's centroid now lies ≥ 0.45 m inside the other, so a touch of either passes
+  // the plane inside the other's polygon.
+  nav.addDetections({paneAtX(4.0, -1.9, 1.0, 0.3, 2.2)});
+  REQUIRE(nav.surfaces().size() == 2);
+  REQUIRE(nav.surfaces().lyingOn(0) == std::vector<int>{1});
+  Flight f(nav, {0.0, 0.0, 1.2});  // an opening: no glass
+  requireReached(f, {8.0, 0.0, 1.2}, 120.0);
+  REQUIRE(!nav.stats().touches.empty());
+  CHECK(nav.stats().touches.back().outcome == TouchOutcome::Invalidated);
+  int aborted = 0;
+  for (const auto& t : nav.stats().touches) aborted += t.outcome == TouchOutcome::Aborted;
+  CHECK(aborted == 0);
+  CHECK(nav.surfaces().surface(0).state == SurfaceState::Invalidated);
+  CHECK(nav.surfaces().surface(1).state == SurfaceState::Invalidated);
 }

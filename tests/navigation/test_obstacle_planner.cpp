@@ -46,3 +46,26 @@ TEST_CASE("queries on different obstacle sets do not leak into each other") {
   CHECK(planner.firstCollision({id}, straight.trajectory));
   CHECK_FALSE(planner.firstCollision({}, straight.trajectory));
 }
+
+TEST_CASE("an outline given to the planner replaces the surface's polygon in every query") {
+  // A pane seen in part (y in [-0.5, 0.5]) whose frame-extended outline reaches y = 1.5: the navigator
+  // plans round the outline its committed-safe rule keeps clear of.
+  VolumetricMapConfig c = World::config();
+  VolumetricMap map(c);
+  GlassSurfaceMap surfaces;
+  surfaces.integrate({paneAtX(3.0, -0.5, 0.5, 0.5, 1.9)});
+  const GlassSurface& s = surfaces.surfaces().front();
+  ObstaclePlanner planner(map, surfaces, 0.3, MotionPlannerConfig{});
+  const Eigen::Vector3d beside(3.0, 1.0, 1.2);  // 0.5 m beside the detected polygon
+  CHECK(planner.checker({s.id}).isFree(beside));
+  // Stretch the outline along world +y by 1 m (the frame's in-plane axes are arbitrary: go through 3D).
+  Polygon2 extended;
+  for (const auto& q : s.polygon) {
+    Eigen::Vector3d w = s.frame.to3d(q);
+    if (w.y() > 0) w.y() += 1.0;
+    extended.push_back(s.frame.to2d(w));
+  }
+  planner.setOutline([&](const GlassSurface&) -> const Polygon2& { return extended; });
+  CHECK_FALSE(planner.checker({s.id}).isFree(beside));
+  CHECK(planner.checker({}).isFree(beside));
+}

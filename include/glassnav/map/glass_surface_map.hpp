@@ -112,6 +112,10 @@ class GlassSurfaceMap {
   std::optional<Eigen::Vector3d> contactPoint(int id) const;
   /// True while every observation of the surface was a partial (truncated) view. Throws for an unknown id.
   bool isPartial(int id) const;
+  /// Potential and unresolved surfaces that lie on surface `id` by the duplicate test
+  /// (GlassSurfaceMapConfig::duplicate_*): the same pane seen as a second surface, which a touch of `id`
+  /// decides too. Throws for an unknown id.
+  std::vector<int> lyingOn(int id) const;
 
   const GlassSurfaceMapConfig& config() const { return config_; }
   const GlassSurfaceMapStats& stats() const { return stats_; }

@@ -87,7 +87,8 @@ struct NavigatorConfig : FlightConfig {
   /// wide pane does not fit the image) is extended in its plane up to the occupied voxels of its frame,
   /// where the frame lies within this distance of the detected outline; potential and unresolved
   /// surfaces are extended the same way for the safety check, the graze test and the committed-safe rule
-  /// (VolumetricMap::framedPolygon; their planning obstacles stay as detected); 0 turns it off [m].
+  /// (VolumetricMap::framedPolygon; an avoided surface is planned round by the same outline); 0 turns it
+  /// off [m].
   double confirmed_glass_extension = 1.0;
   /// A touch begins only when the approach ended within this distance of the ready pose, and an
   /// approach is replanned when its target surface's ready pose moved by more (new detections), and an

@@ -11,6 +11,7 @@
 #include "glassnav/navigation/surface_obstacles.hpp"
 #include "glassnav/planning/motion_planner.hpp"
 
+#include <functional>
 #include <optional>
 #include <set>
 #include <vector>
@@ -33,6 +34,11 @@ class ObstaclePlanner {
   /// The map with the surfaces of `obstacles` as obstacles. The reference is valid until the next
   /// query on this planner (which may name another set): for a batch of checks on one set.
   const SurfaceObstacles& checker(const ObstacleSet& obstacles);
+  /// The outline each obstacle surface is kept clear of (in its own frame), e.g. the polygon extended
+  /// to its frame that a safety rule keeps clear of too, so that what is planned is what the rule
+  /// allows; unset (the default), the surface's own polygon.
+  using Outline = std::function<const Polygon2&(const GlassSurface&)>;
+  void setOutline(Outline outline) { outline_ = std::move(outline); }
   /// MotionPlanner::planTo against `obstacles`.
   ReplanResult planTo(const ObstacleSet& obstacles, const VehicleState& start, const Eigen::Vector3d& target,
                       const GoalOptions& options = {});
@@ -66,6 +72,7 @@ class ObstaclePlanner {
   const VolumetricMap& map_;
   const GlassSurfaceMap& surfaces_;
   SurfaceObstacles obstacles_;  // rebuilt from the set of each query
+  Outline outline_;
   MotionPlanner planner_;
 };
 
