@@ -78,7 +78,7 @@ bool Navigator::Impl::fitTouchEnd(TouchAction& action, const GlassSurface& targe
     for (const GlassSurface& s : others)
       met = met || (s.id != target.id && distanceToSurfacePolygon(s.frame, s.polygon, p) < clearance);
     if (!met) continue;
-    const int last = i - 1 - static_cast<int>(std::ceil(braking / ((to - from).norm() / n)));
+    const int last = i - 1 - static_cast<int>(std::ceil(braking / std::max((to - from).norm() / n, 1e-6)));
     if (last < 0 || !tipsPast(action, sample(last), config.safety.surface_margin)) return false;
     action.end_position = sample(last);
     return true;
