@@ -188,6 +188,16 @@ class Bounder {
 
   void instance(const GlassInstance& inst) {
     if (inst.mask.empty()) return;
+    if (inst.behind_opening) {
+      // Glass somewhere along these rays, behind an opening: no reading through it clears space,
+      // except up to a known pane that bounds the ray already.
+      for (int v = 0; v < std::min(inst.mask.rows, in_.k.height); v += step_) {
+        const std::uint8_t* m = inst.mask.ptr<std::uint8_t>(v);
+        for (int u = 0; u < std::min(inst.mask.cols, in_.k.width); u += step_)
+          if (m[u] && known_by_.at<int>(v, u) < 0) lower(u, v, 0.0);
+      }
+      return;
+    }
     const FrameDetections& d = *in_.detections;
     const PlaneFrame* plane = nullptr;
     for (size_t j = 0; j < d.labels.size() && j < d.surfaces.size(); ++j)

@@ -124,10 +124,11 @@ void quantiseDepth(const sim_detail::TraceOutput& t, const RgbdCameraConfig& c, 
 void dropMasks(const SceneRaycaster& rc, const RgbdCameraConfig& c, std::uint64_t drop_key, RgbdFrame& f) {
   const std::size_t n_panes = rc.panes().size();
   std::vector<std::uint8_t> present(n_panes + 1, 0), dropped(n_panes + 1, 0);
-  for (int v = 0; v < f.mask.rows; ++v) {
-    const auto* row = f.mask.ptr<std::uint16_t>(v);
-    for (int u = 0; u < f.mask.cols; ++u) present[row[u]] = 1;
-  }
+  for (const cv::Mat* m : {&f.mask, &f.mask_overlap})
+    for (int v = 0; v < m->rows; ++v) {
+      const auto* row = m->ptr<std::uint16_t>(v);
+      for (int u = 0; u < m->cols; ++u) present[row[u]] = 1;
+    }
   bool any_dropped = false;
   for (std::size_t label = 1; label <= n_panes; ++label) {
     if (!present[label]) continue;
@@ -139,11 +140,12 @@ void dropMasks(const SceneRaycaster& rc, const RgbdCameraConfig& c, std::uint64_
     }
   }
   if (any_dropped) {
-    for (int v = 0; v < f.mask.rows; ++v) {
-      auto* row = f.mask.ptr<std::uint16_t>(v);
-      for (int u = 0; u < f.mask.cols; ++u)
-        if (dropped[row[u]]) row[u] = 0;
-    }
+    for (cv::Mat* m : {&f.mask, &f.mask_overlap})
+      for (int v = 0; v < m->rows; ++v) {
+        auto* row = m->ptr<std::uint16_t>(v);
+        for (int u = 0; u < m->cols; ++u)
+          if (dropped[row[u]]) row[u] = 0;
+      }
   }
 }
 }  // namespace
@@ -186,6 +188,7 @@ void RgbdCamera::render(const Eigen::Isometry3d& T_world_camera, std::uint64_t f
   makeOwn(f.rgb);
   makeOwn(f.depth);
   makeOwn(f.mask);
+  makeOwn(f.mask_overlap);
   sim_detail::TraceStyle style;
   style.glass_tint = config_.glass_tint;
   style.shade = config_.render_rgb;
@@ -193,15 +196,19 @@ void RgbdCamera::render(const Eigen::Isometry3d& T_world_camera, std::uint64_t f
   static thread_local sim_detail::TraceOutput t;
   const bool edge_noise = config_.mask_edge_noise > 0;
   t.rgb = f.rgb;
-  if (!edge_noise) t.labels = f.mask;
+  if (!edge_noise) t.labels = f.mask, t.behind = f.mask_overlap;
   sim_detail::traceScene(raycaster_, config_.intrinsics, T_world_camera, style, t);
   f.rgb = t.rgb;
   t.rgb.release();
   if (!edge_noise) {
     f.mask = t.labels;
+    f.mask_overlap = t.behind;
     t.labels.release();
-  } else {
-    perturbEdges(t.labels, config_.mask_edge_noise, streamKey(config_.seed, frame_index, kEdgeField), f.mask);
+    t.behind.release();
+  } else {  // one displacement field for both layers: the same segmenter's outlines
+    const std::uint64_t key = streamKey(config_.seed, frame_index, kEdgeField);
+    perturbEdges(t.labels, config_.mask_edge_noise, key, f.mask);
+    perturbEdges(t.behind, config_.mask_edge_noise, key, f.mask_overlap);
   }
   f.timestamp = 0.0;
   f.rgb_file.clear();

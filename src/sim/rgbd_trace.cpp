@@ -148,6 +148,7 @@ bool paneMeetsCone(const Eigen::Vector3d* pc, std::size_t n, const TileCone& con
 
 struct PaneHit {
   int label = 0;          // nearest pane in front of the solid (index + 1), 0 none
+  int behind = 0;         // the next pane behind it when the nearest is an opening (index + 1), 0 none
   int glass_crossed = 0;  // real glass panes in front of the solid
 };
 
@@ -155,7 +156,9 @@ struct PaneHit {
 inline PaneHit panesInFront(const FramePane* fpn, const int* pl, const double* zl, int np,
                             const Eigen::Vector3d& d, double best) {
   PaneHit h;
-  double pane_t = best;
+  double pane_t = best, second_t = best;
+  bool nearest_glass = false;
+  int second = 0;
   for (int k = 0; k < np; ++k) {
     if (zl[k] >= best) break;
     const FramePane& p = fpn[static_cast<std::size_t>(pl[k])];
@@ -167,8 +170,15 @@ inline PaneHit panesInFront(const FramePane* fpn, const int* pl, const double* z
     const double y = p.ov + t * d.dot(p.pane->plane_frame.v);
     if (!p.pane->contains2d(x, y)) continue;
     if (p.pane->glass) ++h.glass_crossed;
-    if (t < pane_t) pane_t = t, h.label = p.pane->index + 1;
+    if (t < pane_t) {
+      second_t = pane_t, second = h.label;
+      pane_t = t, h.label = p.pane->index + 1, nearest_glass = p.pane->glass;
+    } else if (t < second_t) {
+      second_t = t, second = p.pane->index + 1;
+    }
   }
+  // An opening hides nothing behind it: what stands there is seen (and segmented) through it.
+  if (h.label != 0 && !nearest_glass) h.behind = second;
   return h;
 }
 
@@ -220,6 +230,7 @@ void traceTile(const FrameView& f, int tx, int ty, TraceOutput& out) {
     auto* drow = out.depth.ptr<float>(v);
     auto* grow = out.glass.ptr<std::uint8_t>(v);
     auto* lrow = out.labels.ptr<std::uint16_t>(v);
+    auto* brow = out.behind.ptr<std::uint16_t>(v);
     auto* crow = shade ? out.rgb.ptr<cv::Vec3b>(v) : nullptr;
     const Eigen::Vector3d row_dir = R.col(2) + R.col(1) * ys[v];
     for (int u = tx * kTile; u < std::min(W, (tx + 1) * kTile); ++u) {
@@ -229,6 +240,7 @@ void traceTile(const FrameView& f, int tx, int ty, TraceOutput& out) {
       drow[u] = s.best < inf ? static_cast<float>(s.best) : 0.0f;
       grow[u] = p.glass_crossed > 0;
       lrow[u] = static_cast<std::uint16_t>(p.label);
+      brow[u] = static_cast<std::uint16_t>(p.behind);
       if (!crow) continue;
       crow[u] = pixelColor(f, s, p.glass_crossed);
     }
@@ -246,6 +258,7 @@ void traceScene(const SceneRaycaster& rc, const PinholeIntrinsics& K, const Eige
   out.depth.create(H, W, CV_32FC1);
   out.glass.create(H, W, CV_8UC1);
   out.labels.create(H, W, CV_16UC1);
+  out.behind.create(H, W, CV_16UC1);
   if (style.shade)
     out.rgb.create(H, W, CV_8UC3);
   else

@@ -21,6 +21,7 @@ struct TraceOutput {
   cv::Mat depth;   // CV_32FC1, z of the nearest opaque surface [m], 0 if none
   cv::Mat glass;   // CV_8UC1, 1 where real glass lies in front of that surface
   cv::Mat labels;  // CV_16UC1, nearest pane in front of that surface (index + 1), 0 none
+  cv::Mat behind;  // CV_16UC1, where that pane is an opening: the next pane behind it (index + 1), 0 none
   cv::Mat rgb;     // CV_8UC3 BGR
 };
 

@@ -170,7 +170,13 @@ void RunLoop::renderFrame(double t) {
   {
     const ScopedTimer timer(render_s_);
     camera_.render(T_world_body_ * T_body_camera_, static_cast<std::uint64_t>(r_.frames), frame_);
-    if (!cb_) instances = instancesFromLabels(frame_.mask, frame_.confidence);
+    if (!cb_) {
+      instances = instancesFromLabels(frame_.mask, frame_.confidence);
+      for (GlassInstance& g : instancesFromLabels(frame_.mask_overlap, frame_.confidence)) {
+        g.behind_opening = true;
+        instances.push_back(std::move(g));
+      }
+    }
   }
   frame_.timestamp = t;
   ++r_.frames;

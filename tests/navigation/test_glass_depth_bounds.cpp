@@ -239,3 +239,27 @@ TEST_CASE("The navigator keeps the space behind segmented glass unobserved, and 
     CHECK(nav.volumetricMap().state(through) == VoxelState::Free);
   }
 }
+
+TEST_CASE(
+    "A pane seen through an opening lets no reading through it clear space, unless known glass bounds it") {
+  // The simulator's overlap layer: glass behind an opening, whose ring would be the opening's frame, so
+  // it is not fitted. Its rays meet glass somewhere: nothing along them is cleared (enclosure seeds 1009
+  // and 1048: the depth through an opening freed the far pane's voxels, and the oracle flew into it).
+  const PinholeIntrinsics k = testIntrinsics();
+  std::vector<GlassInstance> behind{centreMask(k, 2, 10)};
+  behind[0].behind_opening = true;
+  const FrameDetections none;  // not fitted: neither a surface nor a rejection
+  const cv::Point centre(k.width / 2, k.height / 2), outside(2, 2);
+  const Bounds b = run({}, &behind, &none);
+  CHECK(b.at(centre) == 0.0f);
+  CHECK(std::isinf(b.at(outside)));
+  // Through a known opening as well (a plain opening's own instance would bound nothing there).
+  const Bounds open = run({knownPane(3, 1.0, SurfaceState::Invalidated)}, &behind, &none);
+  CHECK(open.at(centre) == 0.0f);
+  // Where a known pane bounds the ray, its plane stays the bound.
+  const Bounds known = run({knownPane(3, 2.0, SurfaceState::Potential)}, &behind, &none);
+  CHECK(known.at(centre) == Approx(rangeTo(k, centre, 2.0)).margin(1e-4));
+  // Without the flag the same unfitted mask bounds nothing (it is no rejection the detector made).
+  behind[0].behind_opening = false;
+  CHECK(std::isinf(run({}, &behind, &none).at(centre)));
+}

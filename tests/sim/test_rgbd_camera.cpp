@@ -186,6 +186,38 @@ TEST_CASE("camera: occluders hide the mask; the nearest pane wins") {
   CHECK(cv::norm(f.rgb.at<cv::Vec3b>(240, 380)) != cv::norm(one.rgb.at<cv::Vec3b>(240, 380)));
 }
 
+TEST_CASE("camera: an opening hides nothing: the pane seen through it is in the overlap layer") {
+  // An opening (no glass) at x = 2 in front of a larger glass pane at x = 2.5: through the opening both
+  // are seen, the opening in `mask` and the pane in `mask_overlap`; behind glass nothing is overlapped
+  // (the nearer pane wins, as above).
+  const RgbdCameraConfig c = noiseless();
+  Scene s = paneScene(false);
+  ScenePane back;
+  back.corners = {{2.5, -1, -1}, {2.5, 1, -1}, {2.5, 1, 1}, {2.5, -1, 1}};
+  back.confidence = 0.6;
+  back.frame = 0;
+  s.panes.push_back(back);
+  const RgbdFrame f = RgbdCamera(s, c).render(lookingAlongX());
+  CHECK(f.mask.at<std::uint16_t>(240, 380) == 1);          // the opening
+  CHECK(f.mask_overlap.at<std::uint16_t>(240, 380) == 2);  // the pane through it
+  CHECK(f.mask.at<std::uint16_t>(240, 470) == 2);          // only the back pane
+  CHECK(f.mask_overlap.at<std::uint16_t>(240, 470) == 0);
+  // Only inside the opening, and over nearly all of it (not where its ray meets the opening's frame).
+  CHECK(cv::countNonZero((f.mask_overlap > 0) & (f.mask != 1)) == 0);
+  CHECK(cv::countNonZero(f.mask_overlap) > 0.95 * cv::countNonZero(f.mask == 1));
+  CHECK(f.confidence == MaskConfidence{{1, 0.8}, {2, 0.6}});
+  // Dropped, an instance leaves both layers.
+  RgbdCameraConfig d = c;
+  d.mask_dropout = 1.0;
+  const RgbdFrame none = RgbdCamera(s, d).render(lookingAlongX());
+  CHECK(cv::countNonZero(none.mask) == 0);
+  CHECK(cv::countNonZero(none.mask_overlap) == 0);
+  // Behind glass the nearer pane hides the farther one from the segmenter.
+  Scene g = s;
+  g.panes[0].glass = true;
+  CHECK(cv::countNonZero(RgbdCamera(g, c).render(lookingAlongX()).mask_overlap) == 0);
+}
+
 TEST_CASE("camera: depth noise follows sigma(z) = 0.001 + 0.002 z^2 and is seeded") {
   RgbdCameraConfig c;
   const RgbdCamera cam(wallScene(3.0), c);

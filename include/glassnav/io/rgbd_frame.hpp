@@ -24,6 +24,10 @@ struct RgbdFrame {
   /// CV_16UC1 glass instance labels, 0 = background, k = instance k (pane k − 1 in a rendered scene).
   /// Empty when the frame has no mask.
   cv::Mat mask;
+  /// Optional CV_16UC1 second instance label per pixel where two instances overlap (0 = none), e.g. a
+  /// pane seen through an opening whose instance `mask` holds there (RgbdCamera). Kept in memory only:
+  /// sequences store `mask`.
+  cv::Mat mask_overlap;
   /// Confidence of each instance; a label present in `mask` but absent here has confidence 1.0.
   MaskConfidence confidence;
   /// Pose of the camera's optical frame in the world (maps camera → world); empty if unknown.

@@ -21,6 +21,10 @@ struct GlassInstance {
   cv::Rect box;             ///< bounding box of the mask's non-zero pixels [px]
   double confidence = 1.0;  ///< segmentation confidence in [0, 1], compared with τ_s [-]
   int label = 0;            ///< instance label: mask label (MaskSegmenter) or detection index [-]
+  /// Seen through another instance that is an opening (the simulator's overlap layer): its pixels show
+  /// what lies behind both, and its ring would be the opening's frame, so it is never fitted; the
+  /// navigator lets no depth through it clear space (glass stands somewhere along those rays) [-].
+  bool behind_opening = false;
 };
 
 /// Counters every segmenter keeps, so that nothing it drops goes unreported.

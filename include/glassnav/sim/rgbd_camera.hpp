@@ -55,8 +55,9 @@ class RgbdCamera {
   /// Renders one frame at `T_world_camera` (optical frame → world). `frame_index` selects the noise
   /// realisation (seeded by config.seed). The result has rgb (CV_8UC3 BGR), depth (CV_16UC1,
   /// 1/depth_scale m, 0 invalid), mask (CV_16UC1, label k = scene pane k − 1, only the glass/opening
-  /// area where visible, never the frame), confidence of every label present (ScenePane::confidence),
-  /// depth_scale and T_world_camera; timestamp 0 and rgb_file empty.
+  /// area where visible, never the frame), mask_overlap (where that pane is an opening, the pane seen
+  /// through it: an opening hides nothing behind it), confidence of every label present
+  /// (ScenePane::confidence), depth_scale and T_world_camera; timestamp 0 and rgb_file empty.
   RgbdFrame render(const Eigen::Isometry3d& T_world_camera, std::uint64_t frame_index = 0) const;
   /// As render(), into `out`: its image buffers are reused when they have the right size and are not
   /// shared with another cv::Mat, so a simulator loop allocates nothing per frame.
