@@ -114,23 +114,7 @@ CommittedSafety::CommittedSafety(const VolumetricMap& map, const PlanningConfig&
 // does not jump by a voxel from sample to sample).
 template <typename F>
 void CommittedSafety::forSphere(const Eigen::Vector3d& p, double radius, F&& visit) const {
-  const double reach = radius + 0.5 * res_;
-  const double r2 = reach * reach + 1e-12;
-  long lo[3], hi[3];
-  for (int a = 0; a < 3; ++a) {
-    lo[a] = static_cast<long>(std::floor((p[a] - reach) / res_ - 0.5)) + 1;
-    hi[a] = static_cast<long>(std::floor((p[a] + reach) / res_ - 0.5));
-  }
-  for (long x = lo[0]; x <= hi[0]; ++x) {
-    const double dx = (x + 0.5) * res_ - p.x();
-    for (long y = lo[1]; y <= hi[1]; ++y) {
-      const double dy = (y + 0.5) * res_ - p.y();
-      for (long z = lo[2]; z <= hi[2]; ++z) {
-        const double dz = (z + 0.5) * res_ - p.z();
-        if (dx * dx + dy * dy + dz * dz <= r2 && !visit(x, y, z)) return;
-      }
-    }
-  }
+  navigation_detail::forVoxelSphere(p, radius + 0.5 * res_, res_, std::forward<F>(visit));
 }
 
 void CommittedSafety::markSwept(const Eigen::Vector3d& position) {

@@ -89,15 +89,7 @@ void Navigator::addFrame(const RgbdFrame& frame, const std::vector<GlassInstance
   cv::Mat unresolved;
   {
     const ScopedTimer detect(timing.detection);
-    if (std::any_of(instances.begin(), instances.end(),
-                    [](const GlassInstance& g) { return g.behind_opening; })) {
-      std::vector<GlassInstance> fitted;
-      for (const GlassInstance& g : instances)
-        if (!g.behind_opening) fitted.push_back(g);
-      d = impl_->detector->detect(frame, fitted);
-    } else {
-      d = impl_->detector->detect(frame, instances);
-    }
+    d = impl_->detector->detect(frame, instances);  // never fits an instance behind an opening
   }
   impl_->insertDepth(depth, *frame.T_world_camera, &instances, &d);
   {

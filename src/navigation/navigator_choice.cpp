@@ -3,6 +3,7 @@
 // surface whose touch cannot be flown is unreachable, an obstacle for the rest of the goal.
 #include "glassnav/error.hpp"
 #include "navigator_impl.hpp"
+#include "voxel_keys.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -30,25 +31,21 @@ bool Navigator::Impl::blockedBesideTips(const TouchAction& action, const GlassSu
   const double half_diagonal = 0.5 * std::sqrt(3.0) * mc.resolution;
   const double reach = mc.collision_radius + half_diagonal;
   const double band = mc.collision_radius + mc.resolution;
-  const auto index = [&](double x) { return static_cast<long>(std::floor(x / mc.resolution)); };
-  const long n = static_cast<long>(std::ceil(reach / mc.resolution));
-  const long x0 = index(p.x()), y0 = index(p.y()), z0 = index(p.z());
-  for (long x = x0 - n; x <= x0 + n; ++x)
-    for (long y = y0 - n; y <= y0 + n; ++y)
-      for (long z = z0 - n; z <= z0 + n; ++z) {
-        const Eigen::Vector3d c((x + 0.5) * mc.resolution, (y + 0.5) * mc.resolution,
-                                (z + 0.5) * mc.resolution);
-        if ((c - p).norm() > reach || vmap.state(c) != VoxelState::Occupied) continue;
-        const bool on_plane = std::abs(plane.signedDistance(c)) < band;
-        if (plane_only && !on_plane) continue;
-        // On the plane well inside the target's outline: the pane itself (depth the glass returned),
-        // which the tips meet first.
-        const Eigen::Vector2d q = target.frame.to2d(c);
-        if (on_plane && contains(target.polygon, q) && distanceToBoundary(target.polygon, q) >= half_diagonal)
-          continue;
-        return true;
-      }
-  return false;
+  bool blocked = false;
+  navigation_detail::forVoxelSphere(p, reach, mc.resolution, [&](long x, long y, long z) {
+    const Eigen::Vector3d c((x + 0.5) * mc.resolution, (y + 0.5) * mc.resolution, (z + 0.5) * mc.resolution);
+    if (vmap.state(c) != VoxelState::Occupied) return true;
+    const bool on_plane = std::abs(plane.signedDistance(c)) < band;
+    if (plane_only && !on_plane) return true;
+    // On the plane well inside the target's outline: the pane itself (depth the glass returned),
+    // which the tips meet first.
+    const Eigen::Vector2d q = target.frame.to2d(c);
+    if (on_plane && contains(target.polygon, q) && distanceToBoundary(target.polygon, q) >= half_diagonal)
+      return true;
+    blocked = true;
+    return false;
+  });
+  return blocked;
 }
 
 bool Navigator::Impl::fitTouchEnd(TouchAction& action, const GlassSurface& target,

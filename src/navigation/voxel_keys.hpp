@@ -1,5 +1,6 @@
 #pragma once
-// Packed integer keys of map voxels, shared by the committed-safe rule's files (committed_safety*.cpp).
+// Packed integer keys of map voxels and the voxel sphere walk, shared by the committed-safe rule's files
+// (committed_safety*.cpp) and the navigator's.
 
 #include <Eigen/Core>
 
@@ -29,6 +30,28 @@ inline Eigen::Vector3d centreOf(std::uint64_t key, double res) {
   const long y = static_cast<long>((key >> 21) & kMask) - kVoxelKeyBias;
   const long z = static_cast<long>(key & kMask) - kVoxelKeyBias;
   return {(x + 0.5) * res, (y + 0.5) * res, (z + 0.5) * res};
+}
+
+/// Visits the indices of every voxel (of size `res` [m]) whose centre lies within `reach` [m] of `p`
+/// itself (not of its voxel's centre), until `visit(x, y, z)` returns false.
+template <typename F>
+void forVoxelSphere(const Eigen::Vector3d& p, double reach, double res, F&& visit) {
+  const double r2 = reach * reach + 1e-12;
+  long lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = static_cast<long>(std::floor((p[a] - reach) / res - 0.5)) + 1;
+    hi[a] = static_cast<long>(std::floor((p[a] + reach) / res - 0.5));
+  }
+  for (long x = lo[0]; x <= hi[0]; ++x) {
+    const double dx = (x + 0.5) * res - p.x();
+    for (long y = lo[1]; y <= hi[1]; ++y) {
+      const double dy = (y + 0.5) * res - p.y();
+      for (long z = lo[2]; z <= hi[2]; ++z) {
+        const double dz = (z + 0.5) * res - p.z();
+        if (dx * dx + dy * dy + dz * dz <= r2 && !visit(x, y, z)) return;
+      }
+    }
+  }
 }
 
 }  // namespace glassnav::navigation_detail

@@ -315,8 +315,8 @@ std::optional<Rejection> detectInstance(const std::vector<GlassInstance>& instan
   if (box.area() == 0 || cv::countNonZero(inst.mask(box)) == 0)
     return Rejection{DetectionRejection::EmptyMask, "mask has no pixel"};
   std::vector<const GlassInstance*> others;
-  for (size_t j = 0; j < instances.size(); ++j)
-    if (j != i) others.push_back(&instances[j]);
+  for (size_t j = 0; j < instances.size(); ++j)  // seen through an opening: inside that opening's mask
+    if (j != i && !instances[j].behind_opening) others.push_back(&instances[j]);
   Ring ring;
   PlaneFit fit;
   if (auto why = fitBoundaryPlane(inst, box, others, ctx, ring, fit)) return why;
@@ -355,6 +355,10 @@ FrameDetections GlassDetector::detectScaled(const cv::Mat& depth, double depth_s
   FrameDetections out;
   for (size_t i = 0; i < instances.size(); ++i) {
     const GlassInstance& inst = instances[i];
+    if (inst.behind_opening) {  // its ring would be the opening's frame: never fitted
+      ++stats_.behind_opening;
+      continue;
+    }
     ++stats_.instances;
     GlassSurface s;
     int trimmed = 0;

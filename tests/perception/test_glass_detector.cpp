@@ -60,6 +60,36 @@ TEST_CASE("detector: fronto-parallel pane gives centroid, normal and outline of 
   CHECK(det.stats().accepted == 1);
 }
 
+TEST_CASE("detector: an instance seen through an opening is counted, never fitted, and rings ignore it") {
+  SynthPane pane;
+  const Eigen::Isometry3d T = test::lookAtPose({0, 0, 1.2}, pane.center);
+  const RgbdFrame f = test::renderSynthetic({pane}, T);
+  MaskSegmenter seg;
+  const std::vector<GlassInstance> plain = seg.segment(f);
+  REQUIRE(plain.size() == 1);
+  GlassDetector reference{PinholeIntrinsics{}};
+  const FrameDetections alone = reference.detect(f, plain);
+  REQUIRE(alone.surfaces.size() == 1);
+  // The same mask, dilated over the pane's ring and marked as seen through an opening, beside it.
+  std::vector<GlassInstance> with = plain;
+  GlassInstance behind = plain[0];
+  behind.mask = cv::Mat();  // its own image, not a view of the pane's
+  cv::dilate(plain[0].mask, behind.mask, cv::Mat::ones(25, 25, CV_8U));
+  behind.box = cv::boundingRect(behind.mask);
+  behind.label = 2;
+  behind.behind_opening = true;
+  with.push_back(behind);
+  GlassDetector det{PinholeIntrinsics{}};
+  const FrameDetections out = det.detect(f, with);
+  REQUIRE(out.surfaces.size() == 1);
+  CHECK(out.rejected.empty());
+  CHECK(out.labels == std::vector<int>{1});
+  CHECK(out.surfaces[0].centroid.isApprox(alone.surfaces[0].centroid));
+  CHECK(out.surfaces[0].support_points == alone.surfaces[0].support_points);
+  CHECK(det.stats().instances == 1);
+  CHECK(det.stats().behind_opening == 1);
+}
+
 TEST_CASE("detector: the paper's ring hull overestimates the glass by the ring width") {
   SynthPane pane;
   pane.frame = 0.1;

@@ -127,7 +127,10 @@ struct FrameDetections {
 /// Cumulative counters of a GlassDetector.
 struct GlassDetectorStats {
   std::size_t frames = 0;     ///< frames processed [-]
-  std::size_t instances = 0;  ///< instances seen [-]
+  std::size_t instances = 0;  ///< instances seen and fitted or rejected [-]
+  /// Instances seen through an opening (GlassInstance::behind_opening): not fitted, neither a surface
+  /// nor a rejection [-].
+  std::size_t behind_opening = 0;
   std::size_t accepted = 0;   ///< detections produced [-]
   std::size_t truncated = 0;  ///< of which partial views (mask on the image border) [-]
   std::size_t rim_trimmed = 0;         ///< accepted detections whose mask lost a solid rim [-]

@@ -22,8 +22,9 @@ struct GlassInstance {
   double confidence = 1.0;  ///< segmentation confidence in [0, 1], compared with τ_s [-]
   int label = 0;            ///< instance label: mask label (MaskSegmenter) or detection index [-]
   /// Seen through another instance that is an opening (the simulator's overlap layer): its pixels show
-  /// what lies behind both, and its ring would be the opening's frame, so it is never fitted; the
-  /// navigator lets no depth through it clear space (glass stands somewhere along those rays) [-].
+  /// what lies behind both, and its ring would be the opening's frame, so GlassDetector never fits it
+  /// (GlassDetectorStats::behind_opening); the navigator lets no depth through it clear space (glass
+  /// stands somewhere along those rays) [-].
   bool behind_opening = false;
 };
 
