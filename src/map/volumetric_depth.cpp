@@ -37,7 +37,7 @@ void classify(VolumetricMap::Impl& m, const VolumetricMapConfig& c, const Eigen:
   const double reach = bounded ? std::min(limit, c.max_range) : c.max_range;
   if (range > reach) {
     const Eigen::Vector3d end = origin + (point - origin) * (reach / range);
-    if (!m.tree.coordToKeyChecked(toOcto(end), k)) {
+    if (!m.keyOf(toOcto(end), k)) {
       if (!bounded) ++st.skipped_outside;
       return;
     }
@@ -48,7 +48,7 @@ void classify(VolumetricMap::Impl& m, const VolumetricMapConfig& c, const Eigen:
     }
     return;
   }
-  if (!m.tree.coordToKeyChecked(toOcto(point), k)) {
+  if (!m.keyOf(toOcto(point), k)) {
     ++st.skipped_outside;
     return;
   }

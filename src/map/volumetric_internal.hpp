@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <unordered_map>
 #include <vector>
@@ -294,12 +295,48 @@ struct VolumetricMap::Impl {
   /// True when a voxel of the sphere round `k` is unknown (or outside the key range).
   bool unknownNear(const octomap::OcTreeKey& k) const;
 
+  /// OcTree::coordToKeyChecked(point3d, key), inline and with the same arithmetic (it is called per reading).
+  bool keyOf(const octomap::point3d& p, octomap::OcTreeKey& key) const {
+    for (unsigned i = 0; i < 3; ++i) {
+      const int scaled = static_cast<int>(std::floor(key_factor * static_cast<double>(p(i)))) + key_max;
+      if (scaled < 0 || static_cast<unsigned>(scaled) >= 2u * static_cast<unsigned>(key_max)) return false;
+      key[i] = static_cast<octomap::key_type>(scaled);
+    }
+    return true;
+  }
+
   DepthOcTree tree;
+  double key_factor;     // OcTree's resolution_factor, 1 / resolution [1/m]
+  int key_max;           // OcTree's tree_max_val [-]
   FlatHashSet glass;     // the confirmed-glass layer
   FlatHashSet occupied;  // keys occupied in tree or glass: what the cache holds
   InflationCache cache;
   SaturationFlags saturation;  // voxels at a clamping threshold (volumetric_depth.cpp)
   long revision = 0;           // VolumetricMap::revision()
+  // VolumetricMap::changedSince: the recorded keys, journal[i] at stamp journal_base + i, and the key box
+  // of every kJournalChunk of them (lo x, y, z, hi x, y, z), so a query skips chunks far from its box.
+  std::vector<std::uint64_t> journal;
+  std::vector<std::array<octomap::key_type, 6>> journal_boxes;
+  long journal_base = 0;
+  void record(std::uint64_t packed) {
+    // Bounded: the older half goes, and stamps before it answer "changed".
+    if (journal.size() >= kJournalCapacity) {
+      journal.erase(journal.begin(), journal.begin() + static_cast<long>(kJournalCapacity / 2));
+      journal_boxes.erase(journal_boxes.begin(),
+                          journal_boxes.begin() + static_cast<long>(kJournalCapacity / 2 / kJournalChunk));
+      journal_base += static_cast<long>(kJournalCapacity / 2);
+    }
+    const octomap::OcTreeKey k = unpackKey(packed);
+    if (journal.size() % kJournalChunk == 0) {
+      journal_boxes.push_back({k[0], k[1], k[2], k[0], k[1], k[2]});
+    } else {
+      auto& b = journal_boxes.back();
+      for (int a = 0; a < 3; ++a) b[a] = std::min(b[a], k[a]), b[a + 3] = std::max(b[a + 3], k[a]);
+    }
+    journal.push_back(packed);
+  }
+  static constexpr std::size_t kJournalChunk = 256;
+  static constexpr std::size_t kJournalCapacity = std::size_t{1} << 18;  // 2 MiB
   // Per-insertion scratch, kept to avoid re-allocation.
   FlatKeySet hits, ends;
   LocalKeySet free_cells;

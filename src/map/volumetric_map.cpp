@@ -137,7 +137,10 @@ void InflationCache::enableDense(const octomap::OcTreeKey& lo, const octomap::Oc
 }
 
 VolumetricMap::Impl::Impl(const VolumetricMapConfig& c)
-    : tree(c.resolution), cache(c.resolution, c.collision_radius) {
+    : tree(c.resolution),
+      key_factor(1. / tree.getResolution()),
+      key_max(1 << (tree.getTreeDepth() - 1)),
+      cache(c.resolution, c.collision_radius) {
   tree.setProbHit(c.prob_hit);
   tree.setProbMiss(c.prob_miss);
   tree.setClampingThresMin(c.clamp_min);
@@ -147,15 +150,24 @@ VolumetricMap::Impl::Impl(const VolumetricMapConfig& c)
 
 bool VolumetricMap::Impl::refresh(std::uint64_t packed, bool tree_occupied) {
   // One probe of `occupied` decides in the common case; the glass layer is consulted only when a
-  // voxel is about to be released.
+  // voxel is about to be released, or (for the journal) when an occupied one is hit again.
   if (tree_occupied) {
-    if (!occupied.insert(packed)) return false;
+    if (!occupied.insert(packed)) {
+      if (glass.contains(packed)) record(packed);  // its octree state may have flipped
+      return false;
+    }
     cache.add(unpackKey(packed));
+    record(packed);
     return true;
   }
-  if (!occupied.contains(packed) || glass.contains(packed)) return false;
+  if (!occupied.contains(packed)) return false;
+  if (glass.contains(packed)) {
+    record(packed);
+    return false;
+  }
   occupied.erase(packed);
   cache.remove(unpackKey(packed));
+  record(packed);
   return true;
 }
 
@@ -204,6 +216,34 @@ const octomap::OcTree& VolumetricMap::octree() const {
 long VolumetricMap::revision() const {
   return impl_->revision;
 }
+long VolumetricMap::changeStamp() const {
+  return impl_->journal_base + static_cast<long>(impl_->journal.size());
+}
+bool VolumetricMap::changedSince(long stamp, const Eigen::AlignedBox3d& box) const {
+  const Impl& m = *impl_;
+  if (stamp < m.journal_base || stamp > changeStamp()) return true;
+  if (stamp == changeStamp()) return false;
+  if (box.isEmpty() || !box.min().allFinite() || !box.max().allFinite()) return true;
+  // Keys of the voxels whose centres may lie in the box, one voxel of slack for rounding.
+  const double r = m.tree.getResolution();
+  octomap::OcTreeKey lo, hi;
+  if (!m.tree.coordToKeyChecked(toOcto(Eigen::Vector3d(box.min().array() - r)), lo) ||
+      !m.tree.coordToKeyChecked(toOcto(Eigen::Vector3d(box.max().array() + r)), hi))
+    return true;
+  const auto inBox = [&](const octomap::OcTreeKey& k) {
+    return k[0] >= lo[0] && k[0] <= hi[0] && k[1] >= lo[1] && k[1] <= hi[1] && k[2] >= lo[2] && k[2] <= hi[2];
+  };
+  const std::size_t chunk = Impl::kJournalChunk;
+  for (std::size_t i = static_cast<std::size_t>(stamp - m.journal_base); i < m.journal.size();) {
+    const std::size_t c = i / chunk, end = std::min(m.journal.size(), (c + 1) * chunk);
+    const auto& b = m.journal_boxes[c];
+    if (b[0] <= hi[0] && b[3] >= lo[0] && b[1] <= hi[1] && b[4] >= lo[1] && b[2] <= hi[2] && b[5] >= lo[2])
+      for (std::size_t j = i; j < end; ++j)
+        if (inBox(unpackKey(m.journal[j]))) return true;
+    i = end;
+  }
+  return false;
+}
 size_t VolumetricMap::occupiedVoxelCount() const {
   return impl_->occupied.size();
 }
@@ -231,6 +271,7 @@ long VolumetricMap::insertGlassPoints(const std::vector<Eigen::Vector3d>& points
     }
     const std::uint64_t packed = packKey(k);
     if (!impl_->glass.insert(packed)) continue;
+    impl_->record(packed);
     ++added;
     if (impl_->occupied.insert(packed)) impl_->cache.add(k);
   }
@@ -380,6 +421,7 @@ VolumetricMap VolumetricMap::load(const std::string& path, VolumetricMapConfig c
   map.impl_->tree.swapContent(file_tree);
   map.impl_->rebuild();
   ++map.impl_->revision;
+  map.impl_->journal_base = 1;  // a stamp of a map before it (0 and up) is not this map's
   return map;
 }
 

@@ -28,13 +28,18 @@ std::optional<double> toPlane(const PlaneFrame& frame, const Eigen::Vector3d& ey
 }
 
 // A surface prepared for many rays from one eye: the polygon's box grown by the tolerance rejects most
-// rays before the polygon test.
+// rays before the polygon test, and the edges are binned into bands of the plane's y so that a point is
+// tested against the edges near its own y only (the same edges decide, so the same answers).
 struct Crosser {
   const GlassSurface& g;
   Eigen::Vector3d eye;
   double reach, tolerance;
   double offset;  // n·(origin − eye)
   Eigen::Vector2d lo, hi;
+  int bands = 1;
+  double per_band = 1.0;                  // bands per metre of the plane's y [1/m]
+  std::vector<std::uint32_t> band_begin;  // edges of band b: band_edges[band_begin[b] .. band_begin[b + 1])
+  std::vector<std::uint32_t> band_edges;
 
   Crosser(const GlassSurface& surface, const Eigen::Vector3d& e, double r, double tol)
       : g(surface), eye(e), reach(r), tolerance(tol), offset(surface.frame.normal.dot(surface.frame.origin - e)) {
@@ -42,6 +47,27 @@ struct Crosser {
     for (const Eigen::Vector2d& q : g.polygon) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
     lo.array() -= tol;
     hi.array() += tol;
+    const size_t n = g.polygon.size();
+    bands = static_cast<int>(std::clamp<size_t>(n / 2, 1, 64));
+    per_band = 1.0 / std::max(1e-9, (hi.y() - lo.y()) / bands);
+    std::vector<std::vector<std::uint32_t>> bins(static_cast<size_t>(bands));
+    for (size_t i = 0; i < n; ++i) {
+      const Eigen::Vector2d& a = g.polygon[i];
+      const Eigen::Vector2d& b = g.polygon[(i + 1) % n];
+      // Every band a point within the tolerance of the edge, or level with it, can fall in.
+      const int b0 = band(std::min(a.y(), b.y()) - tol), b1 = band(std::max(a.y(), b.y()) + tol);
+      for (int k = b0; k <= b1; ++k) bins[static_cast<size_t>(k)].push_back(static_cast<std::uint32_t>(i));
+    }
+    band_begin.reserve(bins.size() + 1);
+    for (const auto& bin : bins) {
+      band_begin.push_back(static_cast<std::uint32_t>(band_edges.size()));
+      band_edges.insert(band_edges.end(), bin.begin(), bin.end());
+    }
+    band_begin.push_back(static_cast<std::uint32_t>(band_edges.size()));
+  }
+  // Monotonic in y, so an edge's y range grown by the tolerance maps onto a run of bands.
+  int band(double y) const {
+    return static_cast<int>(std::clamp(std::floor((y - lo.y()) * per_band), 0.0, bands - 1.0));
   }
   // Range to the polygon (grown by the tolerance) along the unit ray `dir`, if within reach.
   std::optional<double> operator()(const Eigen::Vector3d& dir) const {
@@ -50,30 +76,33 @@ struct Crosser {
     const double at = offset / along;
     if (!(at > 0) || at > reach) return std::nullopt;
     const Eigen::Vector2d q = g.frame.to2d(eye + at * dir);
-    if ((q.array() < lo.array()).any() || (q.array() > hi.array()).any()) return std::nullopt;
-    if (!inside(q) && !nearBoundary(q)) return std::nullopt;
+    if (!((q.array() >= lo.array()).all() && (q.array() <= hi.array()).all())) return std::nullopt;
+    const int k = band(q.y());
+    const std::uint32_t* first = band_edges.data() + band_begin[static_cast<size_t>(k)];
+    const std::uint32_t* last = band_edges.data() + band_begin[static_cast<size_t>(k) + 1];
+    if (!inside(q, first, last) && !nearBoundary(q, first, last)) return std::nullopt;
     return at;
   }
   // Even-odd rule only: the boundary is nearBoundary's (polygon.hpp's contains() measures the distance
-  // to every edge for it, too slow per pixel).
-  bool inside(const Eigen::Vector2d& q) const {
+  // to every edge for it, too slow per pixel). Edges that do not span q's y never toggle it.
+  bool inside(const Eigen::Vector2d& q, const std::uint32_t* first, const std::uint32_t* last) const {
     bool in = false;
     const size_t n = g.polygon.size();
-    for (size_t i = 0, j = n - 1; i < n; j = i++) {
-      const Eigen::Vector2d& a = g.polygon[i];
-      const Eigen::Vector2d& b = g.polygon[j];
+    for (const std::uint32_t* e = first; e != last; ++e) {
+      const Eigen::Vector2d& b = g.polygon[*e];  // edge (i, i + 1) is the pair (a, b) of the plain loop
+      const Eigen::Vector2d& a = g.polygon[(*e + 1) % n];
       if ((a.y() > q.y()) != (b.y() > q.y()) && q.x() < (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x())
         in = !in;
     }
     return in;
   }
   // Within the tolerance of an edge (squared distances; most edges rejected by their box).
-  bool nearBoundary(const Eigen::Vector2d& q) const {
+  bool nearBoundary(const Eigen::Vector2d& q, const std::uint32_t* first, const std::uint32_t* last) const {
     const double t2 = tolerance * tolerance;
     const size_t n = g.polygon.size();
-    for (size_t i = 0; i < n; ++i) {
-      const Eigen::Vector2d& a = g.polygon[i];
-      const Eigen::Vector2d& b = g.polygon[(i + 1) % n];
+    for (const std::uint32_t* e = first; e != last; ++e) {
+      const Eigen::Vector2d& a = g.polygon[*e];
+      const Eigen::Vector2d& b = g.polygon[(*e + 1) % n];
       if (q.x() < std::min(a.x(), b.x()) - tolerance || q.x() > std::max(a.x(), b.x()) + tolerance ||
           q.y() < std::min(a.y(), b.y()) - tolerance || q.y() > std::max(a.y(), b.y()) + tolerance)
         continue;
@@ -86,34 +115,69 @@ struct Crosser {
   }
 };
 
-// The pixel window a surface can cover: its polygon's projection, the whole image when part of it lies
-// behind the camera, nothing when all of it does or it is out of range.
-cv::Rect window(const GlassDepthBoundsInput& in, const Eigen::Isometry3d& T_camera_world, const GlassSurface& g) {
-  const cv::Rect image(0, 0, in.k.width, in.k.height);
-  if (distanceToSurfacePolygon(g.frame, g.polygon, in.T_world_camera.translation()) > in.max_range)
-    return cv::Rect();
+// Pixel bounds of points (camera frame, z > 0), grown by `margin` px and clipped to the image.
+cv::Rect pixelBox(const PinholeIntrinsics& k, const std::vector<Eigen::Vector3d>& points, int margin) {
   double lo_u = 1e18, lo_v = 1e18, hi_u = -1e18, hi_v = -1e18;
-  int behind = 0;
-  for (const Eigen::Vector2d& q : g.polygon) {
-    const Eigen::Vector3d c = T_camera_world * g.frame.to3d(q);
-    if (c.z() < 0.05) {
-      ++behind;
-      continue;
-    }
-    const Eigen::Vector2d px = *in.k.project(c);
+  for (const Eigen::Vector3d& c : points) {
+    const Eigen::Vector2d px = *k.project(c);
     lo_u = std::min(lo_u, px.x()), hi_u = std::max(hi_u, px.x());
     lo_v = std::min(lo_v, px.y()), hi_v = std::max(hi_v, px.y());
   }
-  if (behind == static_cast<int>(g.polygon.size())) return cv::Rect();
-  if (behind > 0) return image;
-  const int margin = 2 + in.pixel_stride;  // the polygon grown by a voxel, and its edges between pixels
   const auto clampd = [](double x, double lo, double hi) { return std::max(lo, std::min(hi, x)); };
   const int u0 = static_cast<int>(std::floor(clampd(lo_u, -1e6, 1e6))) - margin;
   const int v0 = static_cast<int>(std::floor(clampd(lo_v, -1e6, 1e6))) - margin;
   const int u1 = static_cast<int>(std::ceil(clampd(hi_u, -1e6, 1e6))) + margin;
   const int v1 = static_cast<int>(std::ceil(clampd(hi_v, -1e6, 1e6))) + margin;
-  if (u1 < 0 || v1 < 0 || u0 >= in.k.width || v0 >= in.k.height) return cv::Rect();
-  return cv::Rect(u0, v0, u1 - u0, v1 - v0) & image;
+  if (u1 < 0 || v1 < 0 || u0 >= k.width || v0 >= k.height) return cv::Rect();
+  return cv::Rect(u0, v0, u1 - u0, v1 - v0) & cv::Rect(0, 0, k.width, k.height);
+}
+
+// The pixels whose rays can meet a surface's box grown by `tolerance` (Crosser's first test) when part
+// of the surface lies behind the camera: the box clipped to the depth in front of the camera below which
+// no point of its plane is in the field of view (a point on the plane lies at least the plane's distance
+// d from the eye, and a ray in the image at most the corner ray's angle off the axis), then projected.
+cv::Rect windowBehind(const GlassDepthBoundsInput& in, const Eigen::Isometry3d& T_camera_world,
+                      const GlassSurface& g, double tolerance) {
+  const cv::Rect image(0, 0, in.k.width, in.k.height);
+  const double d = std::abs(g.frame.normal.dot(g.frame.origin - in.T_world_camera.translation()));
+  const double ax = std::max(in.k.cx, in.k.width - 1 - in.k.cx) / in.k.fx;
+  const double ay = std::max(in.k.cy, in.k.height - 1 - in.k.cy) / in.k.fy;
+  const double z_min = 0.999 * d / std::sqrt(1.0 + ax * ax + ay * ay);
+  if (!(z_min > 1e-6)) return image;
+  Eigen::Vector2d lo = g.polygon.front(), hi = g.polygon.front();
+  for (const Eigen::Vector2d& q : g.polygon) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+  lo.array() -= tolerance;
+  hi.array() += tolerance;
+  const Eigen::Vector2d corners2[4] = {lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};
+  std::vector<Eigen::Vector3d> corners, clipped;
+  for (const Eigen::Vector2d& q : corners2) corners.push_back(T_camera_world * g.frame.to3d(q));
+  for (size_t i = 0; i < corners.size(); ++i) {  // Sutherland–Hodgman against z >= z_min
+    const Eigen::Vector3d& a = corners[i];
+    const Eigen::Vector3d& b = corners[(i + 1) % corners.size()];
+    const bool a_in = a.z() >= z_min, b_in = b.z() >= z_min;
+    if (a_in) clipped.push_back(a);
+    if (a_in != b_in) clipped.push_back(a + (b - a) * ((z_min - a.z()) / (b.z() - a.z())));
+  }
+  if (clipped.empty()) return cv::Rect();
+  for (Eigen::Vector3d& c : clipped) c.z() = std::max(c.z(), z_min);  // rounding of the cut
+  return pixelBox(in.k, clipped, 2);
+}
+
+// The pixel window a surface can cover: its polygon's projection, or (part of it behind the camera)
+// windowBehind's; nothing when all of it lies behind or it is out of range.
+cv::Rect window(const GlassDepthBoundsInput& in, const Eigen::Isometry3d& T_camera_world,
+                const GlassSurface& g) {
+  if (distanceToSurfacePolygon(g.frame, g.polygon, in.T_world_camera.translation()) > in.max_range)
+    return cv::Rect();
+  std::vector<Eigen::Vector3d> in_front;
+  in_front.reserve(g.polygon.size());
+  for (const Eigen::Vector2d& q : g.polygon) {
+    const Eigen::Vector3d c = T_camera_world * g.frame.to3d(q);
+    if (c.z() >= 0.05) in_front.push_back(c);
+  }
+  if (in_front.empty()) return cv::Rect();
+  if (in_front.size() < g.polygon.size()) return windowBehind(in, T_camera_world, g, in.resolution);
+  return pixelBox(in.k, in_front, 2 + in.pixel_stride);  // the polygon grown by a voxel, edges between pixels
 }
 
 // One frame's bounds: the images, the unit rays of the pixels at the stride, and the two passes.
@@ -145,17 +209,23 @@ class Bounder {
       const cv::Rect w = window(in_, T_camera_world, g);
       if (w.area() == 0) continue;
       const Crosser crossing(g, eye_, in_.max_range, in_.resolution);
-      for (int v = (w.y + step_ - 1) / step_ * step_; v < w.y + w.height; v += step_)
-        for (int u = (w.x + step_ - 1) / step_ * step_; u < w.x + w.width; u += step_) {
-          const std::optional<double> at = crossing(rays_[index(u, v)]);
+      const int u0 = (w.x + step_ - 1) / step_ * step_;
+      for (int v = (w.y + step_ - 1) / step_ * step_; v < w.y + w.height; v += step_) {
+        const Eigen::Vector3d* ray = &rays_[index(u0, v)];
+        float* lim = limit_.ptr<float>(v);
+        int* by = known_by_.ptr<int>(v);
+        std::uint8_t* opening = open ? opening_.ptr<std::uint8_t>(v) : nullptr;
+        for (int u = u0; u < w.x + w.width; u += step_, ++ray) {
+          const std::optional<double> at = crossing(*ray);
           if (!at) continue;
           if (open) {
-            opening_.at<std::uint8_t>(v, u) = 1;
-          } else if (*at < limit_.at<float>(v, u)) {
-            known_by_.at<int>(v, u) = g.id;
-            lower(u, v, *at);
+            opening[u] = 1;
+          } else if (*at < lim[u]) {
+            by[u] = g.id;
+            lim[u] = std::min(lim[u], static_cast<float>(std::max(0.0, *at)));  // lower()
           }
         }
+      }
     }
   }
 
@@ -290,8 +360,11 @@ void collectSeenThrough(const GlassDepthBoundsInput& in, const DepthImageView& d
       const double to = std::min(shown, from + depth_beyond);
       if (!(to > from)) continue;
       const Eigen::Vector3d dir = R * ray_c.normalized();
+      std::uint64_t last = 0;
       for (double r = from;; r = std::min(to, r + 0.5 * in.resolution)) {
-        it->second.insert(keyOf(eye + r * dir, in.resolution));
+        const std::uint64_t key = keyOf(eye + r * dir, in.resolution);
+        if (key != last || r == from) it->second.insert(key);  // half-voxel steps meet most voxels twice
+        last = key;
         if (r >= to) break;
       }
     }

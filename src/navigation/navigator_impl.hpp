@@ -64,13 +64,26 @@ struct Navigator::Impl {
     MinSnapTrajectory brake;
   };
   Backup backup;
-  // Framed polygons (VolumetricMap::framedPolygon) by surface id, with the map and surface versions.
+  // Framed polygons (VolumetricMap::framedPolygon) by surface id, with the map and surface versions, and
+  // the surface and journal stamp they were marched from: a new map revision that changed nothing in
+  // reach of the surface's march leaves the polygon as it is.
   struct Framed {
     long map_version = -1;
     int observations = -1;
+    long stamp = -1;
+    Polygon2 source;
+    PlaneFrame frame;
     Polygon2 polygon;
   };
   mutable std::map<int, Framed> framed;
+  // Confirmed surfaces as last extended to their frames (extendToFrame), with the journal stamp after
+  // it: the march would add nothing while nothing in its reach changed.
+  struct Extended {
+    long stamp = -1;
+    Polygon2 source;
+    PlaneFrame frame;
+  };
+  std::map<int, Extended> extended;
   cv::Mat depth_bounds;    // CV_32FC1 scratch of insertDepth: DepthImageView::clear_limit
   cv::Mat depth_known_by;  // CV_32SC1 scratch: the known surface bounding each pixel, -1 none
   // The pose of the last frame, when depth_bounds bounded its readings (behindGlass).

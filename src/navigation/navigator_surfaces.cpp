@@ -120,13 +120,44 @@ std::vector<GlassSurface> Navigator::Impl::safetyList(const ObstacleSet& exclude
   return out;
 }
 
+namespace {
+
+// Every voxel centre the march to the frame (VolumetricMap::framedPolygon, extendGlassToFrame) can probe
+// lies in this box: the polygon's in-plane box grown by the march's reach.
+Eigen::AlignedBox3d marchBox(const GlassSurface& s, double reach) {
+  Eigen::Vector2d lo = s.polygon.front(), hi = s.polygon.front();
+  for (const Eigen::Vector2d& q : s.polygon) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+  lo.array() -= reach;
+  hi.array() += reach;
+  Eigen::AlignedBox3d box;
+  for (const Eigen::Vector2d& q : {lo, Eigen::Vector2d(hi.x(), lo.y()), hi, Eigen::Vector2d(lo.x(), hi.y())})
+    box.extend(s.frame.to3d(q));
+  return box;
+}
+
+bool sameGeometry(const GlassSurface& s, const Polygon2& polygon, const PlaneFrame& frame) {
+  return s.polygon == polygon && s.frame.origin == frame.origin && s.frame.u == frame.u &&
+         s.frame.v == frame.v && s.frame.normal == frame.normal;
+}
+
+}  // namespace
+
 const Polygon2& Navigator::Impl::framedPolygon(const GlassSurface& s) const {
   Framed& f = framed[s.id];
-  if (f.map_version != mapVersion() || f.observations != s.observations) {
-    f.polygon = vmap.framedPolygon(s, config.confirmed_glass_extension);
-    f.map_version = mapVersion();
-    f.observations = s.observations;
+  if (f.observations == s.observations && f.map_version == mapVersion()) return f.polygon;
+  const double reach = config.confirmed_glass_extension;
+  if (f.observations == s.observations && f.stamp >= 0 && !s.polygon.empty() &&
+      sameGeometry(s, f.source, f.frame) && !vmap.changedSince(f.stamp, marchBox(s, reach))) {
+    f.map_version = mapVersion();  // the march would meet the same voxels
+    f.stamp = vmap.changeStamp();
+    return f.polygon;
   }
+  f.polygon = vmap.framedPolygon(s, reach);
+  f.map_version = mapVersion();
+  f.observations = s.observations;
+  f.stamp = vmap.changeStamp();
+  f.source = s.polygon;
+  f.frame = s.frame;
   return f.polygon;
 }
 
@@ -184,7 +215,18 @@ long Navigator::Impl::insertConfirmed(const GlassSurface& s) {
 }
 
 long Navigator::Impl::extendToFrame(const GlassSurface& s) {
-  return vmap.extendGlassToFrame(s, config.confirmed_glass_extension);
+  const double reach = config.confirmed_glass_extension;
+  Extended& e = extended[s.id];
+  // The last march put every voxel it found into the glass layer; the same march over the same voxels
+  // would find them all there.
+  if (e.stamp >= 0 && !s.polygon.empty() && sameGeometry(s, e.source, e.frame) &&
+      !vmap.changedSince(e.stamp, marchBox(s, reach)))
+    return 0;
+  const long added = vmap.extendGlassToFrame(s, reach);
+  e.stamp = vmap.changeStamp();
+  e.source = s.polygon;
+  e.frame = s.frame;
+  return added;
 }
 
 void Navigator::Impl::refreshConfirmedGlass() {

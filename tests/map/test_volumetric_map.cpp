@@ -7,6 +7,7 @@
 #include <octomap/OcTree.h>
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <random>
@@ -560,4 +561,59 @@ TEST_CASE("VolumetricMap: a clear limit bounds the space each reading clears, an
   // A later unbounded look clears what the bounded one left.
   map.insertDepth(depth, 1000.0, k, pose);
   CHECK(map.state({2.3, 0.8, 0.0}) == VoxelState::Free);
+}
+
+TEST_CASE("VolumetricMap: the change journal reports changes in a box and nowhere else") {
+  VolumetricMap map;
+  const Eigen::Vector3d origin(0, 0, 0);
+  const Eigen::AlignedBox3d near_wall(Eigen::Vector3d(1.8, -0.3, -0.3), Eigen::Vector3d(2.2, 0.3, 0.3));
+  const Eigen::AlignedBox3d elsewhere(Eigen::Vector3d(-3, 2, -1), Eigen::Vector3d(-2, 3, 1));
+  const long s0 = map.changeStamp();
+  CHECK_FALSE(map.changedSince(s0, near_wall));
+  map.insertPointCloud({{2.0, 0.0, 0.0}}, origin);  // the voxel turns occupied
+  CHECK(map.changedSince(s0, near_wall));
+  CHECK_FALSE(map.changedSince(s0, elsewhere));
+  const long s1 = map.changeStamp();
+  CHECK(s1 > s0);
+  // Seen free again until it is released: recorded; seen occupied again while occupied: not.
+  map.insertPointCloud({{2.0, 0.0, 0.0}}, origin);
+  CHECK_FALSE(map.changedSince(s1, near_wall));
+  for (int i = 0; i < 8; ++i) map.insertPointCloud({{4.0, 0.0, 0.0}}, origin);
+  CHECK(map.changedSince(s1, near_wall));
+  CHECK_FALSE(map.changedSince(s1, elsewhere));
+  // Glass added is a change; a stamp from the future, or before the journal's start, is "changed".
+  const long s2 = map.changeStamp();
+  map.insertGlassPoints({{-2.5, 2.5, 0.0}});
+  CHECK(map.changedSince(s2, elsewhere));
+  CHECK_FALSE(map.changedSince(s2, near_wall));
+  CHECK(map.changedSince(map.changeStamp() + 1, elsewhere));
+  CHECK(map.changedSince(-1, elsewhere));
+  CHECK_FALSE(map.changedSince(map.changeStamp(), near_wall));
+}
+
+TEST_CASE("VolumetricMap: the change journal stays bounded and answers changed for stamps it dropped") {
+  VolumetricMap map;
+  const Eigen::Vector3d origin(0, 0, 0);
+  const long s0 = map.changeStamp();
+  const Eigen::AlignedBox3d far(Eigen::Vector3d(-30, -30, -30), Eigen::Vector3d(-29, -29, -29));
+  // Growing shells round the sensor: every shell's voxels turn occupied, and the next shell's rays
+  // clear them again.
+  std::vector<Eigen::Vector3d> directions;
+  for (int i = 0; i < 200; ++i)
+    for (int j = 1; j < 100; ++j) {
+      const double az = 2 * M_PI * i / 200, el = M_PI * j / 100;
+      directions.emplace_back(std::sin(el) * std::cos(az), std::sin(el) * std::sin(az), std::cos(el));
+    }
+  for (double r = 1.0;
+       map.changeStamp() - s0 < static_cast<long>(VolumetricMap::Impl::kJournalCapacity) + 1000; r += 0.1) {
+    REQUIRE(r < 4.9);
+    std::vector<Eigen::Vector3d> shell;
+    for (const auto& d : directions) shell.push_back(r * d);
+    map.insertPointCloud(shell, origin);
+  }
+  CHECK(map.changedSince(s0, far));  // dropped: cannot tell
+  const long s1 = map.changeStamp();
+  map.insertGlassPoints({{0.35, 0.35, 0.35}});
+  CHECK(map.changeStamp() > s1);
+  CHECK_FALSE(map.changedSince(s1, far));
 }

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "../../src/navigation/glass_depth_bounds.hpp"
 #include "../../src/navigation/voxel_keys.hpp"
@@ -262,4 +263,59 @@ TEST_CASE(
   // Without the flag the same unfitted mask bounds nothing (it is no rejection the detector made).
   behind[0].behind_opening = false;
   CHECK(std::isinf(run({}, &behind, &none).at(centre)));
+}
+
+TEST_CASE("Panes reaching behind the camera bound exactly the rays that cross them (seeded poses)") {
+  // A pane beside the vehicle (a corridor of glass) passes behind the camera: only the part in view can
+  // be crossed, and the pixels searched must still include every ray that crosses it, as a test of every
+  // pixel finds them.
+  const PinholeIntrinsics k = testIntrinsics();
+  const double reach = 5.0, tolerance = 0.1;
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> yaw(0.0, 1.2), side(0.15, 1.5), height(1.0, 2.0);
+  int behind_cases = 0, seen = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    // A pane in the plane y = side, x in [-3, 4], z in [0.5, 2.5]; the camera above the origin, yawed
+    // toward it.
+    const double y = (trial % 2 ? 1.0 : -1.0) * side(rng);
+    GlassSurface pane = makePane({{-3, y, 0.5}, {4, y, 0.5}, {4, y, 2.5}, {-3, y, 2.5}}, 0.9);
+    pane.id = 5;
+    pane.state = SurfaceState::Potential;
+    Eigen::Isometry3d T = alongX();
+    T.translation() = Eigen::Vector3d(0, 0, height(rng));
+    T.linear() =
+        Eigen::AngleAxisd((y > 0 ? 1.0 : -1.0) * yaw(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+        T.linear();
+    const Eigen::Isometry3d T_camera_world = T.inverse();
+    bool behind = false;
+    for (const Eigen::Vector2d& q : pane.polygon) behind |= (T_camera_world * pane.frame.to3d(q)).z() < 0.05;
+    behind_cases += behind;
+    const std::vector<GlassSurface> known{pane};
+    const GlassDepthBoundsInput in{k, T, 1, reach, tolerance, known, nullptr, nullptr};
+    cv::Mat limit, known_by;
+    navigation_detail::glassDepthBounds(in, limit, known_by);
+    int crossed = 0;
+    for (int v = 0; v < k.height; ++v)
+      for (int u = 0; u < k.width; ++u) {
+        const Eigen::Vector3d dir =
+            (T.linear() * Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0)).normalized();
+        const double along = pane.frame.normal.dot(dir);
+        const double at = pane.frame.normal.dot(pane.frame.origin - T.translation()) / along;
+        if (!(at > 0) || at > reach) {
+          CHECK(known_by.at<int>(v, u) == -1);
+          continue;
+        }
+        const double d = distanceToPolygon(pane.polygon, pane.frame.to2d(T.translation() + at * dir));
+        if (d < tolerance - 1e-6) {
+          ++crossed;
+          CHECK(known_by.at<int>(v, u) == 5);
+          CHECK(limit.at<float>(v, u) == Approx(at).margin(1e-4));
+        } else if (d > tolerance + 1e-6) {
+          CHECK(known_by.at<int>(v, u) == -1);
+        }
+      }
+    seen += crossed > 0;
+  }
+  CHECK(behind_cases >= 30);  // the case under test
+  CHECK(seen >= 30);
 }

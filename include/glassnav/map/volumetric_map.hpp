@@ -153,6 +153,14 @@ class VolumetricMap : public CollisionChecker {
   /// that cache checks against the map (the Navigator, also over a map the caller writes into) compare
   /// revisions instead of tracking every writer [-].
   long revision() const;
+  /// A position in the map's change journal [-]: every voxel whose combined occupancy or glass-layer
+  /// membership changed, and every glass-layer voxel the octree updated, is recorded after it.
+  long changeStamp() const;
+  /// False only when no voxel whose centre lies in `box` (world) [m] was recorded after `stamp`
+  /// (changeStamp()); true as well when the journal no longer reaches back that far, or `stamp` is not
+  /// this map's. Lets a cache of a computation over a region (framedPolygon) outlive revisions that
+  /// changed the map elsewhere.
+  bool changedSince(long stamp, const Eigen::AlignedBox3d& box) const;
   /// The depth octree (without the glass layer).
   const octomap::OcTree& octree() const;
   /// Voxels that are occupied in the octree or the glass layer, at full resolution [-].
