@@ -41,7 +41,8 @@ void classify(VolumetricMap::Impl& m, const VolumetricMapConfig& c, const Eigen:
       if (!bounded) ++st.skipped_outside;
       return;
     }
-    m.ends.insert(packKey(k));
+    const std::uint64_t key = packKey(k);
+    if (key != m.last_end) m.ends.insert(key), m.last_end = key;
     if (!bounded) {
       ++st.beyond_range;
       ++st.used;
@@ -52,7 +53,9 @@ void classify(VolumetricMap::Impl& m, const VolumetricMapConfig& c, const Eigen:
     ++st.skipped_outside;
     return;
   }
-  m.hits.insert(packKey(k));
+  // Neighbouring pixels mostly end in one voxel: a repeat of the last key needs no probe.
+  const std::uint64_t key = packKey(k);
+  if (key != m.last_hit) m.hits.insert(key), m.last_hit = key;
   ++st.used;
 }
 
@@ -135,10 +138,11 @@ inline void walkKeys(RayWalk& w, unsigned dim, const octomap::OcTreeKey& key_ori
 // Inserts the voxels of OcTree::computeRayKeys(origin, end) into `cells`: the same Amanatides–Woo
 // traversal with the same float and double arithmetic, so the same voxels. Inside the cube of `cells`
 // (every ray of a frame) it steps a cell index along with the key.
-void castRay(const octomap::OcTree& tree, const octomap::OcTreeKey& key_origin,
+void castRay(const VolumetricMap::Impl& m, const octomap::OcTreeKey& key_origin,
              const octomap::point3d& origin, const octomap::point3d& end, LocalKeySet& cells) {
+  const octomap::OcTree& tree = m.tree;
   octomap::OcTreeKey key_end;
-  if (!tree.coordToKeyChecked(end, key_end) || key_origin == key_end) return;
+  if (!m.keyOf(end, key_end) || key_origin == key_end) return;
   // One voxel of margin: a traversal stays within a voxel of the box spanned by its two ends.
   const long i_origin = cells.index(key_origin, 1), i_end = cells.index(key_end, 1);
   const bool indexed = i_origin >= 0 && i_end >= 0;
@@ -196,10 +200,10 @@ void integrate(VolumetricMap::Impl& m, const VolumetricMapConfig& c, const Eigen
   m.free_cells.reset(key_origin, static_cast<int>(std::ceil(c.max_range / m.tree.getResolution())) + 2);
   for (std::uint64_t h : m.hits.keys()) m.free_cells.markHit(h);
   for (std::uint64_t h : m.hits.keys())
-    castRay(m.tree, key_origin, o, m.tree.keyToCoord(unpackKey(h)), m.free_cells);
+    castRay(m, key_origin, o, m.tree.keyToCoord(unpackKey(h)), m.free_cells);
   for (std::uint64_t e : m.ends.keys()) {
     const octomap::OcTreeKey k = unpackKey(e);
-    castRay(m.tree, key_origin, o, m.tree.keyToCoord(k), m.free_cells);
+    castRay(m, key_origin, o, m.tree.keyToCoord(k), m.free_cells);
     m.free_cells.insert(k);  // a clipped ray passes through its last voxel
   }
   // A voxel already at a clamping threshold does not change when updated toward it (OctoMap returns
@@ -284,6 +288,7 @@ InsertStats VolumetricMap::insertDepth(const DepthImageView& depth, const Pinhol
   Impl& m = *impl_;
   m.hits.clear();
   m.ends.clear();
+  m.last_hit = m.last_end = ~std::uint64_t{0};
   const Eigen::Matrix3d r = T_world_camera.linear();
   const int step = config_.pixel_stride;
   const double inv_scale = depth.data16 ? 1.0 / depth.depth_scale : 1.0;
@@ -327,6 +332,7 @@ InsertStats VolumetricMap::insertPointCloud(const std::vector<Eigen::Vector3d>& 
   Impl& m = *impl_;
   m.hits.clear();
   m.ends.clear();
+  m.last_hit = m.last_end = ~std::uint64_t{0};
   for (const auto& p : points) {
     ++st.pixels_visited;
     if (!p.allFinite()) {

@@ -339,6 +339,7 @@ struct VolumetricMap::Impl {
   static constexpr std::size_t kJournalCapacity = std::size_t{1} << 18;  // 2 MiB
   // Per-insertion scratch, kept to avoid re-allocation.
   FlatKeySet hits, ends;
+  std::uint64_t last_hit = ~std::uint64_t{0}, last_end = ~std::uint64_t{0};  // the last key put in each
   LocalKeySet free_cells;
   std::vector<std::uint64_t> updated;  // Morton codes of the voxels updated in the frame
   DepthOcTree::Ancestors ancestors;    // of this frame's lazy updates

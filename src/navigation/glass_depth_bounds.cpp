@@ -341,6 +341,11 @@ void collectSeenThrough(const GlassDepthBoundsInput& in, const DepthImageView& d
   const double inv_scale = depth.data16 ? 1.0 / depth.depth_scale : 1.0;
   const Eigen::Vector3d eye = in.T_world_camera.translation();
   const Eigen::Matrix3d R = in.T_world_camera.linear();
+  struct Recent {
+    std::uint64_t key = 0;
+    const std::unordered_set<std::uint64_t>* set = nullptr;
+  };
+  std::vector<Recent> recent(std::size_t{1} << 13);  // direct-mapped by a hash of the key
   for (int v = 0; v < limit.rows; v += step) {
     const float* lim = limit.ptr<float>(v);
     const int* id = known_by.ptr<int>(v);
@@ -360,11 +365,15 @@ void collectSeenThrough(const GlassDepthBoundsInput& in, const DepthImageView& d
       const double to = std::min(shown, from + depth_beyond);
       if (!(to > from)) continue;
       const Eigen::Vector3d dir = R * ray_c.normalized();
-      std::uint64_t last = 0;
       for (double r = from;; r = std::min(to, r + 0.5 * in.resolution)) {
         const std::uint64_t key = keyOf(eye + r * dir, in.resolution);
-        if (key != last || r == from) it->second.insert(key);  // half-voxel steps meet most voxels twice
-        last = key;
+        // Neighbouring rays and half-voxel steps meet the same voxels: a key this call already put into
+        // this set needs no hash-set probe (keys are only added here, so a remembered one is there).
+        Recent& slot = recent[static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> 51)];
+        if (slot.key != key || slot.set != &it->second) {
+          it->second.insert(key);
+          slot = {key, &it->second};
+        }
         if (r >= to) break;
       }
     }
