@@ -6,10 +6,12 @@
 #include "glassnav/error.hpp"
 #include "glassnav/geometry/polygon.hpp"
 
+#include "ray_polygon.hpp"
 #include "voxel_keys.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 namespace glassnav {
@@ -37,15 +39,19 @@ struct CommittedSafety::LayerFrame {
   }
   bool flagged(int u, int v) const { return supportAt(u, v) > 0; }
 
-  // Where the ray from `from` along `dir` meets the polygon of `g` (within a voxel) before `length`.
-  std::optional<double> crossing(const GlassSurface& g, const Eigen::Vector3d& from, const Eigen::Vector3d& dir,
-                                 double length) const {
-    const double along = g.frame.normal.dot(dir);
-    if (std::abs(along) < 1e-9) return std::nullopt;
-    const double at = g.frame.normal.dot(g.frame.origin - from) / along;
-    if (!(at > 0 && at <= length) || distanceToPolygon(g.polygon, g.frame.to2d(from + at * dir)) > res)
-      return std::nullopt;
-    return at;
+  // The known surfaces prepared for rays from the eye (within a voxel of their polygons).
+  std::vector<navigation_detail::Crosser> crossers = [this] {
+    std::vector<navigation_detail::Crosser> out;
+    out.reserve(known.size());
+    for (const GlassSurface& g : known)
+      out.emplace_back(g, eye, std::numeric_limits<double>::infinity(), res);
+    return out;
+  }();
+
+  // Where the ray from the eye along the unit `dir` meets the polygon of known[j] before `length`.
+  std::optional<double> crossing(size_t j, const Eigen::Vector3d& dir, double length) const {
+    const std::optional<double> at = crossers[j](dir);
+    return at && *at <= length ? at : std::nullopt;
   }
 
   // A voxel (camera frame `c`) seen through a known opening: what a touch found free.
@@ -54,9 +60,9 @@ struct CommittedSafety::LayerFrame {
     const double length = (w - eye).norm();
     if (length <= 0) return false;
     const Eigen::Vector3d dir = (w - eye) / length;
-    return std::any_of(known.begin(), known.end(), [&](const GlassSurface& g) {
-      return g.state == SurfaceState::Invalidated && crossing(g, eye, dir, length);
-    });
+    for (size_t j = 0; j < known.size(); ++j)
+      if (known[j].state == SurfaceState::Invalidated && crossing(j, dir, length)) return true;
+    return false;
   }
 };
 
@@ -112,10 +118,11 @@ void CommittedSafety::markFlagged(const LayerFrame& f) {
       // other known glass is itself kept clear of, and only what lies beyond it may be more glass.
       double beyond = 0.0;
       bool opening = false;
-      for (const GlassSurface& g : f.known) {
-        const std::optional<double> at = f.crossing(g, origin, dir, length);
+      for (size_t j = 0; j < f.known.size(); ++j) {
+        const std::optional<double> at = f.crossing(j, dir, length);
         if (!at) continue;
-        if (g.state == SurfaceState::Invalidated) opening = true;
+        if (f.known[j].state == SurfaceState::Invalidated)
+          opening = true;
         else beyond = std::max(beyond, *at + res_);
       }
       if (opening) continue;
