@@ -70,14 +70,22 @@ void CommittedSafetyConfig::validate() const {
 class RuleChecker final : public CollisionChecker {
  public:
   RuleChecker(const CommittedSafety& rule, const std::vector<GlassSurface>& surfaces,
-              std::optional<CommittedSafety::Origin> origin, int exempt, AxisAlignedBox bounds)
-      : rule_(rule), surfaces_(surfaces), origin_(std::move(origin)), exempt_(exempt), bounds_(bounds) {}
+              std::optional<CommittedSafety::Origin> origin, int exempt, AxisAlignedBox bounds,
+              std::optional<CommittedSafety::TipCheck> tips = std::nullopt)
+      : rule_(rule),
+        surfaces_(surfaces),
+        origin_(std::move(origin)),
+        tips_(std::move(tips)),
+        exempt_(exempt),
+        bounds_(bounds) {}
   // Keeps the first failure (for logs); later ones are only counted as not free.
   bool isFree(const Eigen::Vector3d& p) const override {
     const bool first = problem.empty();
     Eigen::Vector3d voxel;
     const CommittedSafety::Origin* start = origin_ ? &*origin_ : nullptr;
-    if (rule_.safeAt(p, surfaces_, start, exempt_, first ? &problem : nullptr, first ? &voxel : nullptr)) return true;
+    if (rule_.safeAt(p, surfaces_, start, exempt_, first ? &problem : nullptr, first ? &voxel : nullptr) &&
+        (!tips_ || rule_.tipsSafe(p, tips_->yaw, surfaces_, *tips_, exempt_, first ? &problem : nullptr)))
+      return true;
     if (first) {
       where = p;
       if (problem.rfind("unobserved", 0) == 0) unobserved = voxel;
@@ -93,6 +101,7 @@ class RuleChecker final : public CollisionChecker {
   const CommittedSafety& rule_;
   const std::vector<GlassSurface>& surfaces_;
   std::optional<CommittedSafety::Origin> origin_;  // strict_glass only
+  std::optional<CommittedSafety::TipCheck> tips_;  // with tips, at the stop's fixed yaw
   int exempt_;
   AxisAlignedBox bounds_;
 };
@@ -201,6 +210,56 @@ CommittedSafety::Origin CommittedSafety::origin(const std::vector<GlassSurface>&
   return o;
 }
 
+void CommittedSafety::setTips(std::vector<Eigen::Vector3d> tips_body) {
+  for (const Eigen::Vector3d& t : tips_body)
+    if (!t.allFinite()) fail("CommittedSafety::setTips: a tip is not finite (", t.transpose(), ")");
+  tips_ = std::move(tips_body);
+}
+
+namespace {
+
+Eigen::Vector3d tipAt(const Eigen::Vector3d& p, double yaw, const Eigen::Vector3d& tip) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  return p + Eigen::Vector3d(c * tip.x() - s * tip.y(), s * tip.x() + c * tip.y(), tip.z());
+}
+
+}  // namespace
+
+std::optional<CommittedSafety::TipCheck> CommittedSafety::tipStart(const std::vector<GlassSurface>& surfaces,
+                                                                   const Eigen::Vector3d& from,
+                                                                   double yaw) const {
+  if (tips_.empty() || !std::isfinite(yaw) || !from.allFinite()) return std::nullopt;
+  TipCheck t;
+  t.yaw = yaw;
+  t.clearance.reserve(surfaces.size());
+  for (const GlassSurface& s : surfaces) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector3d& tip : tips_)
+      nearest = std::min(nearest, distanceToSurfacePolygon(s.frame, s.polygon, tipAt(from, yaw, tip)));
+    t.clearance.push_back(std::min(config_.surface_margin, nearest - 1e-9));
+  }
+  return t;
+}
+
+bool CommittedSafety::tipsSafe(const Eigen::Vector3d& p, double yaw,
+                               const std::vector<GlassSurface>& surfaces, const TipCheck& tips, int exempt,
+                               std::string* problem) const {
+  for (size_t i = 0; i < surfaces.size() && i < tips.clearance.size(); ++i) {
+    const GlassSurface& s = surfaces[i];
+    if (s.id == exempt) continue;
+    for (const Eigen::Vector3d& tip : tips_) {
+      const Eigen::Vector3d w = tipAt(p, yaw, tip);
+      if (distanceToSurfacePolygon(s.frame, s.polygon, w) < tips.clearance[i]) {
+        if (problem)
+          *problem = detail::concat("a module tip within ", tips.clearance[i], " m of surface ", s.id,
+                                    " at (", w.transpose(), ")");
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
 bool CommittedSafety::isSafe(const Eigen::Vector3d& p, const std::vector<GlassSurface>& surfaces, int exempt,
                              std::string* problem, Eigen::Vector3d* unobserved) const {
   return safeAt(p, surfaces, nullptr, exempt, problem, unobserved);
@@ -285,11 +344,16 @@ BackupVerdict CommittedSafety::check(const MinSnapTrajectory& trajectory, double
   const double dt = config_.sample_step / planning_.limits.max_velocity;
   const std::optional<Origin> from = startOf(surfaces, trajectory.position(t0));
   const Origin* start = from ? &*from : nullptr;
+  // The tips only where the trajectory says where the body faces.
+  const bool yawed = trajectory.yawProfile().has_value();
+  const std::optional<TipCheck> tips =
+      yawed ? tipStart(surfaces, trajectory.position(t0), trajectory.yaw(t0)) : std::nullopt;
   for (double tau = t0;; tau += dt) {
     const double ts = std::min(tau, v.commit_time);
     const Eigen::Vector3d p = trajectory.position(ts);
     Eigen::Vector3d voxel(Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
-    if (!safeAt(p, surfaces, start, exempt, &v.problem, &voxel)) {
+    if (!safeAt(p, surfaces, start, exempt, &v.problem, &voxel) ||
+        (tips && !tipsSafe(p, trajectory.yaw(ts), surfaces, *tips, exempt, &v.problem))) {
       v.where = p;
       if (voxel.allFinite()) v.unobserved = voxel;
       v.problem = detail::concat("committed piece at t + ", ts - t0, " s: ", v.problem);
@@ -302,7 +366,9 @@ BackupVerdict CommittedSafety::check(const MinSnapTrajectory& trajectory, double
   s.velocity = trajectory.velocity(v.commit_time);
   s.acceleration = trajectory.acceleration(v.commit_time);
   s.yaw = trajectory.yaw(v.commit_time);
-  const RuleChecker checker(*this, surfaces, from, exempt, map_.bounds());
+  std::optional<TipCheck> stop_tips = tips;
+  if (stop_tips) stop_tips->yaw = s.yaw;
+  const RuleChecker checker(*this, surfaces, from, exempt, map_.bounds(), stop_tips);
   StopPlan stop = planStop(s, planning_, &checker, rest_speed_, config_.sample_step);
   v.backup = std::move(stop.trajectory);
   v.safe = stop.verified_free;
@@ -318,14 +384,16 @@ BackupVerdict CommittedSafety::check(const MinSnapTrajectory& trajectory, double
 StopPlan CommittedSafety::safeStop(const VehicleState& state, const std::vector<GlassSurface>& surfaces,
                                    int exempt) const {
   memo_.clear();
-  const RuleChecker checker(*this, surfaces, startOf(surfaces, state.position), exempt, map_.bounds());
+  const RuleChecker checker(*this, surfaces, startOf(surfaces, state.position), exempt, map_.bounds(),
+                            tipStart(surfaces, state.position, state.yaw));
   return planStop(state, planning_, &checker, rest_speed_, config_.sample_step);
 }
 
 std::optional<StopPlan> CommittedSafety::veeringStop(const VehicleState& state,
                                                     const std::vector<GlassSurface>& surfaces, int exempt) const {
   memo_.clear();
-  const RuleChecker checker(*this, surfaces, startOf(surfaces, state.position), exempt, map_.bounds());
+  const RuleChecker checker(*this, surfaces, startOf(surfaces, state.position), exempt, map_.bounds(),
+                            tipStart(surfaces, state.position, state.yaw));
   return planVeeringStop(state, planning_, checker, config_.veer_angles, rest_speed_, config_.sample_step);
 }
 

@@ -49,6 +49,7 @@ Navigator::Impl::Impl(PinholeIntrinsics intrinsics_, NavigatorConfig config_, Na
       planning(vmap, smap, config.planning.vehicle_radius + config.surface_clearance_margin, config.motionPlanner()),
       safety(vmap, config.planning, config.safety, config.rest_speed) {
   safety.setSeenThrough(&seen_through);
+  safety.setTips(config.contact.tips);
   // Avoided surfaces are kept clear of as the rule keeps clear of them (extended to their frames): a
   // plan round the detected outline alone passes within the rule's clearance of the frame-extended one,
   // which then refuses every backup beside it (enclosure soak seed 1039: held there until time ran out).

@@ -604,3 +604,57 @@ TEST_CASE("A touch is not stopped by a second surface of the same pane") {
   CHECK(nav.surfaces().surface(0).state == SurfaceState::Invalidated);
   CHECK(nav.surfaces().surface(1).state == SurfaceState::Invalidated);
 }
+
+TEST_CASE("With the modules' tips the rule keeps them off glass the body passes, at the trajectory's yaw") {
+  // A pane beside the path, 0.34 m from the body's centre: the body sphere (0.25 m + 0.05 m) clears it,
+  // the tips (0.35 m ahead) would rub along it if the body faced it (a protocol flight, enclosure 7008).
+  const VolumetricMap map = observedMap(std::nullopt, 5.0);
+  CommittedSafety rule(map, PlanningConfig{}, CommittedSafetyConfig{});
+  for (double x = 0.0; x <= 2.0; x += 0.1) rule.markSwept({x, 0.0, kOrigin.z()});
+  GlassSurface pane =
+      makePane({{-1.0, 0.34, 1.0}, {3.0, 0.34, 1.0}, {3.0, 0.34, 2.0}, {-1.0, 0.34, 2.0}}, 0.9);
+  pane.id = 4;
+  // Along x at 0.3 m/s while the yaw turns toward the pane by π/8 every 0.1 s (or holds `yaw`).
+  const auto along = [](double yaw, bool turning) {
+    MinSnapTrajectory t =
+        MinSnapTrajectory::constantVelocity({0.0, 0.0, kOrigin.z()}, Eigen::Vector3d(0.3, 0, 0), 4.0);
+    std::vector<double> samples(41, yaw);
+    for (size_t k = 0; turning && k < samples.size(); ++k) samples[k] = std::min(M_PI / 2, k * M_PI / 8);
+    t.setYaw(YawProfile(0.1, samples));
+    return t;
+  };
+  CHECK(rule.check(along(0.0, true), 0.0, 0.3, {pane}).safe);  // no tips set: the body alone
+  rule.setTips(ContactGeometryConfig{}.tips);
+  const BackupVerdict turning = rule.check(along(0.0, true), 0.0, 0.3, {pane});
+  CHECK_FALSE(turning.safe);
+  CHECK_THAT(turning.problem, Catch::Contains("tip") && Catch::Contains("surface 4"));
+  CHECK(rule.check(along(0.0, false), 0.0, 0.3, {pane}).safe);    // facing the way it flies
+  CHECK(rule.check(along(0.0, true), 0.0, 0.3, {pane}, 4).safe);  // the touch target is exempt
+  // Braking toward a pane 0.42 m away: the body stops clear of it, tips facing it would not.
+  GlassSurface ahead =
+      makePane({{-1.0, 0.42, 1.0}, {3.0, 0.42, 1.0}, {3.0, 0.42, 2.0}, {-1.0, 0.42, 2.0}}, 0.9);
+  ahead.id = 6;
+  VehicleState s;
+  s.position = {1.0, 0.0, kOrigin.z()};
+  s.velocity = {0.0, 0.3, 0.0};
+  s.yaw = 0.0;
+  const StopPlan clear = rule.safeStop(s, {ahead});
+  INFO(clear.message);
+  CHECK(clear.verified_free);
+  s.yaw = M_PI / 2;
+  CHECK_FALSE(rule.safeStop(s, {ahead}).verified_free);
+  // A start with the tips nearer already (after a touch): they may stay, or leave, never come nearer.
+  // The tips 0.03 m from it (inside the margin), the body 0.38 m.
+  GlassSurface near =
+      makePane({{-1.0, 0.38, 1.0}, {3.0, 0.38, 1.0}, {3.0, 0.38, 2.0}, {-1.0, 0.38, 2.0}}, 0.9);
+  near.id = 5;
+  MinSnapTrajectory away =
+      MinSnapTrajectory::constantVelocity({1.0, 0.0, kOrigin.z()}, Eigen::Vector3d(0, -0.2, 0), 2.0);
+  away.setYaw(YawProfile::constant(M_PI / 2, 2.0));
+  CHECK(rule.check(away, 0.0, 0.3, {near}).safe);
+  MinSnapTrajectory closer =
+      MinSnapTrajectory::constantVelocity({1.0, 0.0, kOrigin.z()}, Eigen::Vector3d(0, 0.02, 0), 2.0);
+  closer.setYaw(YawProfile::constant(M_PI / 2, 2.0));
+  CHECK_FALSE(rule.check(closer, 0.0, 0.3, {near}).safe);
+  CHECK_THROWS_WITH(rule.setTips({Eigen::Vector3d(0.35, std::nan(""), 0.0)}), Catch::Contains("tip"));
+}

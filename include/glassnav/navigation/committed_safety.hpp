@@ -173,6 +173,13 @@ class CommittedSafety {
   /// this): during the touch of a surface (`exempt`) its voxels count as observed, since the touch gets
   /// past the plane only where the surface is open (nullptr: none).
   void setSeenThrough(const std::map<int, std::unordered_set<std::uint64_t>>* seen) { seen_through_ = seen; }
+  /// Body-frame tips of the contact modules (ContactGeometryConfig::tips, body +x forward, z up) [m].
+  /// With them a check of a trajectory that has a yaw profile (and safeStop / veeringStop, at the
+  /// state's yaw) also keeps every tip surface_margin from every surface but the exempt one, or no
+  /// nearer than at the check's start: the modules reach past the body sphere, and a tip that meets a
+  /// pane while the vehicle flies past it is an impact, not a touch. Empty (the default): no tips.
+  void setTips(std::vector<Eigen::Vector3d> tips_body);
+  const std::vector<Eigen::Vector3d>& tips() const { return tips_; }
   /// Forgets every swept voxel (a new flight).
   void clearSwept();
   size_t sweptVoxelCount() const { return swept_.size(); }
@@ -242,6 +249,19 @@ class CommittedSafety {
     std::vector<double> clearance;
   };
   Origin origin(const std::vector<GlassSurface>& surfaces, const Eigen::Vector3d& from) const;
+  /// The tips' side of a check (setTips): per surface the distance each tip keeps (surface_margin, or
+  /// less where a tip is nearer at the start already); `yaw` is the body's where the check fixes it
+  /// (a backup brakes at the yaw it starts with) [rad].
+  struct TipCheck {
+    std::vector<double> clearance;
+    double yaw = 0.0;
+  };
+  /// The tip check of a start at `from` with body yaw `yaw`; none without tips or with a non-finite yaw.
+  std::optional<TipCheck> tipStart(const std::vector<GlassSurface>& surfaces, const Eigen::Vector3d& from,
+                                   double yaw) const;
+  /// True when every tip of the body at `p` with `yaw` keeps `tips.clearance` from its surface.
+  bool tipsSafe(const Eigen::Vector3d& p, double yaw, const std::vector<GlassSurface>& surfaces,
+                const TipCheck& tips, int exempt, std::string* problem) const;
   /// The start of a check: origin() with strict glass or glass_bounds_depth; else none.
   std::optional<Origin> startOf(const std::vector<GlassSurface>& surfaces, const Eigen::Vector3d& from) const;
   /// isSafe() from `origin` (nullptr: no start, surfaceClearance() for every surface).
@@ -261,6 +281,7 @@ class CommittedSafety {
   double radius_;
   double observed_radius_;
   double res_;
+  std::vector<Eigen::Vector3d> tips_;
   std::unordered_set<std::uint64_t> swept_;
   const std::map<int, std::unordered_set<std::uint64_t>>* seen_through_ = nullptr;
   std::unordered_set<std::uint64_t> unresolved_;
