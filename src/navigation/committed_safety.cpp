@@ -353,7 +353,8 @@ BackupVerdict CommittedSafety::check(const MinSnapTrajectory& trajectory, double
     const Eigen::Vector3d p = trajectory.position(ts);
     Eigen::Vector3d voxel(Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
     if (!safeAt(p, surfaces, start, exempt, &v.problem, &voxel) ||
-        (tips && !tipsSafe(p, trajectory.yaw(ts), surfaces, *tips, exempt, &v.problem))) {
+        (tips && tipsMatter(trajectory.velocity(ts)) &&
+         !tipsSafe(p, trajectory.yaw(ts), surfaces, *tips, exempt, &v.problem))) {
       v.where = p;
       if (voxel.allFinite()) v.unobserved = voxel;
       v.problem = detail::concat("committed piece at t + ", ts - t0, " s: ", v.problem);
@@ -366,7 +367,8 @@ BackupVerdict CommittedSafety::check(const MinSnapTrajectory& trajectory, double
   s.velocity = trajectory.velocity(v.commit_time);
   s.acceleration = trajectory.acceleration(v.commit_time);
   s.yaw = trajectory.yaw(v.commit_time);
-  std::optional<TipCheck> stop_tips = tips;
+  // planStop's checker sees positions only: the tips along the whole braking path, from above v_touch.
+  std::optional<TipCheck> stop_tips = tipsMatter(s.velocity) ? tips : std::nullopt;
   if (stop_tips) stop_tips->yaw = s.yaw;
   const RuleChecker checker(*this, surfaces, from, exempt, map_.bounds(), stop_tips);
   StopPlan stop = planStop(s, planning_, &checker, rest_speed_, config_.sample_step);
@@ -384,16 +386,18 @@ BackupVerdict CommittedSafety::check(const MinSnapTrajectory& trajectory, double
 StopPlan CommittedSafety::safeStop(const VehicleState& state, const std::vector<GlassSurface>& surfaces,
                                    int exempt) const {
   memo_.clear();
-  const RuleChecker checker(*this, surfaces, startOf(surfaces, state.position), exempt, map_.bounds(),
-                            tipStart(surfaces, state.position, state.yaw));
+  const RuleChecker checker(
+      *this, surfaces, startOf(surfaces, state.position), exempt, map_.bounds(),
+      tipsMatter(state.velocity) ? tipStart(surfaces, state.position, state.yaw) : std::nullopt);
   return planStop(state, planning_, &checker, rest_speed_, config_.sample_step);
 }
 
 std::optional<StopPlan> CommittedSafety::veeringStop(const VehicleState& state,
                                                     const std::vector<GlassSurface>& surfaces, int exempt) const {
   memo_.clear();
-  const RuleChecker checker(*this, surfaces, startOf(surfaces, state.position), exempt, map_.bounds(),
-                            tipStart(surfaces, state.position, state.yaw));
+  const RuleChecker checker(
+      *this, surfaces, startOf(surfaces, state.position), exempt, map_.bounds(),
+      tipsMatter(state.velocity) ? tipStart(surfaces, state.position, state.yaw) : std::nullopt);
   return planVeeringStop(state, planning_, checker, config_.veer_angles, rest_speed_, config_.sample_step);
 }
 

@@ -648,13 +648,17 @@ TEST_CASE("With the modules' tips the rule keeps them off glass the body passes,
   GlassSurface near =
       makePane({{-1.0, 0.38, 1.0}, {3.0, 0.38, 1.0}, {3.0, 0.38, 2.0}, {-1.0, 0.38, 2.0}}, 0.9);
   near.id = 5;
-  MinSnapTrajectory away =
-      MinSnapTrajectory::constantVelocity({1.0, 0.0, kOrigin.z()}, Eigen::Vector3d(0, -0.2, 0), 2.0);
-  away.setYaw(YawProfile::constant(M_PI / 2, 2.0));
-  CHECK(rule.check(away, 0.0, 0.3, {near}).safe);
-  MinSnapTrajectory closer =
-      MinSnapTrajectory::constantVelocity({1.0, 0.0, kOrigin.z()}, Eigen::Vector3d(0, 0.02, 0), 2.0);
-  closer.setYaw(YawProfile::constant(M_PI / 2, 2.0));
-  CHECK_FALSE(rule.check(closer, 0.0, 0.3, {near}).safe);
+  const auto flight = [](const Eigen::Vector3d& velocity, double yaw0, double yaw_step) {
+    MinSnapTrajectory t = MinSnapTrajectory::constantVelocity({1.0, 0.0, kOrigin.z()}, velocity, 2.0);
+    std::vector<double> samples(21);
+    for (size_t k = 0; k < samples.size(); ++k) samples[k] = yaw0 + yaw_step * std::min<double>(k, 4);
+    t.setYaw(YawProfile(0.1, samples));
+    return t;
+  };
+  CHECK(rule.check(flight({0.3, 0, 0}, M_PI / 2, 0.0), 0.0, 0.3, {near}).safe);     // stays beside it
+  CHECK(rule.check(flight({0.3, -0.3, 0}, M_PI / 2, 0.0), 0.0, 0.3, {near}).safe);  // leaves it
+  CHECK_FALSE(rule.check(flight({0.3, 0, 0}, 3 * M_PI / 8, M_PI / 32), 0.0, 0.3, {near}).safe);  // turns in
+  // At the touch speed the modules may meet glass (what they are made for): no tip check.
+  CHECK(rule.check(flight({0.15, 0, 0}, 3 * M_PI / 8, M_PI / 32), 0.0, 0.3, {near}).safe);
   CHECK_THROWS_WITH(rule.setTips({Eigen::Vector3d(0.35, std::nan(""), 0.0)}), Catch::Contains("tip"));
 }

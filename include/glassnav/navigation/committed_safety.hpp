@@ -176,8 +176,9 @@ class CommittedSafety {
   /// Body-frame tips of the contact modules (ContactGeometryConfig::tips, body +x forward, z up) [m].
   /// With them a check of a trajectory that has a yaw profile (and safeStop / veeringStop, at the
   /// state's yaw) also keeps every tip surface_margin from every surface but the exempt one, or no
-  /// nearer than at the check's start: the modules reach past the body sphere, and a tip that meets a
-  /// pane while the vehicle flies past it is an impact, not a touch. Empty (the default): no tips.
+  /// nearer than at the check's start, wherever the body moves faster than v_touch (a backup that
+  /// starts faster: along its whole path): the modules reach past the body sphere, and a tip that meets
+  /// a pane while the vehicle flies past it is an impact, not a touch. Empty (the default): no tips.
   void setTips(std::vector<Eigen::Vector3d> tips_body);
   const std::vector<Eigen::Vector3d>& tips() const { return tips_; }
   /// Forgets every swept voxel (a new flight).
@@ -259,6 +260,11 @@ class CommittedSafety {
   /// The tip check of a start at `from` with body yaw `yaw`; none without tips or with a non-finite yaw.
   std::optional<TipCheck> tipStart(const std::vector<GlassSurface>& surfaces, const Eigen::Vector3d& from,
                                    double yaw) const;
+  /// The modules are made to meet glass at the touch speed (the simulator calls a contact above
+  /// 1.5 v_touch an impact): the tips are kept off surfaces only where the body moves faster.
+  bool tipsMatter(const Eigen::Vector3d& velocity) const {
+    return velocity.norm() > planning_.touch.touch_velocity;
+  }
   /// True when every tip of the body at `p` with `yaw` keeps `tips.clearance` from its surface.
   bool tipsSafe(const Eigen::Vector3d& p, double yaw, const std::vector<GlassSurface>& surfaces,
                 const TipCheck& tips, int exempt, std::string* problem) const;
