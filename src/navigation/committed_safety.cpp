@@ -78,6 +78,14 @@ class RuleChecker final : public CollisionChecker {
         tips_(std::move(tips)),
         exempt_(exempt),
         bounds_(bounds) {}
+  // The rule for a stop from `state` (safeStop, veeringStop): its start, and the tips at its yaw.
+  static RuleChecker forStop(const CommittedSafety& rule, const VehicleState& state,
+                             const std::vector<GlassSurface>& surfaces, int exempt) {
+    rule.memo_.clear();
+    return RuleChecker(
+        rule, surfaces, rule.startOf(surfaces, state.position), exempt, rule.map_.bounds(),
+        rule.tipsMatter(state.velocity) ? rule.tipStart(surfaces, state.position, state.yaw) : std::nullopt);
+  }
   // Keeps the first failure (for logs); later ones are only counted as not free.
   bool isFree(const Eigen::Vector3d& p) const override {
     const bool first = problem.empty();
@@ -385,19 +393,13 @@ BackupVerdict CommittedSafety::check(const MinSnapTrajectory& trajectory, double
 
 StopPlan CommittedSafety::safeStop(const VehicleState& state, const std::vector<GlassSurface>& surfaces,
                                    int exempt) const {
-  memo_.clear();
-  const RuleChecker checker(
-      *this, surfaces, startOf(surfaces, state.position), exempt, map_.bounds(),
-      tipsMatter(state.velocity) ? tipStart(surfaces, state.position, state.yaw) : std::nullopt);
+  const RuleChecker checker = RuleChecker::forStop(*this, state, surfaces, exempt);
   return planStop(state, planning_, &checker, rest_speed_, config_.sample_step);
 }
 
 std::optional<StopPlan> CommittedSafety::veeringStop(const VehicleState& state,
                                                     const std::vector<GlassSurface>& surfaces, int exempt) const {
-  memo_.clear();
-  const RuleChecker checker(
-      *this, surfaces, startOf(surfaces, state.position), exempt, map_.bounds(),
-      tipsMatter(state.velocity) ? tipStart(surfaces, state.position, state.yaw) : std::nullopt);
+  const RuleChecker checker = RuleChecker::forStop(*this, state, surfaces, exempt);
   return planVeeringStop(state, planning_, checker, config_.veer_angles, rest_speed_, config_.sample_step);
 }
 
