@@ -212,8 +212,9 @@ class Bounder {
     if (n == 0 || 2 * through_opening >= n) return;
     // With part of its frame in view a rejected instance that looks through a known pane may be a
     // nearer pane in front of it (an enclosure's panes share frame posts, so a frame point on the
-    // known plane would not tell which): only with none in view is it taken for the known pane.
-    if (!plane && !std::isfinite(rejected->nearest_support)) {
+    // known plane would not tell which): only with none in view (+inf; NaN: not measured, so not known
+    // to have none) is it taken for the known pane.
+    if (!plane && std::isinf(rejected->nearest_support)) {
       const auto best = std::max_element(through_known.begin(), through_known.end(),
                                          [](const auto& a, const auto& b) { return a.second < b.second; });
       if (best != through_known.end() && 2 * best->second >= n)

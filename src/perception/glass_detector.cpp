@@ -320,16 +320,22 @@ std::optional<Rejection> detectInstance(const std::vector<GlassInstance>& instan
   Ring ring;
   PlaneFit fit;
   if (auto why = fitBoundaryPlane(inst, box, others, ctx, ring, fit)) return why;
+  // From here on the ring was measured: a rejection says how near its frame is (the navigator's depth
+  // bounds take a mask with no frame in view for the known pane it looks through, never one with it).
+  const auto measured = [&](Rejection why) {
+    why.nearest_support = nearestRange(ring);
+    return why;
+  };
   // Camera frame: the plane's normal toward the camera (at the origin), the side it is seen from.
   Plane plane_c = fit.plane;
   if (plane_c.offset < 0) plane_c = plane_c.flipped();
-  if (auto why = checkInterior(inst, box, plane_c, ctx)) return why;
+  if (auto why = checkInterior(inst, box, plane_c, ctx)) return measured(std::move(*why));
   std::vector<Eigen::Vector3d> outline_c;
   if (!cameraOutline(inst, box, ring, fit, plane_c, ctx, outline_c, trimmed))
-    return Rejection{
-        DetectionRejection::GrazingView,
-        detail::concat("outline ray more than ", c.max_view_angle, " rad from the plane normal")};
-  if (auto why = worldSurface(outline_c, plane_c, ctx, s)) return why;
+    return measured(
+        Rejection{DetectionRejection::GrazingView,
+                  detail::concat("outline ray more than ", c.max_view_angle, " rad from the plane normal")});
+  if (auto why = worldSurface(outline_c, plane_c, ctx, s)) return measured(std::move(*why));
   s.cloud = samplePolygonCloud(s.frame, s.polygon, c.cloud_resolution);
   s.support_points = static_cast<int>(fit.inliers.size());
   s.observations = 1;

@@ -161,6 +161,22 @@ TEST_CASE("A glass mask bounds its own pixels: at its plane, at the known pane i
     CHECK(b.at(centre) == 0.0f);
     CHECK(b.by(centre) == 9);  // known() still records the pane it looks through
   }
+  SECTION("rejected with its ring not measured (NaN), through a known pane: not taken for that pane") {
+    // Enclosure seed 5131: a side pane seen at a grazing angle in front of a known one, rejected for the
+    // view (the detector then left nearest_support NaN); read as +inf, its rays cleared the space up to
+    // the far pane, through its own voxels, and three methods flew into it.
+    RejectedInstance r;
+    r.label = 1;
+    r.reason = DetectionRejection::GrazingView;
+    d.rejected.push_back(r);
+    REQUIRE(std::isnan(r.nearest_support));
+    GlassSurface pane = paneAtX(2.0, -0.3, 0.3, 1.2, 1.8);
+    pane.id = 9;
+    const std::vector<GlassInstance> wide{centreMask(k, 1, 10)};
+    const Bounds b = run({pane}, &wide, &d);
+    CHECK(b.at(centre) == 0.0f);
+    CHECK(b.by(centre) == 9);
+  }
   SECTION("an instance seen mostly through a known opening is that opening") {
     GlassSurface plane = paneAtX(2.0, -0.2, 0.2, 1.3, 1.7);
     d.surfaces.push_back(plane);

@@ -267,6 +267,14 @@ TEST_CASE("detector: a pane seen at a grazing angle is rejected") {
   CHECK(out.surfaces.empty());
   REQUIRE(out.rejected.size() == 1);
   CHECK(out.rejected[0].reason == DetectionRejection::GrazingView);
+  // Its ring was measured: the nearest frame point's range is reported (the depth bounds rely on it).
+  const double near_end =
+      (pane.center - 0.5 * pane.width * Eigen::Vector3d(pane.normal.y(), -pane.normal.x(), 0) -
+       Eigen::Vector3d(0, 0, 1.2))
+          .norm();
+  CHECK(std::isfinite(out.rejected[0].nearest_support));
+  CHECK(out.rejected[0].nearest_support > 1.0);
+  CHECK(out.rejected[0].nearest_support < std::max(near_end, 4.5));
 }
 
 TEST_CASE("detector: bad input raises glassnav::Error naming the problem") {
