@@ -329,12 +329,15 @@ std::optional<Rejection> detectInstance(const std::vector<GlassInstance>& instan
   // Camera frame: the plane's normal toward the camera (at the origin), the side it is seen from.
   Plane plane_c = fit.plane;
   if (plane_c.offset < 0) plane_c = plane_c.flipped();
-  if (auto why = checkInterior(inst, box, plane_c, ctx)) return measured(std::move(*why));
+  // The view before the interior: seen edge-on, glass shows through itself what stands on its own plane
+  // (the far frame post), so the interior test would call it a solid surface, a verdict that lets its
+  // rays clear space; a grazing view is never taken for a solid surface.
   std::vector<Eigen::Vector3d> outline_c;
   if (!cameraOutline(inst, box, ring, fit, plane_c, ctx, outline_c, trimmed))
     return measured(
         Rejection{DetectionRejection::GrazingView,
                   detail::concat("outline ray more than ", c.max_view_angle, " rad from the plane normal")});
+  if (auto why = checkInterior(inst, box, plane_c, ctx)) return measured(std::move(*why));
   if (auto why = worldSurface(outline_c, plane_c, ctx, s)) return measured(std::move(*why));
   s.cloud = samplePolygonCloud(s.frame, s.polygon, c.cloud_resolution);
   s.support_points = static_cast<int>(fit.inliers.size());

@@ -277,6 +277,34 @@ TEST_CASE("detector: a pane seen at a grazing angle is rejected") {
   CHECK(out.rejected[0].nearest_support < std::max(near_end, 4.5));
 }
 
+TEST_CASE("detector: edge-on glass is a grazing view, never a solid surface") {
+  // Seen edge-on, the rays through a pane meet what stands on its own plane (here a backing 2 cm behind
+  // it; in an enclosure the far frame post), so the interior test alone would call it solid, and the
+  // navigator lets a solid surface's rays clear space (held-out enclosure seed 5063).
+  SynthPane pane;
+  pane.center = {3, 0, 1.2};
+  pane.normal = Eigen::Vector3d(-std::cos(1.45), std::sin(1.45), 0).normalized();
+  pane.width = 3.0;
+  test::SynthOptions o;
+  o.wall = true;
+  o.background_distance = 0.02;
+  const RgbdFrame f = test::renderSynthetic({pane}, test::lookAtPose({0, 0, 1.2}, pane.center), o);
+  GlassDetector det{o.intrinsics};
+  const auto out = detectFrame(det, f);
+  CHECK(out.surfaces.empty());
+  REQUIRE(out.rejected.size() == 1);
+  CHECK(out.rejected[0].reason == DetectionRejection::GrazingView);
+  // Seen head-on, the same backing is a solid surface (the false-positive test of issue 15).
+  SynthPane front;
+  front.center = {3, 0, 1.2};
+  front.normal = {-1, 0, 0};
+  const RgbdFrame g = test::renderSynthetic({front}, test::lookAtPose({0, 0, 1.2}, front.center), o);
+  const auto out2 = detectFrame(det, g);
+  CHECK(out2.surfaces.empty());
+  REQUIRE(out2.rejected.size() == 1);
+  CHECK(out2.rejected[0].reason == DetectionRejection::SolidSurface);
+}
+
 TEST_CASE("detector: bad input raises glassnav::Error naming the problem") {
   SynthPane pane;
   RgbdFrame f = test::renderSynthetic({pane}, test::lookAtPose({0, 0, 1.2}, pane.center));
