@@ -39,12 +39,8 @@ struct Bounds {
 };
 
 Bounds bounds(const Polygon2& p) {
-  Bounds b{p.front(), p.front()};
-  for (const auto& q : p) {
-    b.lo = b.lo.cwiseMin(q);
-    b.hi = b.hi.cwiseMax(q);
-  }
-  return b;
+  const Eigen::AlignedBox2d box = boundingBox(p);
+  return Bounds{box.min(), box.max()};
 }
 
 // area(a ∩ b) without the Boolean backend whenever one side is convex (detections are convex hulls).

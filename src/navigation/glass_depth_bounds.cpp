@@ -57,8 +57,8 @@ cv::Rect windowBehind(const GlassDepthBoundsInput& in, const Eigen::Isometry3d& 
   const double ay = std::max(in.k.cy, in.k.height - 1 - in.k.cy) / in.k.fy;
   const double z_min = 0.999 * d / std::sqrt(1.0 + ax * ax + ay * ay);
   if (!(z_min > 1e-6)) return image;
-  Eigen::Vector2d lo = g.polygon.front(), hi = g.polygon.front();
-  for (const Eigen::Vector2d& q : g.polygon) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+  const Eigen::AlignedBox2d box = boundingBox(g.polygon);
+  Eigen::Vector2d lo = box.min(), hi = box.max();
   lo.array() -= tolerance;
   hi.array() += tolerance;
   const Eigen::Vector2d corners2[4] = {lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};
@@ -259,7 +259,10 @@ void collectSeenThrough(const GlassDepthBoundsInput& in, const DepthImageView& d
     std::uint64_t key = 0;
     const std::unordered_set<std::uint64_t>* set = nullptr;
   };
-  std::vector<Recent> recent(std::size_t{1} << 13);  // direct-mapped by a hash of the key
+  // Direct-mapped by a hash of the key; scratch kept per thread (128 KiB, an mmap and its page faults
+  // per frame otherwise), cleared on a call's first ray: a slot must never outlive the sets of its call.
+  thread_local std::vector<Recent> recent;
+  bool cleared = false;
   for (int v = 0; v < limit.rows; v += step) {
     const float* lim = limit.ptr<float>(v);
     const int* id = known_by.ptr<int>(v);
@@ -279,6 +282,7 @@ void collectSeenThrough(const GlassDepthBoundsInput& in, const DepthImageView& d
       const double to = std::min(shown, from + depth_beyond);
       if (!(to > from)) continue;
       const Eigen::Vector3d dir = R * ray_c.normalized();
+      if (!cleared) recent.assign(std::size_t{1} << 13, Recent{}), cleared = true;
       for (double r = from;; r = std::min(to, r + 0.5 * in.resolution)) {
         const std::uint64_t key = keyOf(eye + r * dir, in.resolution);
         // Neighbouring rays and half-voxel steps meet the same voxels: a key this call already put into

@@ -125,8 +125,8 @@ namespace {
 // Every voxel centre the march to the frame (VolumetricMap::framedPolygon, extendGlassToFrame) can probe
 // lies in this box: the polygon's in-plane box grown by the march's reach.
 Eigen::AlignedBox3d marchBox(const GlassSurface& s, double reach) {
-  Eigen::Vector2d lo = s.polygon.front(), hi = s.polygon.front();
-  for (const Eigen::Vector2d& q : s.polygon) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+  const Eigen::AlignedBox2d box2 = boundingBox(s.polygon);
+  Eigen::Vector2d lo = box2.min(), hi = box2.max();
   lo.array() -= reach;
   hi.array() += reach;
   Eigen::AlignedBox3d box;

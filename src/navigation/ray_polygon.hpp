@@ -38,8 +38,8 @@ struct Crosser {
       band_begin.assign(2, 0);
       return;
     }
-    lo = hi = g.polygon.front();
-    for (const Eigen::Vector2d& q : g.polygon) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+    const Eigen::AlignedBox2d box = boundingBox(g.polygon);
+    lo = box.min(), hi = box.max();
     lo.array() -= tol;
     hi.array() += tol;
     const size_t n = g.polygon.size();

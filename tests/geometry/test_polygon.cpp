@@ -4,6 +4,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <random>
+
 using namespace glassnav;
 using glassnav::test::rect;
 
@@ -47,6 +49,24 @@ TEST_CASE("degenerate polygons have defined results") {
   CHECK_FALSE(contains(seg, {1, 0}));
   CHECK(areaCentroid({}).isZero());
   CHECK(clipConvex(seg, rect(0, 0, 1, 1)).empty());
+}
+
+TEST_CASE("boundingBox holds every vertex and touches the extreme ones") {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    Polygon2 p;
+    for (int i = 0; i < 3 + trial % 7; ++i) p.emplace_back(u(rng), u(rng));
+    const Eigen::AlignedBox2d box = boundingBox(p);
+    double lo_x = 1e9, hi_y = -1e9;
+    for (const Eigen::Vector2d& q : p) {
+      CHECK(box.contains(q));
+      lo_x = std::min(lo_x, q.x()), hi_y = std::max(hi_y, q.y());
+    }
+    CHECK(box.min().x() == lo_x);
+    CHECK(box.max().y() == hi_y);
+  }
+  CHECK(boundingBox(Polygon2{}).isEmpty());
 }
 
 TEST_CASE("contains and distanceToPolygon") {

@@ -9,6 +9,7 @@
 /// is 0, it contains no point, and every overlap measure with it is 0.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <vector>
 
@@ -30,6 +31,9 @@ bool isDegenerate(const Polygon2& polygon, double eps = 1e-12);
 /// Area centroid [m]. For a degenerate polygon: the mean of its vertices (finite, documented); an
 /// empty polygon gives (0, 0).
 Eigen::Vector2d areaCentroid(const Polygon2& polygon);
+
+/// Axis-aligned box of the vertices; empty (isEmpty()) for a polygon without vertices [m].
+Eigen::AlignedBox2d boundingBox(const Polygon2& polygon);
 
 /// Reverses clockwise rings so that the area is positive.
 Polygon2 counterClockwise(Polygon2 polygon);

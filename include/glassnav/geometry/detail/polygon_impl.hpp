@@ -84,6 +84,12 @@ inline Eigen::Vector2d areaCentroid(const Polygon2& polygon) {
   return o + c / (6.0 * a);
 }
 
+inline Eigen::AlignedBox2d boundingBox(const Polygon2& polygon) {
+  Eigen::AlignedBox2d box;
+  for (const Eigen::Vector2d& q : polygon) box.extend(q);
+  return box;
+}
+
 inline Polygon2 counterClockwise(Polygon2 polygon) {
   if (signedArea(polygon) < 0) std::reverse(polygon.begin(), polygon.end());
   return polygon;
