@@ -153,6 +153,12 @@ class Bounder {
     for (const GlassInstance& inst : *in_.instances) instance(inst);
   }
 
+  // A ray that sees glass behind the known surface it crosses shows nothing of what lies behind that
+  // surface (collectSeenThrough): it is no longer recorded as through it.
+  void forgetThroughWhereGlassBehind() {
+    for (const cv::Point& p : behind_) known_by_.at<int>(p) = -1;
+  }
+
   long bounded() const {
     long n = 0;
     for (int v = 0; v < limit_.rows; v += step_) {
@@ -176,8 +182,13 @@ class Bounder {
       // except up to a known pane that bounds the ray already.
       for (int v = 0; v < std::min(inst.mask.rows, in_.k.height); v += step_) {
         const std::uint8_t* m = inst.mask.ptr<std::uint8_t>(v);
-        for (int u = 0; u < std::min(inst.mask.cols, in_.k.width); u += step_)
-          if (m[u] && known_by_.at<int>(v, u) < 0) lower(u, v, 0.0);
+        for (int u = 0; u < std::min(inst.mask.cols, in_.k.width); u += step_) {
+          if (!m[u]) continue;
+          if (known_by_.at<int>(v, u) < 0)
+            lower(u, v, 0.0);
+          else
+            behind_.emplace_back(u, v);
+        }
       }
       return;
     }
@@ -236,6 +247,7 @@ class Bounder {
   bool masks_ = false;
   cv::Mat opening_;  // CV_8UC1: the ray crosses a known opening
   std::vector<cv::Point> pixels_;
+  std::vector<cv::Point> behind_;  // bounded by a known surface, glass segmented behind it
 };
 
 }  // namespace
@@ -244,6 +256,7 @@ long glassDepthBounds(const GlassDepthBoundsInput& in, cv::Mat& limit, cv::Mat& 
   Bounder b(in, limit, known_by);
   b.known();
   b.instances();
+  b.forgetThroughWhereGlassBehind();
   return b.bounded();
 }
 
@@ -263,6 +276,10 @@ void collectSeenThrough(const GlassDepthBoundsInput& in, const DepthImageView& d
   // per frame otherwise), cleared on a call's first ray: a slot must never outlive the sets of its call.
   thread_local std::vector<Recent> recent;
   bool cleared = false;
+  // Every other known surface (an opening shows nothing): a segment ends a voxel short of the first
+  // it crosses, since what the reading showed past that one is behind glass too.
+  std::vector<Crosser> others;
+  bool prepared = false;
   for (int v = 0; v < limit.rows; v += step) {
     const float* lim = limit.ptr<float>(v);
     const int* id = known_by.ptr<int>(v);
@@ -279,9 +296,22 @@ void collectSeenThrough(const GlassDepthBoundsInput& in, const DepthImageView& d
       // A reading within range showed free space up to its own voxel (occupied); a longer one, up to
       // max_range and through that voxel, as the map clears it.
       const double shown = range > in.max_range ? in.max_range : range - 0.5 * in.resolution;
-      const double to = std::min(shown, from + depth_beyond);
+      double to = std::min(shown, from + depth_beyond);
       if (!(to > from)) continue;
       const Eigen::Vector3d dir = R * ray_c.normalized();
+      if (!prepared) {
+        others.reserve(in.known.size());
+        for (const GlassSurface& g : in.known)
+          if (g.polygon.size() >= 3 && g.state != SurfaceState::Invalidated)
+            others.emplace_back(g, eye, in.max_range, in.resolution);
+        prepared = true;
+      }
+      for (const Crosser& c : others) {
+        if (c.g.id == id[u]) continue;
+        const std::optional<double> at = c(dir);
+        if (at && *at > from - in.resolution && *at - in.resolution < to) to = *at - in.resolution;
+      }
+      if (!(to > from)) continue;
       if (!cleared) recent.assign(std::size_t{1} << 13, Recent{}), cleared = true;
       for (double r = from;; r = std::min(to, r + 0.5 * in.resolution)) {
         const std::uint64_t key = keyOf(eye + r * dir, in.resolution);

@@ -230,6 +230,55 @@ TEST_CASE("Readings bounded by a pane keep what they showed free behind it, for 
   CHECK(rule.isSafe(short_of, {}, -1, &why));
 }
 
+TEST_CASE("What a pane's readings showed behind it ends at glass known or segmented behind it") {
+  // Held-out enclosure seed 5085: the readings through an opening also passed through a glass pane 0.7 m
+  // behind it, never a surface (its masks rejected); when a touch found the opening open, those voxels
+  // became observed and the vehicle flew into the pane at 0.99 m/s.
+  const PinholeIntrinsics k = testIntrinsics();
+  const Eigen::Isometry3d T = alongX();
+  const auto key = [](double x) { return navigation_detail::keyOf(kEye + Eigen::Vector3d(x, 0, 0), 0.1); };
+  std::vector<float> depth(static_cast<size_t>(k.width * k.height), 4.0f);  // a wall 4 m away
+  const DepthImageView view = DepthImageView::fromFloat(depth.data(), k.width, k.height);
+  SECTION("another known surface behind it") {
+    const std::vector<GlassSurface> known{knownPane(3, 2.0, SurfaceState::Potential),
+                                          knownPane(4, 2.6, SurfaceState::Potential)};
+    const GlassDepthBoundsInput in{k, T, 1, 5.0, 0.1, known, nullptr, nullptr};
+    cv::Mat limit, known_by;
+    REQUIRE(navigation_detail::glassDepthBounds(in, limit, known_by) > 0);
+    std::map<int, std::unordered_set<std::uint64_t>> seen{{3, {}}};
+    navigation_detail::collectSeenThrough(in, view, limit, known_by, 1, 1.0, 100000, seen);
+    CHECK(seen[3].count(key(2.05)));
+    CHECK(seen[3].count(key(2.35)));
+    CHECK_FALSE(seen[3].count(key(2.65)));  // the voxel of the pane behind and what lies past it
+    CHECK_FALSE(seen[3].count(key(2.95)));
+    // An opening behind it shows plain space: the segment runs its full depth.
+    const std::vector<GlassSurface> open{knownPane(3, 2.0, SurfaceState::Potential),
+                                         knownPane(4, 2.6, SurfaceState::Invalidated)};
+    const GlassDepthBoundsInput in_open{k, T, 1, 5.0, 0.1, open, nullptr, nullptr};
+    REQUIRE(navigation_detail::glassDepthBounds(in_open, limit, known_by) > 0);
+    std::map<int, std::unordered_set<std::uint64_t>> seen_open{{3, {}}};
+    navigation_detail::collectSeenThrough(in_open, view, limit, known_by, 1, 1.0, 100000, seen_open);
+    CHECK(seen_open[3].count(key(2.65)));
+    CHECK(seen_open[3].count(key(2.95)));
+  }
+  SECTION("glass segmented behind it (an instance seen through an opening)") {
+    const std::vector<GlassSurface> known{knownPane(3, 2.0, SurfaceState::Potential)};
+    std::vector<GlassInstance> masks{centreMask(k, 1, 10)};
+    masks[0].behind_opening = true;
+    FrameDetections d;
+    const GlassDepthBoundsInput in{k, T, 1, 5.0, 0.1, known, &masks, &d};
+    cv::Mat limit, known_by;
+    REQUIRE(navigation_detail::glassDepthBounds(in, limit, known_by) > 0);
+    const cv::Point centre(k.width / 2, k.height / 2);
+    CHECK(limit.at<float>(centre) == Approx(rangeTo(k, centre, 2.0)).margin(1e-4));  // still bounded
+    CHECK(known_by.at<int>(centre) == -1);  // but shows nothing behind the pane
+    std::map<int, std::unordered_set<std::uint64_t>> seen{{3, {}}};
+    navigation_detail::collectSeenThrough(in, view, limit, known_by, 1, 1.0, 100000, seen);
+    CHECK_FALSE(seen[3].count(key(2.05)));  // the centre ray's voxels behind the pane
+    CHECK_FALSE(seen[3].empty());           // rays beside the mask still show it
+  }
+}
+
 TEST_CASE("The navigator keeps the space behind segmented glass unobserved, and only with the rule's bound") {
   const PinholeIntrinsics k = testIntrinsics();
   auto [frame, g] = ringlessGlass();  // a wall 3 m away; glass over the centre whose frame has no depth
