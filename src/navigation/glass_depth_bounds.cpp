@@ -28,6 +28,12 @@ std::optional<double> toPlane(const PlaneFrame& frame, const Eigen::Vector3d& ey
   return at;
 }
 
+// Planes within 10° and `tolerance` [m] of each other at a's origin.
+bool coplanar(const GlassSurface& a, const GlassSurface& b, double tolerance) {
+  return std::abs(a.frame.normal.dot(b.frame.normal)) > std::cos(10.0 * M_PI / 180.0) &&
+         std::abs(b.frame.normal.dot(a.frame.origin - b.frame.origin)) < tolerance;
+}
+
 // Pixel bounds of points (camera frame, z > 0), grown by `margin` px and clipped to the image.
 cv::Rect pixelBox(const PinholeIntrinsics& k, const std::vector<Eigen::Vector3d>& points, int margin) {
   double lo_u = 1e18, lo_v = 1e18, hi_u = -1e18, hi_v = -1e18;
@@ -306,8 +312,13 @@ void collectSeenThrough(const GlassDepthBoundsInput& in, const DepthImageView& d
             others.emplace_back(g, eye, in.max_range, in.resolution);
         prepared = true;
       }
+      const GlassSurface* self = nullptr;
+      for (const Crosser& c : others)
+        if (c.g.id == id[u]) self = &c.g;
       for (const Crosser& c : others) {
-        if (c.g.id == id[u]) continue;
+        // A second surface of the same pane (its parts seen apart, GlassSurfaceMap::lyingOn) is no
+        // glass behind it.
+        if (c.g.id == id[u] || (self && coplanar(*self, c.g, in.resolution))) continue;
         const std::optional<double> at = c(dir);
         if (at && *at > from - in.resolution && *at - in.resolution < to) to = *at - in.resolution;
       }

@@ -260,6 +260,15 @@ TEST_CASE("What a pane's readings showed behind it ends at glass known or segmen
     navigation_detail::collectSeenThrough(in_open, view, limit, known_by, 1, 1.0, 100000, seen_open);
     CHECK(seen_open[3].count(key(2.65)));
     CHECK(seen_open[3].count(key(2.95)));
+    // A second surface of the same pane (2 cm off its plane: parts of it seen apart) is no glass behind.
+    const std::vector<GlassSurface> twins{knownPane(3, 2.0, SurfaceState::Potential),
+                                          knownPane(4, 2.02, SurfaceState::Potential)};
+    const GlassDepthBoundsInput in_twins{k, T, 1, 5.0, 0.1, twins, nullptr, nullptr};
+    REQUIRE(navigation_detail::glassDepthBounds(in_twins, limit, known_by) > 0);
+    std::map<int, std::unordered_set<std::uint64_t>> seen_twins{{3, {}}};
+    navigation_detail::collectSeenThrough(in_twins, view, limit, known_by, 1, 1.0, 100000, seen_twins);
+    CHECK(seen_twins[3].count(key(2.55)));
+    CHECK(seen_twins[3].count(key(2.95)));
   }
   SECTION("glass segmented behind it (an instance seen through an opening)") {
     const std::vector<GlassSurface> known{knownPane(3, 2.0, SurfaceState::Potential)};
