@@ -239,36 +239,30 @@ TEST_CASE("What a pane's readings showed behind it ends at glass known or segmen
   const auto key = [](double x) { return navigation_detail::keyOf(kEye + Eigen::Vector3d(x, 0, 0), 0.1); };
   std::vector<float> depth(static_cast<size_t>(k.width * k.height), 4.0f);  // a wall 4 m away
   const DepthImageView view = DepthImageView::fromFloat(depth.data(), k.width, k.height);
-  SECTION("another known surface behind it") {
-    const std::vector<GlassSurface> known{knownPane(3, 2.0, SurfaceState::Potential),
-                                          knownPane(4, 2.6, SurfaceState::Potential)};
+  // What surface 3 (a pane at x = 2) keeps behind it with `second` known as well.
+  const auto behind = [&](const GlassSurface& second) {
+    const std::vector<GlassSurface> known{knownPane(3, 2.0, SurfaceState::Potential), second};
     const GlassDepthBoundsInput in{k, T, 1, 5.0, 0.1, known, nullptr, nullptr};
     cv::Mat limit, known_by;
     REQUIRE(navigation_detail::glassDepthBounds(in, limit, known_by) > 0);
     std::map<int, std::unordered_set<std::uint64_t>> seen{{3, {}}};
     navigation_detail::collectSeenThrough(in, view, limit, known_by, 1, 1.0, 100000, seen);
-    CHECK(seen[3].count(key(2.05)));
-    CHECK(seen[3].count(key(2.35)));
-    CHECK_FALSE(seen[3].count(key(2.65)));  // the voxel of the pane behind and what lies past it
-    CHECK_FALSE(seen[3].count(key(2.95)));
+    return seen[3];
+  };
+  SECTION("another known surface behind it") {
+    const std::unordered_set<std::uint64_t> seen = behind(knownPane(4, 2.6, SurfaceState::Potential));
+    CHECK(seen.count(key(2.05)));
+    CHECK(seen.count(key(2.35)));
+    CHECK_FALSE(seen.count(key(2.65)));  // the voxel of the pane behind and what lies past it
+    CHECK_FALSE(seen.count(key(2.95)));
     // An opening behind it shows plain space: the segment runs its full depth.
-    const std::vector<GlassSurface> open{knownPane(3, 2.0, SurfaceState::Potential),
-                                         knownPane(4, 2.6, SurfaceState::Invalidated)};
-    const GlassDepthBoundsInput in_open{k, T, 1, 5.0, 0.1, open, nullptr, nullptr};
-    REQUIRE(navigation_detail::glassDepthBounds(in_open, limit, known_by) > 0);
-    std::map<int, std::unordered_set<std::uint64_t>> seen_open{{3, {}}};
-    navigation_detail::collectSeenThrough(in_open, view, limit, known_by, 1, 1.0, 100000, seen_open);
-    CHECK(seen_open[3].count(key(2.65)));
-    CHECK(seen_open[3].count(key(2.95)));
+    const std::unordered_set<std::uint64_t> open = behind(knownPane(4, 2.6, SurfaceState::Invalidated));
+    CHECK(open.count(key(2.65)));
+    CHECK(open.count(key(2.95)));
     // A second surface of the same pane (2 cm off its plane: parts of it seen apart) is no glass behind.
-    const std::vector<GlassSurface> twins{knownPane(3, 2.0, SurfaceState::Potential),
-                                          knownPane(4, 2.02, SurfaceState::Potential)};
-    const GlassDepthBoundsInput in_twins{k, T, 1, 5.0, 0.1, twins, nullptr, nullptr};
-    REQUIRE(navigation_detail::glassDepthBounds(in_twins, limit, known_by) > 0);
-    std::map<int, std::unordered_set<std::uint64_t>> seen_twins{{3, {}}};
-    navigation_detail::collectSeenThrough(in_twins, view, limit, known_by, 1, 1.0, 100000, seen_twins);
-    CHECK(seen_twins[3].count(key(2.55)));
-    CHECK(seen_twins[3].count(key(2.95)));
+    const std::unordered_set<std::uint64_t> twins = behind(knownPane(4, 2.02, SurfaceState::Potential));
+    CHECK(twins.count(key(2.55)));
+    CHECK(twins.count(key(2.95)));
   }
   SECTION("glass segmented behind it (an instance seen through an opening)") {
     const std::vector<GlassSurface> known{knownPane(3, 2.0, SurfaceState::Potential)};

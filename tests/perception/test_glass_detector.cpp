@@ -254,16 +254,33 @@ TEST_CASE("detector: rejections are counted by reason") {
   }
 }
 
-TEST_CASE("detector: a pane seen at a grazing angle is rejected") {
+namespace {
+
+// A 3 m pane 83° from the view axis.
+SynthPane grazingPane() {
   SynthPane pane;
   pane.center = {3, 0, 1.2};
-  pane.normal = Eigen::Vector3d(-std::cos(1.45), std::sin(1.45), 0).normalized();  // 83° from the view axis
+  pane.normal = Eigen::Vector3d(-std::cos(1.45), std::sin(1.45), 0).normalized();
   pane.width = 3.0;
+  return pane;
+}
+
+// Its detections with a wall round its frame and a backing plane `behind` [m] behind it.
+FrameDetections detectGrazing(double behind) {
+  const SynthPane pane = grazingPane();
   test::SynthOptions o;
   o.wall = true;
+  o.background_distance = behind;
   const RgbdFrame f = test::renderSynthetic({pane}, test::lookAtPose({0, 0, 1.2}, pane.center), o);
   GlassDetector det{o.intrinsics};
-  const auto out = detectFrame(det, f);
+  return detectFrame(det, f);
+}
+
+}  // namespace
+
+TEST_CASE("detector: a pane seen at a grazing angle is rejected") {
+  const SynthPane pane = grazingPane();
+  const auto out = detectGrazing(test::SynthOptions{}.background_distance);
   CHECK(out.surfaces.empty());
   REQUIRE(out.rejected.size() == 1);
   CHECK(out.rejected[0].reason == DetectionRejection::GrazingView);
@@ -281,16 +298,7 @@ TEST_CASE("detector: edge-on glass is a grazing view, never a solid surface") {
   // Seen edge-on, the rays through a pane meet what stands on its own plane (here a backing 2 cm behind
   // it; in an enclosure the far frame post), so the interior test alone would call it solid, and the
   // navigator lets a solid surface's rays clear space (held-out enclosure seed 5063).
-  SynthPane pane;
-  pane.center = {3, 0, 1.2};
-  pane.normal = Eigen::Vector3d(-std::cos(1.45), std::sin(1.45), 0).normalized();
-  pane.width = 3.0;
-  test::SynthOptions o;
-  o.wall = true;
-  o.background_distance = 0.02;
-  const RgbdFrame f = test::renderSynthetic({pane}, test::lookAtPose({0, 0, 1.2}, pane.center), o);
-  GlassDetector det{o.intrinsics};
-  const auto out = detectFrame(det, f);
+  const auto out = detectGrazing(0.02);
   CHECK(out.surfaces.empty());
   REQUIRE(out.rejected.size() == 1);
   CHECK(out.rejected[0].reason == DetectionRejection::GrazingView);
@@ -298,7 +306,11 @@ TEST_CASE("detector: edge-on glass is a grazing view, never a solid surface") {
   SynthPane front;
   front.center = {3, 0, 1.2};
   front.normal = {-1, 0, 0};
+  test::SynthOptions o;
+  o.wall = true;
+  o.background_distance = 0.02;
   const RgbdFrame g = test::renderSynthetic({front}, test::lookAtPose({0, 0, 1.2}, front.center), o);
+  GlassDetector det{o.intrinsics};
   const auto out2 = detectFrame(det, g);
   CHECK(out2.surfaces.empty());
   REQUIRE(out2.rejected.size() == 1);
