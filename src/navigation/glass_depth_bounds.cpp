@@ -286,6 +286,8 @@ void collectSeenThrough(const GlassDepthBoundsInput& in, const DepthImageView& d
   // it crosses, since what the reading showed past that one is behind glass too.
   std::vector<Crosser> others;
   bool prepared = false;
+  std::vector<char> skip;  // others[k] not glass behind surface `skip_for`
+  int skip_for = -1;       // no surface: ids here are >= 0
   for (int v = 0; v < limit.rows; v += step) {
     const float* lim = limit.ptr<float>(v);
     const int* id = known_by.ptr<int>(v);
@@ -312,14 +314,20 @@ void collectSeenThrough(const GlassDepthBoundsInput& in, const DepthImageView& d
             others.emplace_back(g, eye, in.max_range, in.resolution);
         prepared = true;
       }
-      const GlassSurface* self = nullptr;
-      for (const Crosser& c : others)
-        if (c.g.id == id[u]) self = &c.g;
-      for (const Crosser& c : others) {
+      if (id[u] != skip_for) {  // neighbouring rays cross the same surface: decided once per run of them
+        const GlassSurface* self = nullptr;
+        for (const Crosser& c : others)
+          if (c.g.id == id[u]) self = &c.g;
         // A second surface of the same pane (its parts seen apart, GlassSurfaceMap::lyingOn) is no
         // glass behind it.
-        if (c.g.id == id[u] || (self && coplanar(*self, c.g, in.resolution))) continue;
-        const std::optional<double> at = c(dir);
+        skip.resize(others.size());
+        for (size_t k = 0; k < others.size(); ++k)
+          skip[k] = others[k].g.id == id[u] || (self && coplanar(*self, others[k].g, in.resolution));
+        skip_for = id[u];
+      }
+      for (size_t k = 0; k < others.size(); ++k) {
+        if (skip[k]) continue;
+        const std::optional<double> at = others[k](dir);
         if (at && *at > from - in.resolution && *at - in.resolution < to) to = *at - in.resolution;
       }
       if (!(to > from)) continue;
