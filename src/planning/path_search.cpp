@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace glassnav {
 
@@ -44,7 +45,7 @@ bool PathSearch::repairSteps(const CollisionChecker& checker, PathSearchResult& 
       continue;
     }
     const AxisAlignedBox local = AxisAlignedBox{a.cwiseMin(b), a.cwiseMax(b)}.grown(margin).intersection(box);
-    const PathSearchResult fine = searchIn(checker, a, b, local, config_.resolution);
+    const PathSearchResult fine = searchIn(checker, a, b, local, config_.resolution, true);
     coarse.expansions += fine.expansions;
     coarse.checks += fine.checks;
     if (!fine.ok()) return false;
@@ -69,7 +70,7 @@ PathSearchResult PathSearch::search(const CollisionChecker& checker, const Eigen
   // "no path" always comes from the fine search.
   auto attempt = [&](const AxisAlignedBox& box) {
     if (config_.coarse_factor > 1) {
-      PathSearchResult c = searchIn(checker, start, goal, box, config_.resolution * config_.coarse_factor);
+      PathSearchResult c = searchIn(checker, start, goal, box, config_.resolution * config_.coarse_factor, false);
       const bool usable = c.ok() && repairSteps(checker, c, box);
       expansions += c.expansions;
       checks += c.checks;
@@ -80,7 +81,7 @@ PathSearchResult PathSearch::search(const CollisionChecker& checker, const Eigen
         return c;
       }
     }
-    PathSearchResult f = searchIn(checker, start, goal, box, config_.resolution);
+    PathSearchResult f = searchIn(checker, start, goal, box, config_.resolution, true);
     expansions += f.expansions;
     checks += f.checks;
     f.expansions = expansions;
@@ -309,7 +310,8 @@ void PathSearch::tracePath(const Lattice& grid, long g_idx, const Eigen::Vector3
 }
 
 PathSearchResult PathSearch::searchIn(const CollisionChecker& checker, const Eigen::Vector3d& start,
-                                      const Eigen::Vector3d& goal, const AxisAlignedBox& box, double res) {
+                                      const Eigen::Vector3d& goal, const AxisAlignedBox& box, double res,
+                                      bool verify_steps) {
   PathSearchResult r;
   if (!endpointsUsable(checker, start, goal, box, r)) return r;
   const Lattice grid(box, res);
@@ -320,18 +322,46 @@ PathSearchResult PathSearch::searchIn(const CollisionChecker& checker, const Eig
                                config_.max_cells, ")");
     return r;
   }
-  resetScratch(static_cast<long>(cells));
   const auto sc = grid.cellOf(start), gc = grid.cellOf(goal);
-  if (!expand(checker, grid, sc, gc, r)) {
-    r.budget_exhausted = r.expansions > config_.max_expansions;
-    r.message = r.budget_exhausted ? detail::concat("search stopped after PathSearchConfig.max_expansions = ",
-                                                    config_.max_expansions)
-                                   : std::string("no collision-free path between start and goal");
-    return r;
+  std::vector<long> banned;  // lattice points whose step from their parent clipped an obstacle
+  for (int round = 0;; ++round) {
+    resetScratch(static_cast<long>(cells));
+    for (long i : banned) {
+      touch(i);
+      flags_[i] |= kChecked;  // checked, and not free
+    }
+    if (!expand(checker, grid, sc, gc, r)) {
+      r.budget_exhausted = r.expansions > config_.max_expansions;
+      r.message = r.budget_exhausted
+                      ? detail::concat("search stopped after PathSearchConfig.max_expansions = ",
+                                       config_.max_expansions)
+                      : std::string("no collision-free path between start and goal");
+      return r;
+    }
+    tracePath(grid, grid.indexOf(gc), start, goal, r);
+    r.status = PlanStatus::Ok;
+    // A coarse path's steps are repaired by fine searches instead (repairSteps).
+    if (!verify_steps || round >= config_.max_step_repairs) return r;
+    const std::optional<long> ban = clippingPoint(checker, grid, r.path, r.checks);
+    if (!ban) return r;
+    banned.push_back(*ban);
+    r.path.clear();
+    r.status = PathSearchResult{}.status;
   }
-  tracePath(grid, grid.indexOf(gc), start, goal, r);
-  r.status = PlanStatus::Ok;
-  return r;
+}
+
+std::optional<long> PathSearch::clippingPoint(const CollisionChecker& checker, const Lattice& grid,
+                                              const std::vector<Eigen::Vector3d>& path, long& checks) const {
+  // The first step that is not free on the fine checks: its lattice end is taken out (its start where
+  // the end is the exact goal; neither where the step joins the exact start and goal).
+  for (size_t i = 1; i < path.size(); ++i) {
+    ++checks;
+    if (checker.isSegmentFree(path[i - 1], path[i], config_.check_step)) continue;
+    const size_t k = i + 1 < path.size() ? i : i - 1;
+    if (k == 0) return std::nullopt;
+    return grid.indexOf(grid.cellOf(path[k]));
+  }
+  return std::nullopt;
 }
 
 std::vector<size_t> prunePath(const CollisionChecker& checker, const std::vector<Eigen::Vector3d>& path,

@@ -61,6 +61,35 @@ TEST_CASE("PathSearch: finds the way round a wall, every step free") {
   CHECK(again.path == r.path);
 }
 
+TEST_CASE("PathSearch: a step that clips an obstacle between two free lattice points is searched round") {
+  // A 2 cm plate at x = 0.3 between the lattice points x = 0.2 and 0.4 (0.2 m lattice from x = 0): both
+  // points are free, the step between them is not.
+  BoxWorld world({Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(2, 2, 2)}, 0.001);
+  world.addBox({0.29, 0.95, 0.95}, {0.31, 1.05, 1.05});
+  PathSearchConfig c;
+  c.resolution = 0.2;
+  c.coarse_factor = 1;
+  c.heuristic_weight = 1.0;
+  const Eigen::Vector3d start(0.2, 1.0, 1.0), goal(1.0, 1.0, 1.0);
+  const auto allFree = [&](const std::vector<Eigen::Vector3d>& path) {
+    for (size_t i = 1; i < path.size(); ++i)
+      if (!world.isSegmentFree(path[i - 1], path[i], 0.005)) return false;
+    return true;
+  };
+  c.max_step_repairs = 0;  // lattice points only: the straight path clips the plate
+  const auto clipped = PathSearch(c).search(world, start, goal);
+  REQUIRE(clipped.ok());
+  CHECK_FALSE(allFree(clipped.path));
+  c.max_step_repairs = 8;
+  const auto r = PathSearch(c).search(world, start, goal);
+  REQUIRE(r.ok());
+  CHECK(allFree(r.path));
+  CHECK(r.path.front() == start);
+  CHECK(r.path.back() == goal);
+  c.max_step_repairs = -1;
+  CHECK_THROWS_WITH(PathSearch{c}, Catch::Contains("PathSearchConfig.max_step_repairs must be >= 0 (got -1)"));
+}
+
 TEST_CASE("PathSearch: says no path when a wall closes the bounds") {
   BoxWorld world({Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(20, 20, 3)});
   world.addBox({9.9, -1, -1}, {10.1, 21, 4});

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,15 +46,18 @@ class PathSearch {
 
  private:
   PathSearchResult searchIn(const CollisionChecker& checker, const Eigen::Vector3d& start,
-                            const Eigen::Vector3d& goal, const AxisAlignedBox& box, double resolution);
+                            const Eigen::Vector3d& goal, const AxisAlignedBox& box, double resolution,
+                            bool verify_steps);
   bool repairSteps(const CollisionChecker& checker, PathSearchResult& coarse, const AxisAlignedBox& box);
-  // The pieces of searchIn: the lattice of one search, the scratch arrays' reset, the A* loop, and the
-  // path read back from the parents.
+  // The pieces of searchIn: the lattice of one search, the scratch arrays' reset, the A* loop, the
+  // first step of a path that clips an obstacle, and the path read back from the parents.
   struct Lattice;
   void resetScratch(long cells);
   void touch(long i);
   bool expand(const CollisionChecker& checker, const Lattice& grid, const std::array<long, 3>& sc,
               const std::array<long, 3>& gc, PathSearchResult& r);
+  std::optional<long> clippingPoint(const CollisionChecker& checker, const Lattice& grid,
+                                    const std::vector<Eigen::Vector3d>& path, long& checks) const;
   void tracePath(const Lattice& grid, long g_idx, const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
                  PathSearchResult& r) const;
   PathSearchConfig config_;

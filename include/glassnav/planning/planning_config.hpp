@@ -89,6 +89,11 @@ struct PathSearchConfig {
   double check_step = 0.05;       ///< spacing of collision samples along segments/trajectories [m]
   int max_insertions = 12;        ///< waypoints added to clear colliding segments at most [-]
   bool stop_and_go = true;  ///< after max_insertions, try stopping at every waypoint (straight legs) [-]
+  /// A* tests lattice points, not the steps between them: a step may clip an obstacle between two free
+  /// points (or from the exact start, which is no lattice point). Each found path's steps are checked;
+  /// a clipping step's lattice point is taken out and the lattice searched again, this many times at
+  /// most (then the path is returned as found) [-].
+  int max_step_repairs = 8;
 
   void validate() const;
 };

@@ -93,6 +93,7 @@ inline void PathSearchConfig::validate() const {
   require(detail::positive(check_step), "PathSearchConfig.check_step", check_step,
           "must be finite and > 0 m");
   require(max_insertions >= 0, "PathSearchConfig.max_insertions", max_insertions, "must be >= 0");
+  require(max_step_repairs >= 0, "PathSearchConfig.max_step_repairs", max_step_repairs, "must be >= 0");
 }
 
 inline Eigen::Isometry3d TouchActionConfig::defaultBodyCamera() {
