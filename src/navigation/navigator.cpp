@@ -141,8 +141,10 @@ void Navigator::addContactEvent(const ContactEvent& event, const Eigen::Isometry
   e.type = event.type;
   e.module = event.module;
   // The point is computed now, from the pose when the event happened (throws for a bad module index).
-  if (event.type == ContactEventType::Contact)
+  if (event.type == ContactEventType::Contact) {
     e.point = impl_->contact.contactPoint(T_world_body, event.module);
+    e.forward = T_world_body.rotation().col(0);
+  }
   impl_->pending.push_back(e);
 }
 

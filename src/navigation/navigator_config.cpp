@@ -104,6 +104,9 @@ void NavigatorConfig::validate() const {
   require(std::isfinite(re_approach_within_cells) && re_approach_within_cells > 0,
           "NavigatorConfig.re_approach_within_cells", re_approach_within_cells,
           "must be finite and > 0 cells");
+  require(std::isfinite(unexpected_contact_radius) && unexpected_contact_radius >= 0 &&
+              unexpected_contact_radius <= 5.0,
+          "NavigatorConfig.unexpected_contact_radius", unexpected_contact_radius, "must be in [0, 5] m");
   require(std::isfinite(ready_tolerance) && ready_tolerance > 0, "NavigatorConfig.ready_tolerance",
           ready_tolerance, "must be finite and > 0 m");
   FlightConfig::validate("NavigatorConfig");

@@ -95,7 +95,8 @@ struct Navigator::Impl {
   struct PendingEvent {
     ContactEventType type = ContactEventType::Contact;
     int module = 0;
-    Eigen::Vector3d point = Eigen::Vector3d::Zero();  // contact point (Contact only) [m]
+    Eigen::Vector3d point = Eigen::Vector3d::Zero();    // contact point (Contact only) [m]
+    Eigen::Vector3d forward = Eigen::Vector3d::UnitX();  // the body's x axis at the contact [-]
   };
   std::vector<PendingEvent> pending;
   std::set<int> faulted_modules;

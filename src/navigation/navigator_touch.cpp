@@ -4,6 +4,8 @@
 #include "glassnav/error.hpp"
 #include "navigator_impl.hpp"
 
+#include <cmath>
+
 namespace glassnav {
 
 void Navigator::Impl::record(TouchOutcome outcome, const Eigen::Vector3d& point, double t) {
@@ -14,6 +16,25 @@ void Navigator::Impl::record(TouchOutcome outcome, const Eigen::Vector3d& point,
   r.time = t;
   stats.touches.push_back(r);
 }
+
+namespace {
+
+// Points `spacing` apart on the disc of `radius` about `point` across `axis` (the point alone for 0).
+std::vector<Eigen::Vector3d> contactDisc(const Eigen::Vector3d& point, const Eigen::Vector3d& axis,
+                                         double radius, double spacing) {
+  std::vector<Eigen::Vector3d> disc{point};
+  if (radius <= 0 || axis.norm() < 1e-9) return disc;
+  const Eigen::Vector3d n = axis.normalized();
+  const Eigen::Vector3d u = n.unitOrthogonal(), v = n.cross(u);
+  const int k = static_cast<int>(std::ceil(radius / spacing));
+  for (int i = -k; i <= k; ++i)
+    for (int j = -k; j <= k; ++j)
+      if ((i != 0 || j != 0) && std::hypot(i, j) * spacing <= radius)
+        disc.push_back(point + spacing * (i * u + j * v));
+  return disc;
+}
+
+}  // namespace
 
 void Navigator::Impl::processEvents(double t, const VehicleState& state) {
   std::vector<PendingEvent> events;
@@ -38,9 +59,12 @@ void Navigator::Impl::processEvents(double t, const VehicleState& state) {
         } else if (mode() == NavigatorMode::Returning && touch.confirmed()) {
           ++stats.ignored_events;  // the other module on the same pane
         } else {
-          // Something solid where nothing was expected: it is an obstacle from now on.
+          // Something solid where nothing was expected: it is an obstacle from now on, and the
+          // trajectory that met it is judged again at once.
           ++stats.unexpected_contacts;
-          vmap.insertGlassPoints({e.point});
+          vmap.insertGlassPoints(contactDisc(e.point, e.forward, config.unexpected_contact_radius,
+                                             vmap.config().resolution));
+          flight.requestReplan("unexpected contact");
         }
         break;
       case ContactEventType::Release:

@@ -140,21 +140,43 @@ TEST_CASE("a fault during the approach: no touch, hover until recovery") {
   CHECK(nav.surfaces().surface(0).state == SurfaceState::Potential);
 }
 
-TEST_CASE("a contact outside a touch marks an obstacle; release events are counted") {
-  Navigator nav(testIntrinsics(), testConfig(kCorridor));
+TEST_CASE("a contact outside a touch marks the disc across the body's axis; release events are counted") {
+  NavigatorConfig config = testConfig(kCorridor);
+  const double radius = GENERATE(0.0, 0.5);
+  config.unexpected_contact_radius = radius;
+  Navigator nav(testIntrinsics(), config);
   Flight f(nav, kTouchStart);
   nav.setGoal(kTouchGoal);
   f.once();
   REQUIRE(f.command.mode == NavigatorMode::Following);
   const long before = static_cast<long>(nav.volumetricMap().glassVoxelCount());
-  nav.addContactEvent(event(ContactEventType::Contact, f.t), f.bodyPose());
-  nav.addContactEvent(event(ContactEventType::Release, f.t), f.bodyPose());
+  const Eigen::Isometry3d T_world_body = f.bodyPose();
+  nav.addContactEvent(event(ContactEventType::Contact, f.t), T_world_body);
+  nav.addContactEvent(event(ContactEventType::Release, f.t), T_world_body);
   f.once();
   CHECK(nav.stats().unexpected_contacts == 1);
   CHECK(nav.stats().ignored_events == 1);
-  CHECK(static_cast<long>(nav.volumetricMap().glassVoxelCount()) == before + 1);
+  const long added = static_cast<long>(nav.volumetricMap().glassVoxelCount()) - before;
+  const Eigen::Vector3d tip = T_world_body * nav.config().contact.tips[0];
+  const Eigen::Vector3d forward = T_world_body.rotation().col(0), side = T_world_body.rotation().col(1),
+                        up = T_world_body.rotation().col(2);
+  const VolumetricMap& map = nav.volumetricMap();
+  CHECK(map.state(tip) == VoxelState::Occupied);
+  if (radius == 0.0) {
+    CHECK(added == 1);
+  } else {
+    // Across the axis the disc reaches `radius`, not farther; along the axis it is one voxel thick.
+    CHECK(added > 40);
+    CHECK(map.state(tip + 0.4 * side) == VoxelState::Occupied);
+    CHECK(map.state(tip - 0.4 * up) == VoxelState::Occupied);
+    CHECK(map.state(tip + 0.7 * side) != VoxelState::Occupied);
+    CHECK(map.state(tip + 0.25 * forward) != VoxelState::Occupied);
+    CHECK(map.state(tip - 0.25 * forward) != VoxelState::Occupied);
+  }
   ContactEvent bad = event(ContactEventType::Contact, f.t, 7);
   CHECK_THROWS_WITH(nav.addContactEvent(bad, f.bodyPose()), Catch::Contains("module"));
+  config.unexpected_contact_radius = -0.1;
+  CHECK_THROWS_WITH(config.validate(), Catch::Contains("NavigatorConfig.unexpected_contact_radius"));
 }
 
 TEST_CASE("after a contact the command holds the contact pose and returns, never toward the pane") {
@@ -193,7 +215,9 @@ TEST_CASE("after a contact the command holds the contact pose and returns, never
 }
 
 TEST_CASE("addContactEvent with a pose history: the pose at the event's time, or counted without one") {
-  Navigator nav(testIntrinsics(), testConfig(kCorridor));
+  NavigatorConfig config = testConfig(kCorridor);
+  config.unexpected_contact_radius = 0.0;  // the contact point alone
+  Navigator nav(testIntrinsics(), config);
   PoseBuffer poses;
   const auto body = [](double x) { return TouchActionPlanner::bodyPose(Eigen::Vector3d(x, 0, 1.2), 0.0); };
   poses.add(1.0, body(1.0));

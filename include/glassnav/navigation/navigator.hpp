@@ -106,6 +106,12 @@ struct NavigatorConfig : FlightConfig {
   /// body off the pane with the modules bent, not broken. validate() requires it below the modules'
   /// reach beyond the body sphere [m].
   double contact_stop_distance = 0.05;
+  /// A module's contact outside a touch meets something no map holds (glass never detected). Only its
+  /// point is measured, but a tip presses on a surface across it: the disc of this radius about the point,
+  /// across the body's forward axis, joins the map's glass layer, so that the body sliding along that
+  /// surface meets it in the map first. The default is the vehicle's diameter (2 × 0.25 m); 0 keeps the
+  /// point alone [m].
+  double unexpected_contact_radius = 0.5;
   // FlightConfig::planning (dynamics, replanner, safety check, touch action, tab:params):
   // planning.touch.target is where touches aim (Centroid as the paper; Crossing: the safety check's
   // crossing point, falling back to the centroid where that touch cannot be flown);
