@@ -324,6 +324,7 @@ PathSearchResult PathSearch::searchIn(const CollisionChecker& checker, const Eig
   }
   const auto sc = grid.cellOf(start), gc = grid.cellOf(goal);
   std::vector<long> banned;  // lattice points whose step from their parent clipped an obstacle
+  std::vector<Eigen::Vector3d> clipping;  // the last path found, whose step clipped
   for (int round = 0;; ++round) {
     resetScratch(static_cast<long>(cells));
     for (long i : banned) {
@@ -331,6 +332,13 @@ PathSearchResult PathSearch::searchIn(const CollisionChecker& checker, const Eig
       flags_[i] |= kChecked;  // checked, and not free
     }
     if (!expand(checker, grid, sc, gc, r)) {
+      if (!clipping.empty()) {
+        // Taking the point out closed the way (a passage only the clipping step reaches): the path as
+        // found is returned, as without the check; the replanner's insertions may still clear it.
+        r.path = std::move(clipping);
+        r.status = PlanStatus::Ok;
+        return r;
+      }
       r.budget_exhausted = r.expansions > config_.max_expansions;
       r.message = r.budget_exhausted
                       ? detail::concat("search stopped after PathSearchConfig.max_expansions = ",
@@ -345,6 +353,7 @@ PathSearchResult PathSearch::searchIn(const CollisionChecker& checker, const Eig
     const std::optional<long> ban = clippingPoint(checker, grid, r.path, r.checks);
     if (!ban) return r;
     banned.push_back(*ban);
+    clipping = std::move(r.path);
     r.path.clear();
     r.status = PathSearchResult{}.status;
   }

@@ -90,6 +90,24 @@ TEST_CASE("PathSearch: a step that clips an obstacle between two free lattice po
   CHECK_THROWS_WITH(PathSearch{c}, Catch::Contains("PathSearchConfig.max_step_repairs must be >= 0 (got -1)"));
 }
 
+TEST_CASE("PathSearch: taking clipping points out never turns a path found into no path") {
+  // A tube four lattice rows wide, closed by an 8 cm plate between two lattice planes: every route clips
+  // it. Once its four crossing points are out the lattice has no path; the path as found comes back.
+  BoxWorld world({Eigen::Vector3d(0, 0.9, 0.9), Eigen::Vector3d(2, 1.1, 1.1)}, 0.001);
+  world.addBox({0.26, 0.8, 0.8}, {0.34, 1.2, 1.2});
+  PathSearchConfig c;
+  c.resolution = 0.2;
+  c.coarse_factor = 1;
+  c.max_step_repairs = 8;
+  const auto r = PathSearch(c).search(world, {0.1, 1.0, 1.0}, {1.9, 1.0, 1.0});
+  REQUIRE(r.ok());
+  bool clips = false;
+  for (size_t i = 1; i < r.path.size(); ++i) clips = clips || !world.isSegmentFree(r.path[i - 1], r.path[i], 0.005);
+  CHECK(clips);
+  CHECK(r.path.front() == Eigen::Vector3d(0.1, 1.0, 1.0));
+  CHECK(r.path.back() == Eigen::Vector3d(1.9, 1.0, 1.0));
+}
+
 TEST_CASE("PathSearch: says no path when a wall closes the bounds") {
   BoxWorld world({Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(20, 20, 3)});
   world.addBox({9.9, -1, -1}, {10.1, 21, 4});

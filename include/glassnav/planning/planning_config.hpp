@@ -92,7 +92,7 @@ struct PathSearchConfig {
   /// A* tests lattice points, not the steps between them: a step may clip an obstacle between two free
   /// points (or from the exact start, which is no lattice point). Each found path's steps are checked;
   /// a clipping step's lattice point is taken out and the lattice searched again, this many times at
-  /// most (then the path is returned as found) [-].
+  /// most; then, or where taking a point out leaves no path, the last path is returned as found [-].
   int max_step_repairs = 8;
 
   void validate() const;
