@@ -19,6 +19,22 @@ double pathLength(const std::vector<Eigen::Vector3d>& p) {
   return l;
 }
 
+// True when every step of `path` is free on samples 5 mm apart (finer than any check_step used here).
+bool stepsFree(const BoxWorld& world, const std::vector<Eigen::Vector3d>& path) {
+  for (size_t i = 1; i < path.size(); ++i)
+    if (!world.isSegmentFree(path[i - 1], path[i], 0.005)) return false;
+  return true;
+}
+
+// The 0.2 m lattice alone (no coarse pass), with `repairs` step repairs.
+PathSearchConfig latticeOnly(int repairs) {
+  PathSearchConfig c;
+  c.resolution = 0.2;
+  c.coarse_factor = 1;
+  c.max_step_repairs = repairs;
+  return c;
+}
+
 PathSearchConfig fastConfig() {
   PathSearchConfig c;
   c.resolution = 0.2;
@@ -66,24 +82,16 @@ TEST_CASE("PathSearch: a step that clips an obstacle between two free lattice po
   // points are free, the step between them is not.
   BoxWorld world({Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(2, 2, 2)}, 0.001);
   world.addBox({0.29, 0.95, 0.95}, {0.31, 1.05, 1.05});
-  PathSearchConfig c;
-  c.resolution = 0.2;
-  c.coarse_factor = 1;
-  c.heuristic_weight = 1.0;
   const Eigen::Vector3d start(0.2, 1.0, 1.0), goal(1.0, 1.0, 1.0);
-  const auto allFree = [&](const std::vector<Eigen::Vector3d>& path) {
-    for (size_t i = 1; i < path.size(); ++i)
-      if (!world.isSegmentFree(path[i - 1], path[i], 0.005)) return false;
-    return true;
-  };
-  c.max_step_repairs = 0;  // lattice points only: the straight path clips the plate
+  PathSearchConfig c = latticeOnly(0);  // lattice points only: the straight path clips the plate
+  c.heuristic_weight = 1.0;
   const auto clipped = PathSearch(c).search(world, start, goal);
   REQUIRE(clipped.ok());
-  CHECK_FALSE(allFree(clipped.path));
+  CHECK_FALSE(stepsFree(world, clipped.path));
   c.max_step_repairs = 8;
   const auto r = PathSearch(c).search(world, start, goal);
   REQUIRE(r.ok());
-  CHECK(allFree(r.path));
+  CHECK(stepsFree(world, r.path));
   CHECK(r.path.front() == start);
   CHECK(r.path.back() == goal);
   c.max_step_repairs = -1;
@@ -95,15 +103,9 @@ TEST_CASE("PathSearch: taking clipping points out never turns a path found into 
   // it. Once its four crossing points are out the lattice has no path; the path as found comes back.
   BoxWorld world({Eigen::Vector3d(0, 0.9, 0.9), Eigen::Vector3d(2, 1.1, 1.1)}, 0.001);
   world.addBox({0.26, 0.8, 0.8}, {0.34, 1.2, 1.2});
-  PathSearchConfig c;
-  c.resolution = 0.2;
-  c.coarse_factor = 1;
-  c.max_step_repairs = 8;
-  const auto r = PathSearch(c).search(world, {0.1, 1.0, 1.0}, {1.9, 1.0, 1.0});
+  const auto r = PathSearch(latticeOnly(8)).search(world, {0.1, 1.0, 1.0}, {1.9, 1.0, 1.0});
   REQUIRE(r.ok());
-  bool clips = false;
-  for (size_t i = 1; i < r.path.size(); ++i) clips = clips || !world.isSegmentFree(r.path[i - 1], r.path[i], 0.005);
-  CHECK(clips);
+  CHECK_FALSE(stepsFree(world, r.path));
   CHECK(r.path.front() == Eigen::Vector3d(0.1, 1.0, 1.0));
   CHECK(r.path.back() == Eigen::Vector3d(1.9, 1.0, 1.0));
 }
