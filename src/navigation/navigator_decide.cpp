@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace glassnav {
 
@@ -48,6 +49,65 @@ bool Navigator::Impl::stepOut(double t, const VehicleState& state, const Obstacl
                 detail::concat(why, "; at rest within the map's clearance: stepping out ", d, " m"));
   flight.setLeg(FlightState::Leg::StepOut);
   return true;
+}
+
+namespace {
+
+// Distance from `p` to the polyline through `pts` [m] (+inf for none).
+double polylineDistance(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const Eigen::Vector3d& a = pts[i];
+    const Eigen::Vector3d& b = i + 1 < pts.size() ? pts[i + 1] : pts[i];
+    const Eigen::Vector3d ab = b - a;
+    const double l2 = ab.squaredNorm();
+    const double s = l2 > 0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+    best = std::min(best, (a + s * ab - p).norm());
+  }
+  return best;
+}
+
+}  // namespace
+
+bool Navigator::Impl::backOut(double t, const VehicleState& state, const ObstacleSet& blocked,
+                              const std::string& why) {
+  if (came_from.size() < 2) return false;
+  const double res = vmap.config().resolution;
+  const double body = config.planning.vehicle_radius + 0.5 * res;
+  const double start = voxelClearance(vmap, state.position, body + res);
+  const CollisionChecker& free = planning.checker(blocked);
+  const std::vector<GlassSurface> surfaces = ruleSurfaces(state.position);
+  // The body swept the trail, so a straight line that keeps within a fifth of its radius of the trail
+  // stays in observed space; the start's clearance may only grow along it.
+  const double tube = 0.2 * config.planning.vehicle_radius;
+  const double sample = 0.25 * res;
+  std::vector<Eigen::Vector3d> trail{state.position};
+  for (auto it = came_from.rbegin(); it != came_from.rend(); ++it) {
+    trail.push_back(*it);
+    const Eigen::Vector3d& p = *it;
+    const double d = (p - state.position).norm();
+    if (d > config.safety.look_back_max) break;
+    if (d < config.safety.trail_min_move) continue;
+    bool ok = true;
+    const int n = static_cast<int>(std::ceil(d / sample));
+    for (int i = 1; i <= n && ok; ++i) {
+      const Eigen::Vector3d q = state.position + (static_cast<double>(i) / n) * (p - state.position);
+      ok = polylineDistance(trail, q) <= tube && voxelClearance(vmap, q, body + res) >= std::min(start, body) - 1e-9;
+    }
+    if (!ok) return false;  // farther back along the trail is off the straight line or nearer to something
+    if (voxelClearance(vmap, p, body + res) < body || !free.isFree(p) || !safety.isSafe(p, surfaces)) continue;
+    TrajectoryResult out = generateTrajectory({state.position, p}, {}, {}, config.planning.limits,
+                                              config.planning.time_allocation);
+    if (!out.ok()) return false;
+    out.trajectory.setYaw(YawProfile::constant(state.yaw, out.trajectory.duration()));
+    ++stats.step_outs;
+    setTrajectory(std::move(out.trajectory), t, NavigatorMode::Following,
+                  detail::concat(why, "; at rest too close to a mapped obstacle to step out: backing out ", d,
+                                 " m the way it came"));
+    flight.setLeg(FlightState::Leg::StepOut);
+    return true;
+  }
+  return false;
 }
 
 ReplanResult Navigator::Impl::planStandard(const VehicleState& state, ObstacleSet& blocked) {
@@ -145,7 +205,9 @@ Navigator::Impl::Pass Navigator::Impl::noStandardPlan(double t, const VehicleSta
     return Pass::Done;
   }
   if (standard.status == PlanStatus::StartBlocked && !vmap.isFree(state.position) &&
-      state.velocity.norm() <= config.rest_speed && stepOut(t, state, blocked, why + notes + "; " + describe(standard)))
+      state.velocity.norm() <= config.rest_speed &&
+      (stepOut(t, state, blocked, why + notes + "; " + describe(standard)) ||
+       backOut(t, state, blocked, why + notes + "; " + describe(standard))))
     return Pass::Done;
   enterHover(t, measured, why + notes + "; no feasible path: " + describe(standard));
   return Pass::Done;

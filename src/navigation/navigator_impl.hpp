@@ -243,6 +243,11 @@ struct Navigator::Impl {
   /// At rest within the volumetric map's clearance but physically clear (braked late in front of an
   /// obstacle seen late): flies straight to the nearest point outside it; false if there is none.
   bool stepOut(double t, const VehicleState& state, const ObstacleSet& blocked, const std::string& why);
+  /// At rest too close to a mapped obstacle for stepOut (an unexpected contact marks the pane at the
+  /// tips, a body radius and less ahead): backs straight out along the way it came (came_from, swept)
+  /// to the latest trail point where a plan can start, never nearer to a mapped voxel than at the start;
+  /// false if there is none.
+  bool backOut(double t, const VehicleState& state, const ObstacleSet& blocked, const std::string& why);
   void markUnreachable(int id);
 
   // --- touch life cycle (navigator_touch.cpp) ---

@@ -1,9 +1,11 @@
 // Touch actions of subsec:touch_action inside the navigator: poses and speeds, sensor faults,
 // recovery, and the stop-and-hover of subsec:exp_two_glass.
+#include "glassnav/navigation/stop.hpp"
 #include "nav_fixtures.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace glassnav;
@@ -262,5 +264,41 @@ TEST_CASE("an opening judged unreachable from a partial view is judged again onc
   CHECK(nav.stats().reconsidered_surfaces >= 1);
   REQUIRE(nav.stats().touches.size() == 1);
   CHECK(nav.stats().touches[0].outcome == TouchOutcome::Invalidated);
+  CHECK(f.command.mode == NavigatorMode::Reached);
+}
+
+TEST_CASE("at rest too close to an unexpected contact to step out: the vehicle backs out the way it came") {
+  Navigator nav(testIntrinsics(), testConfig(kCorridor));
+  Flight f(nav, kTouchStart);
+  nav.setGoal(Eigen::Vector3d(2.0, 0, 1.2));
+  REQUIRE(f.runToEnd(30.0));
+  REQUIRE(f.command.mode == NavigatorMode::Reached);
+  // A contact reported as if the body were 0.12 m behind where it rests: the disc stands 0.23 m ahead of
+  // its centre, nearer than the body sphere plus half a voxel, so stepOutTarget finds no way out.
+  Eigen::Isometry3d T = f.bodyPose();
+  T.translation() -= 0.12 * T.rotation().col(0);
+  nav.addContactEvent(event(ContactEventType::Contact, f.t), T);
+  const Eigen::Vector3d rest = f.state.position;
+  nav.setGoal(kTouchGoal);
+  f.once();
+  CHECK(nav.stats().unexpected_contacts == 1);
+  const VolumetricMap& map = nav.volumetricMap();
+  const double start = voxelClearance(map, rest, 1.0);
+  REQUIRE(start < nav.config().planning.vehicle_radius + 0.5 * map.config().resolution);
+  REQUIRE(f.command.mode == NavigatorMode::Following);
+  REQUIRE(nav.stats().step_outs == 1);
+  CHECK_THAT(f.reasons.back(), Catch::Contains("backing out"));
+  REQUIRE(f.command.trajectory);
+  const MinSnapTrajectory back = *f.command.trajectory;
+  for (double tau = 0.0; tau <= back.duration(); tau += 0.02) {
+    CAPTURE(tau);
+    const Eigen::Vector3d p = back.position(tau);
+    CHECK(voxelClearance(map, p, 1.0) >= start - 1e-9);  // never nearer the disc
+    CHECK(std::abs(p.y()) < 0.01);                        // on the line it came along
+    CHECK(p.x() <= rest.x() + 1e-9);
+  }
+  CHECK(rest.x() - back.position(back.duration()).x() >= nav.config().safety.trail_min_move);
+  // From there a plan starts, round the disc, to the goal.
+  CHECK(f.runToEnd(60.0));
   CHECK(f.command.mode == NavigatorMode::Reached);
 }
