@@ -279,7 +279,9 @@ std::string Navigator::Impl::monitorChanges(double t, bool approaching) {
     if (!surfaces_changed || !a || !smap.contains(a->surface_id)) return {};
     const GlassSurface& s = smap.surface(a->surface_id);
     try {
-      const TouchAction now = touch.planner().prepare(s, flown.position(tau0), touch.aim());
+      // Judged from the side the action was prepared for: an approach round the pane's edge passes its
+      // plane, and from the far side the ready pose would flip across it on every check.
+      const TouchAction now = touch.planner().prepare(s, a->ready_position, touch.aim());
       const double shift = (now.ready_position - a->ready_position).norm();
       if (shift > config.ready_tolerance) {
         ++stats.safety_replans;

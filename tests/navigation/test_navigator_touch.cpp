@@ -302,3 +302,34 @@ TEST_CASE("at rest too close to an unexpected contact to step out: the vehicle b
   CHECK(f.runToEnd(60.0));
   CHECK(f.command.mode == NavigatorMode::Reached);
 }
+
+TEST_CASE("a touch from a pane's other side: the approach round its edge keeps its ready pose") {
+  // The goal lies in a pocket (walls at x = 1.35 and y = ±0.75) closed by an opening reported as glass
+  // at x = 3. The ready pose on the vehicle's side is inside the pocket, with no path to it; the touch is
+  // flown from the far side, whose approach passes the pane's plane beside it. Judged from where the
+  // vehicle is, the ready pose would flip across the plane there, and the approach start over for ever.
+  const AxisAlignedBox bounds{Eigen::Vector3d(-1, -2.4, 0), Eigen::Vector3d(9, 2.4, 2.4)};
+  Navigator nav(testIntrinsics(), testConfig(bounds));
+  VolumetricMap& map = nav.volumetricMap();
+  map.insertPointCloud(boxSurfacePoints({1.3, -0.8, 0.0}, {1.4, 0.8, 2.4}), Eigen::Vector3d(0.5, 0, 1.2));
+  map.insertPointCloud(boxSurfacePoints({1.3, 0.7, 0.0}, {3.0, 0.8, 2.4}), Eigen::Vector3d(2.2, 1.5, 1.2));
+  map.insertPointCloud(boxSurfacePoints({1.3, -0.8, 0.0}, {3.0, -0.7, 2.4}), Eigen::Vector3d(2.2, -1.5, 1.2));
+  const GlassSurface pane = paneAtX(3.0, -0.75, 0.75, 0.0, 2.4);
+  Flight f(nav, Eigen::Vector3d(0, 0, 1.2));
+  f.before_step = [&](Flight& g) { g.nav.addDetections({pane}); };  // seen in every frame, as in flight
+  nav.setGoal(Eigen::Vector3d(2.2, 0, 1.2));
+  REQUIRE(f.runToEnd(120.0));
+  INFO(f.command.reason);
+  CHECK(f.command.mode == NavigatorMode::Reached);
+  REQUIRE(nav.stats().touches.size() == 1);
+  CHECK(nav.stats().touches[0].outcome == TouchOutcome::Invalidated);
+  CHECK(std::none_of(f.reasons.begin(), f.reasons.end(),
+                     [](const std::string& r) { return r.find("ready pose shifted") != std::string::npos; }));
+  // Touched from the far side: the vehicle was beyond the plane before it was in the pocket.
+  const auto far = std::find_if(f.positions.begin(), f.positions.end(),
+                                [](const Eigen::Vector3d& p) { return p.x() > 3.5; });
+  const auto inside = std::find_if(f.positions.begin(), f.positions.end(), [](const Eigen::Vector3d& p) {
+    return p.x() > 1.4 && p.x() < 2.9 && std::abs(p.y()) < 0.5;
+  });
+  CHECK(far < inside);
+}
