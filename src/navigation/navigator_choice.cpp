@@ -131,7 +131,8 @@ Navigator::Impl::Choice Navigator::Impl::chooseAim(double t, const VehicleState&
                                                    const GlassCrossing& crossing, const ObstacleSet& blocked,
                                                    const ObstacleSet& approach_set, TouchAction& action,
                                                    ReplanResult& approach, std::optional<Eigen::Vector3d>& used_aim,
-                                                   std::string& why) {
+                                                   Eigen::Vector3d& used_shift, std::string& why) {
+  used_shift.setZero();
   // Aimed at the crossing point, a touch that cannot be flown (its segment meets the frame or what lies
   // behind) may still be flown at the centroid, as the paper does.
   std::vector<std::optional<Eigen::Vector3d>> aims;
@@ -140,15 +141,18 @@ Navigator::Impl::Choice Navigator::Impl::chooseAim(double t, const VehicleState&
   // One try: the touch seen from `from`, flown at `aim`.
   using Outcome = AimTry::Outcome;
   const std::vector<GlassSurface> others = ruleSurfaces(state.position, surface.id);
+  bool fitted = true;  // the last attempt's segment fitted past the plane
   auto attempt = [&](const Eigen::Vector3d& from, const std::optional<Eigen::Vector3d>& aim) {
     action = touch.planner().prepare(surface, from, aim);
-    if (!fitTouchEnd(action, surface, others))
+    fitted = fitTouchEnd(action, surface, others);
+    if (!fitted)
       return AimTry{AimTry::Outcome::SegmentBlocked,
                     "past its plane the body would meet its frame or another surface before the tips decide"};
     return tryAim(t, state, surface, action, blocked, approach_set, approach);
   };
   std::string problem;
   bool no_approach = false;  // a ready pose on this side that could be touched from but has no path to it
+  bool unfit = true;         // every aim failed fitTouchEnd
   for (const auto& aim : aims) {
     AimTry found;
     try {
@@ -168,6 +172,41 @@ Navigator::Impl::Choice Navigator::Impl::chooseAim(double t, const VehicleState&
     }
     problem = problem.empty() ? found.problem : problem + "; at the centroid: " + found.problem;
     no_approach = no_approach || found.outcome == Outcome::NoPath;
+    unfit = unfit && found.outcome == Outcome::SegmentBlocked && !fitted;
+  }
+  if (unfit && config.touch_aim_shift > 0) {
+    // Aimed elsewhere inside the polygon, nearest first, the body may pass the plane clear of what the
+    // centroid's segment met. One approach is planned, for the first aim that fits.
+    const TouchAction base = touch.planner().prepare(surface, state.position, std::nullopt);
+    const double res = vmap.config().resolution;
+    const Eigen::Vector2d c = surface.frame.to2d(base.target);
+    const int n = static_cast<int>(std::floor(config.touch_aim_shift / res));
+    std::vector<std::pair<double, Eigen::Vector2d>> candidates;
+    for (int i = -n; i <= n; ++i)
+      for (int j = -n; j <= n; ++j) {
+        const Eigen::Vector2d q = c + res * Eigen::Vector2d(i, j);
+        const double d = (q - c).norm();
+        if ((i != 0 || j != 0) && d <= config.touch_aim_shift + 1e-9 && contains(surface.polygon, q))
+          candidates.emplace_back(d, q);
+      }
+    std::stable_sort(candidates.begin(), candidates.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [d, q] : candidates) {
+      action = touch.planner().aimedAt(base, surface.frame.to3d(q));
+      if (!fitTouchEnd(action, surface, others)) continue;
+      const AimTry found = tryAim(t, state, surface, action, blocked, approach_set, approach);
+      if (found.outcome == Outcome::Braked) {
+        why = flight.reason();
+        return Choice::Brake;
+      }
+      if (found.outcome == Outcome::Flyable) {
+        used_aim = std::nullopt;
+        used_shift = action.target - base.target;
+        return Choice::Touch;
+      }
+      problem += detail::concat("; aimed ", d, " m off: ", found.problem);
+      break;
+    }
   }
   // The ready pose lies on the vehicle's side of the surface. A far pane seen through a near one (an
   // enclosure's far side) has that side inside, behind glass, and no path to it; its other side may be
@@ -207,7 +246,9 @@ Navigator::Impl::Choice Navigator::Impl::considerTouch(double t, const VehicleSt
   TouchAction action;
   ReplanResult approach;
   std::optional<Eigen::Vector3d> used_aim;
-  const Choice aimed = chooseAim(t, state, surface, crossing, blocked, approach_set, action, approach, used_aim, why);
+  Eigen::Vector3d used_shift = Eigen::Vector3d::Zero();
+  const Choice aimed =
+      chooseAim(t, state, surface, crossing, blocked, approach_set, action, approach, used_aim, used_shift, why);
   if (aimed != Choice::Touch) return aimed;
   // The slower versions of the approach (commit) are checked against the set it was weighed with: for a
   // policy that weighs detours, the detour set of that comparison.
@@ -232,7 +273,7 @@ Navigator::Impl::Choice Navigator::Impl::considerTouch(double t, const VehicleSt
     }
     checked = detour_set;
   }
-  const Choice c = commitApproach(t, state, surface, action, used_aim, approach, approach_set, checked);
+  const Choice c = commitApproach(t, state, surface, action, used_aim, used_shift, approach, approach_set, checked);
   why = flight.reason();
   return c;
 }
@@ -240,18 +281,22 @@ Navigator::Impl::Choice Navigator::Impl::considerTouch(double t, const VehicleSt
 Navigator::Impl::Choice Navigator::Impl::commitApproach(double t, const VehicleState& state,
                                                         const GlassSurface& surface, const TouchAction& action,
                                                         const std::optional<Eigen::Vector3d>& aim,
-                                                        const ReplanResult& approach,
+                                                        const Eigen::Vector3d& shift, const ReplanResult& approach,
                                                         const ObstacleSet& approach_set,
                                                         const ObstacleSet& checked) {
-  touch.approach(action, aim);
+  touch.approach(action, aim, shift);
   std::string unsafe;
-  if (commit(t, state, approach.trajectory, checked, NavigatorMode::Approaching,
-             detail::concat("approach surface ", surface.id, " to touch it"), action.yaw, unsafe))
+  const std::string what =
+      shift.isZero() ? detail::concat("approach surface ", surface.id, " to touch it")
+                     : detail::concat("approach surface ", surface.id, " to touch it, aimed ", shift.norm(),
+                                      " m off its centroid so that the body passes its plane clear of its frame");
+  if (commit(t, state, approach.trajectory, checked, NavigatorMode::Approaching, what, action.yaw, unsafe))
     return Choice::Touch;
   touch.reset();
-  const std::string what =
+  const std::string unverified =
       detail::concat("the approach to surface ", surface.id, " has no verified backup (", unsafe, ")");
-  if (!lookBack(t, state, unsafe_where, action.ready_position, what)) brake(t, state, approach_set, what + ": stopping");
+  if (!lookBack(t, state, unsafe_where, action.ready_position, unverified))
+    brake(t, state, approach_set, unverified + ": stopping");
   return Choice::Brake;
 }
 

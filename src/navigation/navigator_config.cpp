@@ -107,6 +107,8 @@ void NavigatorConfig::validate() const {
   require(std::isfinite(unexpected_contact_radius) && unexpected_contact_radius >= 0 &&
               unexpected_contact_radius <= 5.0,
           "NavigatorConfig.unexpected_contact_radius", unexpected_contact_radius, "must be in [0, 5] m");
+  require(std::isfinite(touch_aim_shift) && touch_aim_shift >= 0 && touch_aim_shift <= 5.0,
+          "NavigatorConfig.touch_aim_shift", touch_aim_shift, "must be in [0, 5] m");
   require(std::isfinite(ready_tolerance) && ready_tolerance > 0, "NavigatorConfig.ready_tolerance",
           ready_tolerance, "must be finite and > 0 m");
   FlightConfig::validate("NavigatorConfig");

@@ -293,11 +293,14 @@ struct Navigator::Impl {
   ReplanResult planStandard(const VehicleState& state, ObstacleSet& blocked);
   Choice considerTouch(double t, const VehicleState& state, const GlassSurface& surface,
                        const GlassCrossing& crossing, const ObstacleSet& blocked, std::string& why);
-  /// The first aim (planning.touch.target: the crossing, then the centroid) whose touch can be flown:
-  /// Touch with `action`, `approach` and `aim` set; else Unreachable or Brake with `why`.
+  /// The first aim (planning.touch.target: the crossing, then the centroid; where neither segment fits
+  /// past the plane, a point within touch_aim_shift of the centroid that does) whose touch can be flown:
+  /// Touch with `action`, `approach`, `aim` and `shift` (of the target from that aim's, in the plane)
+  /// set; else Unreachable or Brake with `why`.
   Choice chooseAim(double t, const VehicleState& state, const GlassSurface& surface, const GlassCrossing& crossing,
                    const ObstacleSet& blocked, const ObstacleSet& approach_set, TouchAction& action,
-                   ReplanResult& approach, std::optional<Eigen::Vector3d>& aim, std::string& why);
+                   ReplanResult& approach, std::optional<Eigen::Vector3d>& aim, Eigen::Vector3d& shift,
+                   std::string& why);
   /// What one try of a prepared touch found.
   struct AimTry {
     enum class Outcome {
@@ -330,7 +333,7 @@ struct Navigator::Impl {
   /// / looks back when it has no verified backup.
   Choice commitApproach(double t, const VehicleState& state, const GlassSurface& surface,
                         const TouchAction& action, const std::optional<Eigen::Vector3d>& aim,
-                        const ReplanResult& approach, const ObstacleSet& approach_set, const ObstacleSet& checked);
+                        const Eigen::Vector3d& shift, const ReplanResult& approach, const ObstacleSet& approach_set, const ObstacleSet& checked);
   /// Smart: plans the detour and the touch costs; returns the detour when the policy chooses it.
   std::optional<ReplanResult> smartDetour(double t, const VehicleState& state, const GlassSurface& surface,
                                           const TouchAction& action, const ReplanResult& approach,

@@ -281,7 +281,8 @@ std::string Navigator::Impl::monitorChanges(double t, bool approaching) {
     try {
       // Judged from the side the action was prepared for: an approach round the pane's edge passes its
       // plane, and from the far side the ready pose would flip across it on every check.
-      const TouchAction now = touch.planner().prepare(s, a->ready_position, touch.aim());
+      TouchAction now = touch.planner().prepare(s, a->ready_position, touch.aim());
+      if (!touch.aimShift().isZero()) now = touch.planner().aimedAt(now, now.target + touch.aimShift());
       const double shift = (now.ready_position - a->ready_position).norm();
       if (shift > config.ready_tolerance) {
         ++stats.safety_replans;

@@ -11,9 +11,10 @@ TouchExecutor::TouchExecutor(const PlanningConfig& planning, double rest_speed)
                     "must be finite and > 0 m/s");
 }
 
-void TouchExecutor::approach(TouchAction action, std::optional<Eigen::Vector3d> aim) {
+void TouchExecutor::approach(TouchAction action, std::optional<Eigen::Vector3d> aim, const Eigen::Vector3d& shift) {
   action_ = std::move(action);
   aim_ = std::move(aim);
+  shift_ = shift;
   stage_ = Stage::Approaching;
   confirmed_ = false;
 }
@@ -21,6 +22,7 @@ void TouchExecutor::approach(TouchAction action, std::optional<Eigen::Vector3d> 
 void TouchExecutor::reset() {
   action_.reset();
   aim_.reset();
+  shift_.setZero();
   stage_ = Stage::None;
   confirmed_ = false;
 }

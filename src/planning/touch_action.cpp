@@ -61,17 +61,30 @@ TouchAction TouchActionPlanner::prepare(const GlassSurface& surface, const Eigen
     const Eigen::Vector2d q = clampInside(surface.polygon, surface.frame.to2d(*crossing), tc.crossing_margin);
     a.target = surface.frame.to3d(q);
   }
-  a.ready_position = a.target + tc.start_distance * a.normal;
-  a.end_position = a.target - tc.end_distance * a.normal;
-  a.touch_velocity = -tc.touch_velocity * a.normal;
   const Eigen::Vector2d facing(-a.normal.x(), -a.normal.y());
   const Eigen::Vector2d bearing = (a.target - vehicle_position).head<2>();
   a.yaw = facing.norm() > 1e-6    ? std::atan2(facing.y(), facing.x())
           : bearing.norm() > 1e-6 ? std::atan2(bearing.y(), bearing.x())
                                   : 0.0;
+  place(a);
+  return a;
+}
+
+TouchAction TouchActionPlanner::aimedAt(const TouchAction& action, const Eigen::Vector3d& target) const {
+  if (!target.allFinite()) fail("TouchActionPlanner::aimedAt: target must be finite");
+  TouchAction a = action;
+  a.target = target - (target - action.target).dot(action.normal) * action.normal;
+  place(a);
+  return a;
+}
+
+void TouchActionPlanner::place(TouchAction& a) const {
+  const TouchActionConfig& tc = config_.touch;
+  a.ready_position = a.target + tc.start_distance * a.normal;
+  a.end_position = a.target - tc.end_distance * a.normal;
+  a.touch_velocity = -tc.touch_velocity * a.normal;
   a.T_world_body_ready = bodyPose(a.ready_position, a.yaw);
   a.T_world_camera_ready = a.T_world_body_ready * tc.T_body_camera;
-  return a;
 }
 
 ReplanResult TouchActionPlanner::planApproach(const TouchAction& action, const VehicleState& current,

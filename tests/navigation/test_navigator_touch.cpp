@@ -303,6 +303,46 @@ TEST_CASE("at rest too close to an unexpected contact to step out: the vehicle b
   CHECK(f.command.mode == NavigatorMode::Reached);
 }
 
+TEST_CASE("a touch whose centroid segment meets the frame is aimed inside the polygon clear of it") {
+  // A wall across the corridor with a 0.95 m gap (y in [-0.9, 0.05]); the pane in it seen in part from
+  // beside the wall's upper piece: its polygon is 0.45 m wide and its centroid (y = -0.175) lies 0.225 m
+  // from that piece's voxels, so the body passing the plane there would meet them before the tips are
+  // past it. Aimed 0.1 m or more farther from the wall the touch can be flown; without that the surface
+  // is unreachable, an obstacle, and the gap beside it is too narrow: no path.
+  NavigatorConfig config = testConfig(kCorridor);
+  const double shift = GENERATE(0.0, 0.6);
+  config.touch_aim_shift = shift;
+  Navigator nav(testIntrinsics(), config);
+  nav.volumetricMap().insertPointCloud(boxSurfacePoints({2.95, 0.05, 0.0}, {3.05, 1.2, 2.4}),
+                                       Eigen::Vector3d(3.3, 0.6, 1.2));
+  nav.volumetricMap().insertPointCloud(boxSurfacePoints({2.95, -1.2, 0.0}, {3.05, -0.9, 2.4}),
+                                       Eigen::Vector3d(3.3, -1.05, 1.2));
+  GlassSurface partial = paneAtX(3.0, -0.4, 0.05, 0.3, 2.1);
+  partial.truncated = true;
+  nav.addDetections({partial});
+  Flight f(nav, kTouchStart);
+  nav.setGoal(kTouchGoal);
+  REQUIRE(f.runToEnd(90.0));
+  INFO(f.command.reason);
+  if (shift == 0.0) {
+    CHECK(f.command.mode == NavigatorMode::Hovering);
+    CHECK(nav.stats().unreachable_surfaces == 1);
+    CHECK(nav.stats().touches.empty());
+    return;
+  }
+  CHECK(f.command.mode == NavigatorMode::Reached);
+  CHECK(nav.stats().unreachable_surfaces == 0);
+  REQUIRE(nav.stats().touches.size() == 1);
+  CHECK(nav.stats().touches[0].outcome == TouchOutcome::Invalidated);
+  CHECK(std::any_of(f.reasons.begin(), f.reasons.end(),
+                    [](const std::string& r) { return r.find("m off its centroid") != std::string::npos; }));
+  // The aim: inside the polygon, farther from the wall than the centroid by at least a voxel.
+  const Eigen::Vector3d aim = nav.stats().touches[0].point;
+  CHECK(aim.y() <= -0.27);
+  CHECK(aim.y() >= -0.4);
+  CHECK(std::abs(aim.x() - 3.0) < 1e-9);
+}
+
 TEST_CASE("a touch from a pane's other side: the approach round its edge keeps its ready pose") {
   // The goal lies in a pocket (walls at x = 1.35 and y = ±0.75) closed by an opening reported as glass
   // at x = 3. The ready pose on the vehicle's side is inside the pocket, with no path to it; the touch is

@@ -141,6 +141,28 @@ TEST_CASE("TouchAction: crossing target stays inside the polygon by the margin")
   CHECK(planner.prepare(small, {0, 0, 1}, Eigen::Vector3d(5, 0.15, 1.0)).target.isApprox(small.centroid));
 }
 
+TEST_CASE("TouchAction: aimedAt moves the target in the plane and the poses with it, side and yaw kept") {
+  TouchActionPlanner planner;
+  const GlassSurface pane = verticalPane(3, 5.0, -1, 1, 0, 2);
+  const TouchAction a = planner.prepare(pane, {9, 0, 1});  // from the far side: n = +x, yaw = pi
+  const TouchAction b = planner.aimedAt(a, {5.3, -0.4, 1.2});  // off the plane by 0.3 m: projected
+  CHECK(b.surface_id == a.surface_id);
+  CHECK(b.normal.isApprox(a.normal));
+  CHECK(b.yaw == a.yaw);
+  CHECK(b.target.isApprox(Eigen::Vector3d(5, -0.4, 1.2)));
+  const Eigen::Vector3d moved = b.target - a.target;
+  CHECK(b.ready_position.isApprox(a.ready_position + moved));
+  CHECK(b.end_position.isApprox(a.end_position + moved));
+  CHECK(b.touch_velocity.isApprox(a.touch_velocity));
+  CHECK(b.T_world_body_ready.translation().isApprox(b.ready_position));
+  CHECK(b.T_world_camera_ready.translation().isApprox(a.T_world_camera_ready.translation() + moved));
+  // Aimed at its own target it is the same action.
+  const TouchAction c = planner.aimedAt(a, a.target);
+  CHECK(c.ready_position.isApprox(a.ready_position));
+  CHECK(c.end_position.isApprox(a.end_position));
+  CHECK_THROWS_WITH(planner.aimedAt(a, Eigen::Vector3d(NAN, 0, 0)), Catch::Contains("target must be finite"));
+}
+
 TEST_CASE("TouchAction: invalid input") {
   TouchActionPlanner planner;
   GlassSurface degenerate = verticalPane(9, 5.0, -1, 1, 0, 2);

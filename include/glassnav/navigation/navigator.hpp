@@ -112,6 +112,11 @@ struct NavigatorConfig : FlightConfig {
   /// surface meets it in the map first. The default is the vehicle's diameter (2 × 0.25 m); 0 keeps the
   /// point alone [m].
   double unexpected_contact_radius = 0.5;
+  /// A touch whose segment would bring the body past the plane within reach of the frame or another
+  /// surface (the centroid of a polygon seen in part lies near the post it was seen from) is aimed
+  /// instead at the nearest point inside the polygon, up to this far from its own aim, where it would
+  /// not; 0 keeps the aim [m].
+  double touch_aim_shift = 0.6;
   // FlightConfig::planning (dynamics, replanner, safety check, touch action, tab:params):
   // planning.touch.target is where touches aim (Centroid as the paper; Crossing: the safety check's
   // crossing point, falling back to the centroid where that touch cannot be flown);

@@ -26,8 +26,10 @@ class TouchExecutor {
   /// `planning` (touch action, limits) and `rest_speed` [m/s] (below it a state is at rest).
   TouchExecutor(const PlanningConfig& planning, double rest_speed);
 
-  /// Begins the approach of `action`, prepared with `aim` (the crossing point; nothing: the centroid).
-  void approach(TouchAction action, std::optional<Eigen::Vector3d> aim);
+  /// Begins the approach of `action`, prepared with `aim` (the crossing point; nothing: the centroid)
+  /// and moved by `shift` [m] in its plane from there (a touch re-aimed clear of the frame).
+  void approach(TouchAction action, std::optional<Eigen::Vector3d> aim,
+                const Eigen::Vector3d& shift = Eigen::Vector3d::Zero());
   /// Drops the action (a new decision, a new goal).
   void reset();
   /// The touch segment from the end of the approach (Touching). Throws glassnav::Error without an action.
@@ -52,6 +54,8 @@ class TouchExecutor {
   const std::optional<TouchAction>& action() const { return action_; }
   /// The aim it was prepared with (nothing: the centroid).
   const std::optional<Eigen::Vector3d>& aim() const { return aim_; }
+  /// How far the target was moved from that aim's [m].
+  const Eigen::Vector3d& aimShift() const { return shift_; }
   /// GlassSurface::id of the target; -1 without an action.
   int targetId() const { return action_ ? action_->surface_id : -1; }
   /// True after contact() until reset(): a Contact event now is the other module on the same pane.
@@ -65,6 +69,7 @@ class TouchExecutor {
   double rest_speed_;
   std::optional<TouchAction> action_;
   std::optional<Eigen::Vector3d> aim_;
+  Eigen::Vector3d shift_ = Eigen::Vector3d::Zero();
   Stage stage_ = Stage::None;
   bool confirmed_ = false;
 };

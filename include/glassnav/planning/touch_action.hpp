@@ -41,6 +41,10 @@ class TouchActionPlanner {
   TouchAction prepare(const GlassSurface& surface, const Eigen::Vector3d& vehicle_position,
                       const std::optional<Eigen::Vector3d>& crossing = std::nullopt) const;
 
+  /// `action` aimed at `target` [m] instead (projected onto its plane): the same side, normal and yaw,
+  /// its ready, end and body poses moved with it. Throws glassnav::Error for a non-finite target.
+  TouchAction aimedAt(const TouchAction& action, const Eigen::Vector3d& target) const;
+
   /// Approach from `current` to the ready pose, arriving at touch_velocity along −n (at rest with
   /// arrive_at_rest) with the touch yaw, planned by `replanner` against its map.
   ReplanResult planApproach(const TouchAction& action, const VehicleState& current,
@@ -59,6 +63,9 @@ class TouchActionPlanner {
   const PlanningConfig& config() const { return config_; }
 
  private:
+  /// Ready and end positions, touch velocity and ready poses from `a`'s target, normal and yaw.
+  void place(TouchAction& a) const;
+
   PlanningConfig config_;
 };
 
