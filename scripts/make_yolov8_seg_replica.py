@@ -18,7 +18,10 @@ BatchNorm folded into the convolutions:
              mask coefficients Reshape [1, 32, -1] and Concat; output0 = Concat [boxes, scores, coefficients]
   Proto      Conv 3x3 -> ConvTranspose 2x2 stride 2 -> Conv 3x3 -> Conv 1x1 (32) = output1
 At opset 12 Split sizes are an attribute and constants are initializers (as after onnx-simplifier); at
-opset >= 13 Split sizes are an input and small constants are Constant nodes (as torch writes them).
+opset >= 13 Split sizes are an input and small constants are Constant nodes (as torch writes them); at
+opset >= 18 a Split into equal parts (the C2f halves, dist2bbox's [2, 2]) carries Split-18's num_outputs
+attribute instead (torch >= 2.1), the head's [64, nc] keeps its sizes input. python3-onnx 1.12 knows
+opsets up to 17: an opset-18/19 model is checked as its opset-17 twin (the same graph with sized Splits).
 
 Outputs (OUT_DIR/NAME.*):
   NAME_op<K>.onnx      the model at each opset K of --opsets
@@ -31,7 +34,7 @@ Outputs (OUT_DIR/NAME.*):
 
 The weights, image and expected outputs are the same at every opset (one forward pass serves them all).
 
-Usage: make_yolov8_seg_replica.py OUT_DIR NAME --opsets 12,17 --nc 1|80 [--seed 1] [--variant ok]
+Usage: make_yolov8_seg_replica.py OUT_DIR NAME --opsets 12,17,18,19 --nc 1|80 [--seed 1] [--variant ok]
 """
 import argparse
 import json
@@ -78,6 +81,8 @@ class Graph:
     def split(self, x, sizes, axis):
         if self.opset <= 12:
             return self.op("Split", [x], len(sizes), axis=axis, split=list(sizes))
+        if self.opset >= 18 and len(set(sizes)) == 1:
+            return self.op("Split", [x], len(sizes), axis=axis, num_outputs=len(sizes))
         return self.op("Split", [x, self.const(np.array(sizes, np.int64), "split")], len(sizes), axis=axis)
 
 
@@ -198,7 +203,10 @@ def build(params, nc, opset, variant="ok"):
                               opset_imports=[helper.make_opsetid("", opset)])
     model.ir_version = 7 if opset <= 12 else 8
     model.metadata_props.add(key="names", value=str({k: f"class{k}" for k in range(nc)}))
-    onnx.checker.check_model(model)
+    if opset <= 17:
+        onnx.checker.check_model(model)
+    else:
+        build(params, nc, 17, variant)  # checked there: python3-onnx 1.12 has no opset-18 schemas
     return model
 
 
@@ -218,7 +226,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("out_dir")
     parser.add_argument("name")
-    parser.add_argument("--opsets", default="12,17", help="comma-separated opsets in [12, 17]")
+    parser.add_argument("--opsets", default="12,17", help="comma-separated opsets in [12, 19]")
     parser.add_argument("--nc", type=int, required=True, help="number of classes (1..1000)")
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--variant", choices=["ok", "no-sigmoid", "computed-broadcast"], default="ok",
@@ -227,8 +235,8 @@ def main():
     if not 1 <= args.nc <= 1000:
         raise SystemExit(f"--nc must be in [1, 1000] (got {args.nc})")
     opsets = [int(o) for o in args.opsets.split(",")]
-    if any(not 12 <= o <= 17 for o in opsets):
-        raise SystemExit(f"--opsets must lie in [12, 17], python3-onnx 1.12's range (got {args.opsets})")
+    if any(not 12 <= o <= 19 for o in opsets):
+        raise SystemExit(f"--opsets must lie in [12, 19] (got {args.opsets})")
     os.makedirs(args.out_dir, exist_ok=True)
     base = os.path.join(args.out_dir, args.name)
     params = ref.make_params(args.nc, args.seed, calibrate=args.variant == "ok")

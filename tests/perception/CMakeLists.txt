@@ -60,7 +60,7 @@ else()
 endif()
 
 # YOLOv8n-seg replicas (scripts/make_yolov8_seg_replica.py): the Ultralytics export op for op at 640x640
-# with seeded weights, at opsets 12 and 17, and its numpy forward pass's outputs (~25 s and ~26 MB per
+# with seeded weights, at opsets 12, 17, 18 and 19, and its numpy forward pass's outputs (~25 s and ~26 MB per
 # class count, generated at build time, never committed). GLASSNAV_YOLO_REPLICAS lists the class counts;
 # scripts/test's sanitized build asks for 1 only. Two broken variants test the loader's errors.
 set(GLASSNAV_YOLO_REPLICAS "1;80" CACHE STRING "Class counts of the YOLOv8n-seg replicas for the perception tests")
@@ -70,11 +70,12 @@ if(GLASSNAV_PYTHON3 AND NOT onnx_missing AND GLASSNAV_YOLO_REPLICAS)
   set(replicas)
   foreach(nc IN LISTS GLASSNAV_YOLO_REPLICAS)
     set(name yolov8n_seg_nc${nc})
-    set(outs ${dir}/${name}_op12.onnx ${dir}/${name}_op17.onnx ${dir}/${name}.json)
+    set(outs ${dir}/${name}_op12.onnx ${dir}/${name}_op17.onnx ${dir}/${name}_op18.onnx ${dir}/${name}_op19.onnx
+             ${dir}/${name}.json)
     add_custom_command(OUTPUT ${outs}
-      COMMAND ${GLASSNAV_PYTHON3} ${script} ${dir} ${name} --opsets 12,17 --nc ${nc}
+      COMMAND ${GLASSNAV_PYTHON3} ${script} ${dir} ${name} --opsets 12,17,18,19 --nc ${nc}
       DEPENDS ${script} ${PROJECT_SOURCE_DIR}/scripts/yolo_replica_numpy.py
-      COMMENT "Generating YOLOv8n-seg replica ${name} (opsets 12, 17) and its numpy outputs" VERBATIM)
+      COMMENT "Generating YOLOv8n-seg replica ${name} (opsets 12, 17, 18, 19) and its numpy outputs" VERBATIM)
     list(APPEND replicas ${outs})
   endforeach()
   foreach(variant IN ITEMS no-sigmoid computed-broadcast)

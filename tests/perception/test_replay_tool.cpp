@@ -143,7 +143,7 @@ TEST_CASE("glassnav-replay: --model runs every YOLOv8n-seg replica and decodes i
     f.T_world_camera = Eigen::Isometry3d::Identity();
     writer.write(f);
     writer.close();
-    for (const char* opset : {"12", "17"}) {
+    for (const char* opset : {"12", "17", "18", "19"}) {
       const auto out = dir.path / ("out_" + nc + "_" + opset);
       const std::string model = (replicas / (name + "_op" + opset + ".onnx")).string();
       std::ostringstream args;

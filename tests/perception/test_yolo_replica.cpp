@@ -1,5 +1,5 @@
-// YOLOv8n-seg replicas (scripts/make_yolov8_seg_replica.py): the Ultralytics export op for op, at opsets 12
-// and 17, 1 and 80 classes, 640x640, seeded weights. glassnav's loader must run each on OpenCV 4.6 and
+// YOLOv8n-seg replicas (scripts/make_yolov8_seg_replica.py): the Ultralytics export op for op, at opsets 12,
+// 17, 18 and 19, 1 and 80 classes, 640x640, seeded weights. glassnav's loader must run each on OpenCV 4.6 and
 // return what the generator's own numpy forward pass computed: the detections' boxes within 1e-3 px and
 // scores within 1e-5 (every anchor within 5e-3 px / 5e-5), masks with IoU >= 0.99, and the same
 // detections on the crafted image.
@@ -58,14 +58,16 @@ TEST_CASE("YOLOv8n-seg replicas: every opset and class count equals the numpy fo
     const auto expected0 = readFloats(kDir / (name + ".output0.f32"), static_cast<std::size_t>(channels) * n);
     const cv::Mat image = cv::imread((kDir / (name + ".ppm")).string());
     REQUIRE(image.size() == cv::Size(640, 640));
-    for (int opset : {12, 17}) {
+    for (int opset : {12, 17, 18, 19}) {
       DYNAMIC_SECTION(name << " opset " << opset) {
         YoloSegConfig cfg;
         cfg.num_classes = nc;
         cfg.confidence_threshold = meta.at("confidence_threshold").get<double>();
         YoloSegSegmenter seg(kDir / (name + "_op" + std::to_string(opset) + ".onnx"), cfg);
         const YoloSegModelInfo& info = seg.modelInfo();
-        CHECK(info.splits_to_slices == 10);   // 8 C2f halves, the head's [64, nc], dist2bbox's [2, 2]
+        // 8 C2f halves, the head's [64, nc], dist2bbox's [2, 2]; from opset 18 the equal ones carry
+        // num_outputs, which OpenCV 4.6 runs as written
+        CHECK(info.splits_to_slices == (opset >= 18 ? 1 : 10));
         CHECK(info.constants_expanded == 1);  // the strides [1, N]; the anchors are [1, 2, N] already
         CHECK(info.head_checked);
         const YoloSegTensors t = seg.infer(image);
