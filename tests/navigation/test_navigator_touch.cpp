@@ -20,6 +20,13 @@ GlassSurface closingPane() {
   return paneAtX(3.0, -1.4, 1.4, -0.2, 2.6);
 }
 
+// The pane at x = 3 over y in [y0, y1], seen in part (cut by the image border).
+void detectPartial(Navigator& nav, double y0, double y1) {
+  GlassSurface partial = paneAtX(3.0, y0, y1, 0.3, 2.1);
+  partial.truncated = true;
+  nav.addDetections({partial});
+}
+
 ContactEvent event(ContactEventType type, double t, int module = 0) {
   ContactEvent e;
   e.type = type;
@@ -246,9 +253,7 @@ TEST_CASE("an opening judged unreachable from a partial view is judged again onc
   Navigator nav(testIntrinsics(), testConfig(kCorridor));
   nav.volumetricMap().insertPointCloud(boxSurfacePoints({3.4, -0.75, 1.0}, {3.6, -0.45, 1.4}),
                                        Eigen::Vector3d(3.5, -0.6, 2.3));
-  GlassSurface partial = paneAtX(3.0, -1.2, 0.0, 0.3, 2.1);
-  partial.truncated = true;
-  nav.addDetections({partial});
+  detectPartial(nav, -1.2, 0.0);
   Flight f(nav, kTouchStart);
   bool seen_whole = false;
   f.after_step = [&](Flight& g) {
@@ -317,9 +322,7 @@ TEST_CASE("a touch whose centroid segment meets the frame is aimed inside the po
                                        Eigen::Vector3d(3.3, 0.6, 1.2));
   nav.volumetricMap().insertPointCloud(boxSurfacePoints({2.95, -1.2, 0.0}, {3.05, -0.9, 2.4}),
                                        Eigen::Vector3d(3.3, -1.05, 1.2));
-  GlassSurface partial = paneAtX(3.0, -0.4, 0.05, 0.3, 2.1);
-  partial.truncated = true;
-  nav.addDetections({partial});
+  detectPartial(nav, -0.4, 0.05);
   Flight f(nav, kTouchStart);
   nav.setGoal(kTouchGoal);
   REQUIRE(f.runToEnd(90.0));
