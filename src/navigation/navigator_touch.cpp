@@ -34,6 +34,20 @@ std::vector<Eigen::Vector3d> contactDisc(const Eigen::Vector3d& point, const Eig
   return disc;
 }
 
+// The disc's inscribed octagon (edges along the plane's horizontal and vertical axes) as a surface
+// across `axis` through `point`, for the march to the pane's frame.
+GlassSurface contactPatch(const Eigen::Vector3d& point, const Eigen::Vector3d& axis, double radius) {
+  GlassSurface s;
+  s.frame = PlaneFrame::fromPlane(Plane::fromPointNormal(point, axis.normalized()), point);
+  s.normal = s.frame.normal;
+  s.centroid = point;
+  for (int k = 0; k < 8; ++k) {
+    const double a = M_PI / 8 + k * M_PI / 4;
+    s.polygon.emplace_back(radius * std::cos(a), radius * std::sin(a));
+  }
+  return s;
+}
+
 }  // namespace
 
 void Navigator::Impl::processEvents(double t, const VehicleState& state) {
@@ -64,6 +78,11 @@ void Navigator::Impl::processEvents(double t, const VehicleState& state) {
           ++stats.unexpected_contacts;
           vmap.insertGlassPoints(contactDisc(e.point, e.forward, config.unexpected_contact_radius,
                                              vmap.config().resolution));
+          // The pane goes on past the disc, up to its frame (a vertical pane's top rail and the floor
+          // whatever the yaw it was met at): glass fills it as it fills a confirmed surface's.
+          if (config.unexpected_contact_radius > 0 && e.forward.norm() > 1e-9)
+            vmap.extendGlassToFrame(contactPatch(e.point, e.forward, config.unexpected_contact_radius),
+                                    config.confirmed_glass_extension);
           flight.requestReplan("unexpected contact");
         }
         break;

@@ -188,6 +188,33 @@ TEST_CASE("a contact outside a touch marks the disc across the body's axis; rele
   CHECK_THROWS_WITH(config.validate(), Catch::Contains("NavigatorConfig.unexpected_contact_radius"));
 }
 
+TEST_CASE("a contact outside a touch: the pane is glass up to its frame beyond the disc") {
+  // A rail mapped 0.8 m above the contact point (a pane's top frame): the glass layer reaches it. With
+  // confirmed_glass_extension 0, or below the point where no frame is mapped, the disc alone.
+  NavigatorConfig config = testConfig(kCorridor);
+  const double reach = GENERATE(0.0, 1.0);
+  config.confirmed_glass_extension = reach;
+  Navigator nav(testIntrinsics(), config);
+  Flight f(nav, kTouchStart);
+  nav.setGoal(kTouchGoal);
+  f.once();
+  const Eigen::Isometry3d T_world_body = f.bodyPose();
+  const Eigen::Vector3d tip = T_world_body * nav.config().contact.tips[0];
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ(), side = T_world_body.rotation().col(1);
+  VolumetricMap& map = nav.volumetricMap();
+  map.insertPointCloud(boxSurfacePoints(tip + Eigen::Vector3d(-0.05, -1.0, 0.8), tip + Eigen::Vector3d(0.05, 1.0, 0.9)),
+                       tip + Eigen::Vector3d(-0.6, 0.0, 0.85));
+  REQUIRE(map.state(tip + 0.72 * up) != VoxelState::Occupied);
+  nav.addContactEvent(event(ContactEventType::Contact, f.t), T_world_body);
+  f.once();
+  REQUIRE(nav.stats().unexpected_contacts == 1);
+  CHECK(map.state(tip + 0.4 * up) == VoxelState::Occupied);  // the disc
+  CHECK((map.state(tip + 0.72 * up) == VoxelState::Occupied) == (reach > 0));  // up to the rail
+  CHECK((map.state(tip + 0.72 * up + 0.1 * side) == VoxelState::Occupied) == (reach > 0));
+  CHECK(map.state(tip - 0.7 * up) != VoxelState::Occupied);  // nothing mapped below: nothing added
+  CHECK(map.state(tip + 0.7 * side) != VoxelState::Occupied);
+}
+
 TEST_CASE("after a contact the command holds the contact pose and returns, never toward the pane") {
   Navigator nav(testIntrinsics(), testConfig(kCorridor));
   nav.addDetections({closingPane()});
