@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 using namespace glassnav;
 using namespace glassnav::test;
@@ -26,6 +27,23 @@ void detectPartial(Navigator& nav, double y0, double y1) {
   partial.truncated = true;
   nav.addDetections({partial});
 }
+
+// A navigator with the corridor's test config as `adjust` leaves it, one step into the flight toward
+// kTouchGoal.
+NavigatorConfig corridorConfig(const std::function<void(NavigatorConfig&)>& adjust) {
+  NavigatorConfig c = testConfig(kCorridor);
+  adjust(c);
+  return c;
+}
+struct CorridorStart {
+  explicit CorridorStart(const std::function<void(NavigatorConfig&)>& adjust)
+      : nav(testIntrinsics(), corridorConfig(adjust)), f(nav, kTouchStart) {
+    nav.setGoal(kTouchGoal);
+    f.once();
+  }
+  Navigator nav;
+  Flight f;
+};
 
 ContactEvent event(ContactEventType type, double t, int module = 0) {
   ContactEvent e;
@@ -150,13 +168,10 @@ TEST_CASE("a fault during the approach: no touch, hover until recovery") {
 }
 
 TEST_CASE("a contact outside a touch marks the disc across the body's axis; release events are counted") {
-  NavigatorConfig config = testConfig(kCorridor);
   const double radius = GENERATE(0.0, 0.5);
-  config.unexpected_contact_radius = radius;
-  Navigator nav(testIntrinsics(), config);
-  Flight f(nav, kTouchStart);
-  nav.setGoal(kTouchGoal);
-  f.once();
+  CorridorStart start([&](NavigatorConfig& c) { c.unexpected_contact_radius = radius; });
+  Navigator& nav = start.nav;
+  Flight& f = start.f;
   REQUIRE(f.command.mode == NavigatorMode::Following);
   const long before = static_cast<long>(nav.volumetricMap().glassVoxelCount());
   const Eigen::Isometry3d T_world_body = f.bodyPose();
@@ -184,29 +199,26 @@ TEST_CASE("a contact outside a touch marks the disc across the body's axis; rele
   }
   ContactEvent bad = event(ContactEventType::Contact, f.t, 7);
   CHECK_THROWS_WITH(nav.addContactEvent(bad, f.bodyPose()), Catch::Contains("module"));
-  config.unexpected_contact_radius = -0.1;
-  CHECK_THROWS_WITH(config.validate(), Catch::Contains("NavigatorConfig.unexpected_contact_radius"));
+  NavigatorConfig invalid = testConfig(kCorridor);
+  invalid.unexpected_contact_radius = -0.1;
+  CHECK_THROWS_WITH(invalid.validate(), Catch::Contains("NavigatorConfig.unexpected_contact_radius"));
 }
 
 TEST_CASE("a contact outside a touch: the pane is glass up to its frame beyond the disc") {
   // A rail mapped 0.8 m above the contact point (a pane's top frame): the glass layer reaches it. With
   // confirmed_glass_extension 0, or below the point where no frame is mapped, the disc alone.
-  NavigatorConfig config = testConfig(kCorridor);
   const double reach = GENERATE(0.0, 1.0);
-  config.confirmed_glass_extension = reach;
-  Navigator nav(testIntrinsics(), config);
-  Flight f(nav, kTouchStart);
-  nav.setGoal(kTouchGoal);
-  f.once();
-  const Eigen::Isometry3d T_world_body = f.bodyPose();
+  CorridorStart start([&](NavigatorConfig& c) { c.confirmed_glass_extension = reach; });
+  Navigator& nav = start.nav;
+  const Eigen::Isometry3d T_world_body = start.f.bodyPose();
   const Eigen::Vector3d tip = T_world_body * nav.config().contact.tips[0];
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ(), side = T_world_body.rotation().col(1);
   VolumetricMap& map = nav.volumetricMap();
   map.insertPointCloud(boxSurfacePoints(tip + Eigen::Vector3d(-0.05, -1.0, 0.8), tip + Eigen::Vector3d(0.05, 1.0, 0.9)),
                        tip + Eigen::Vector3d(-0.6, 0.0, 0.85));
   REQUIRE(map.state(tip + 0.72 * up) != VoxelState::Occupied);
-  nav.addContactEvent(event(ContactEventType::Contact, f.t), T_world_body);
-  f.once();
+  nav.addContactEvent(event(ContactEventType::Contact, start.f.t), T_world_body);
+  start.f.once();
   REQUIRE(nav.stats().unexpected_contacts == 1);
   CHECK(map.state(tip + 0.4 * up) == VoxelState::Occupied);  // the disc
   CHECK((map.state(tip + 0.72 * up) == VoxelState::Occupied) == (reach > 0));  // up to the rail
