@@ -70,6 +70,7 @@ void Navigator::setGoal(const Eigen::Vector3d& goal) {
   // Obstacles chosen for the previous goal (unreachable ready poses, detours) are reconsidered.
   impl_->unreachable.clear();
   impl_->detoured.clear();
+  impl_->sightings_acted_on = false;
 }
 
 void Navigator::clearGoal() {

@@ -31,6 +31,20 @@ bool Navigator::Impl::reconsiderUnreachable() {
   return any;
 }
 
+bool Navigator::Impl::actOnSightings(const ObstacleSet& blocked, std::string& notes) {
+  // min_observations guards against acting on one spurious detection; with every other way closed, a
+  // pane seen once is touched (or found unreachable) rather than the goal given up in front of it.
+  if (sightings_acted_on || !policy->touches() || faulted()) return false;
+  for (const GlassSurface& s : smap.surfaces())
+    if (blocked.count(s.id) && sighting(s)) {
+      sightings_acted_on = true;
+      ++stats.sightings_acted_on;
+      notes += "; no path with surfaces seen fewer than min_observations times as obstacles: acted on";
+      return true;
+    }
+  return false;
+}
+
 bool Navigator::Impl::stepOut(double t, const VehicleState& state, const ObstacleSet& blocked,
                               const std::string& why) {
   // Really too close (stepOutTarget says so too): stay.
@@ -204,6 +218,9 @@ Navigator::Impl::Pass Navigator::Impl::noStandardPlan(double t, const VehicleSta
           why + notes + "; no trajectory from this speed (" + describe(standard) + "): braking first");
     return Pass::Done;
   }
+  if (standard.status != PlanStatus::StartBlocked && state.velocity.norm() <= config.rest_speed &&
+      actOnSightings(blocked, notes))
+    return Pass::Again;
   if (standard.status == PlanStatus::StartBlocked && !vmap.isFree(state.position) &&
       state.velocity.norm() <= config.rest_speed &&
       (stepOut(t, state, blocked, why + notes + "; " + describe(standard)) ||

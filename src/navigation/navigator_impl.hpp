@@ -104,6 +104,8 @@ struct Navigator::Impl {
   // Surfaces treated as obstacles for the current goal, and every one found unreachable so far.
   std::map<int, Eigen::Vector3d> unreachable;  // id → its centroid when found unreachable [m]
   std::set<int> unreachable_ever;
+  // With no path otherwise, sightings are acted on as potential surfaces for the rest of the goal.
+  bool sightings_acted_on = false;
   ObstacleSet detoured;
 
   // Change tracking for the collision and safety checks of the trajectory being flown. The map's own
@@ -240,6 +242,9 @@ struct Navigator::Impl {
   void enterHover(double t, const VehicleState& state, const std::string& why);
   /// Forgets unreachable verdicts on surfaces that moved since (new detections); true if any.
   bool reconsiderUnreachable();
+  /// With no path at rest and a sighting among the obstacles: acts on sightings for the rest of the goal
+  /// (sightings_acted_on); true if it did, with a note.
+  bool actOnSightings(const ObstacleSet& blocked, std::string& notes);
   /// At rest within the volumetric map's clearance but physically clear (braked late in front of an
   /// obstacle seen late): flies straight to the nearest point outside it; false if there is none.
   bool stepOut(double t, const VehicleState& state, const ObstacleSet& blocked, const std::string& why);

@@ -64,7 +64,8 @@ void Navigator::Impl::integrateDetections(const std::vector<GlassSurface>& detec
 }
 
 bool Navigator::Impl::actionable(const GlassSurface& s) const {
-  return blocksTrajectory(s.state) && s.observations >= config.min_observations && !isDegenerate(s.polygon);
+  return blocksTrajectory(s.state) && (s.observations >= config.min_observations || sightings_acted_on) &&
+         !isDegenerate(s.polygon);
 }
 
 bool Navigator::Impl::keepsSightings() const {
@@ -72,7 +73,8 @@ bool Navigator::Impl::keepsSightings() const {
 }
 
 bool Navigator::Impl::sighting(const GlassSurface& s) const {
-  return blocksTrajectory(s.state) && s.observations < config.min_observations && !isDegenerate(s.polygon);
+  return blocksTrajectory(s.state) && s.observations < config.min_observations && !sightings_acted_on &&
+         !isDegenerate(s.polygon);
 }
 
 ObstacleSet Navigator::Impl::obstacleIds() const {

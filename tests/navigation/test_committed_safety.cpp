@@ -552,6 +552,22 @@ TEST_CASE("A pane seen too few times to touch is avoided and kept clear of") {
   CHECK(f.min_glass_distance >= config.planning.vehicle_radius + config.safety.surface_margin - 0.02);
 }
 
+TEST_CASE("A pane seen too few times to touch is touched when it closes the only way") {
+  // Enclosure soak seeds 5026 and 5162 (smart): the openings of an enclosure seen once each, every other
+  // pane confirmed; avoided as sightings they closed every way in, and the goal was given up at rest in
+  // front of them. Here an opening seen once spans the whole hall at x = 4.
+  NavigatorConfig config = safeTestConfig(5.0);
+  config.min_observations = 2;
+  Navigator nav(testIntrinsics(), config);
+  Flight f(nav, {0.0, 0.0, 1.2});
+  nav.addDetections({paneAtX(4.0, -1.9, 1.9, 0.05, 2.55)});  // an opening: no f.glass
+  REQUIRE(nav.surfaces().surface(0).observations == 1);
+  requireReached(f, {8.0, 0.0, 1.2}, 120.0);
+  CHECK(nav.stats().sightings_acted_on == 1);
+  REQUIRE(nav.stats().touches.size() == 1);
+  CHECK(nav.stats().touches[0].outcome == TouchOutcome::Invalidated);
+}
+
 TEST_CASE(
     "An opening whose aim point lies within the body's radius of a post on its plane is not flown through") {
   // Enclosure soak seed 1056 (smart): a partial polygon of an opening had its centroid 0.23 m from the

@@ -177,6 +177,9 @@ struct NavigatorStats {
   int hover_retries = 0;             ///< planning retries while hovering [-]
   /// Unreachable verdicts dropped because the surface moved by more than ready_tolerance since [-].
   int reconsidered_surfaces = 0;
+  /// Goals for which, with no path otherwise, surfaces seen fewer than min_observations times were
+  /// acted on (touched) instead of avoided [-].
+  int sightings_acted_on = 0;
   /// Steps out of the volumetric map's clearance from rest, where no plan could start [-].
   int step_outs = 0;
   /// Contact events outside a touch segment: the contact point joins the glass layer as an obstacle [-].
