@@ -146,8 +146,9 @@ struct Navigator::Impl {
   ObstacleSet obstacleIds() const;
   /// Every actionable surface plus `ids`.
   ObstacleSet withAllActionable(ObstacleSet ids) const;
-  /// `ids` without the surfaces the vehicle at `position` is within the planner's clearance of (it
-  /// braked late in front of them and must be able to leave).
+  /// `ids` without the surfaces whose outline as the planner sees it (framedPolygon) the vehicle at
+  /// `position` is within the planner's clearance of (it braked late in front of them and must be able
+  /// to leave).
   ObstacleSet withoutSurfacesAt(ObstacleSet ids, const Eigen::Vector3d& position) const;
   /// Actionable surfaces not in `exclude`, without their point clouds (the safety check needs polygons
   /// only), their polygons reaching their frames (framedPolygon).

@@ -103,7 +103,7 @@ ObstacleSet Navigator::Impl::withAllActionable(ObstacleSet ids) const {
 ObstacleSet Navigator::Impl::withoutSurfacesAt(ObstacleSet ids, const Eigen::Vector3d& position) const {
   for (auto it = ids.begin(); it != ids.end();) {
     const GlassSurface& s = smap.surface(*it);
-    if (distanceToSurfacePolygon(s.frame, s.polygon, position) < planning.clearance())
+    if (distanceToSurfacePolygon(s.frame, framedPolygon(s), position) < planning.clearance())
       it = ids.erase(it);
     else
       ++it;

@@ -146,6 +146,27 @@ TEST_CASE("NoContact never touches: around a pane, or hover when panes close the
   }
 }
 
+TEST_CASE("at rest within the clearance of a surface's outline extended to its frame, the plan still starts") {
+  // Enclosure soak seed 5104 (smart): the vehicle stopped 0.3 m from where a pane seen in part reaches
+  // its frame post. The planner keeps clear of the outline extended to the frame, so the start was
+  // blocked; the surfaces at the start were lifted by their polygon as seen, 0.5 m away, so none was,
+  // and every retry ended start_blocked. Here the pane is seen over y < -0.4, its post stands at y = 0.5
+  // (NoContact avoids every surface; Smart, which would touch it, is the control).
+  for (const TouchPolicy policy : {TouchPolicy::NoContact, TouchPolicy::Smart}) {
+    CAPTURE(toString(policy));
+    Navigator nav(testIntrinsics(), testConfig(kPolicyHall, policy));
+    nav.volumetricMap().insertPointCloud(boxSurfacePoints({3.95, 0.45, 0.0}, {4.05, 0.55, 2.4}),
+                                         {2.0, 0.5, 1.2});
+    nav.addDetections({paneAtX(4.0, -1.9, -0.4, 0.3, 2.2)});
+    Flight f(nav, {3.7, 0.0, 1.2});
+    nav.setGoal({0.0, 0.0, 1.2});
+    const bool ended = f.runToEnd(60.0);
+    INFO(f.command.reason);
+    REQUIRE(ended);
+    CHECK(f.command.mode == NavigatorMode::Reached);
+  }
+}
+
 TEST_CASE("a ready pose outside the bounds makes the surface an obstacle") {
   const AxisAlignedBox bounds{Eigen::Vector3d(0, -3, 0), Eigen::Vector3d(9, 3, 2.4)};
   Navigator nav(testIntrinsics(), testConfig(bounds));
