@@ -1,6 +1,7 @@
 // Depth and point-cloud integration of VolumetricMap with discretised rays: readings that end in the
 // same voxel share one ray, cast from the sensor to that voxel's centre, and every voxel is updated at
-// most once per frame (free first, then occupied, a voxel hit in this frame never also cleared).
+// most once per frame (free first, then occupied, a voxel hit in this frame never also cleared). A voxel
+// held occupied is cleared only by a frame that sees through all of it (conservative_clearing).
 // Ray casting per voxel instead of per pixel is what makes a 640×480 frame cheap.
 #include "glassnav/error.hpp"
 #include "glassnav/map/volumetric_map.hpp"
@@ -192,8 +193,71 @@ void settleInnerNodes(octomap::OcTree& tree, octomap::OcTreeNode* node, unsigned
   if (!tree.pruneNode(node)) node->updateOccupancyChildren();
 }
 
+// Whether a depth frame sees through the whole of a voxel: the voxel lies in front of the camera
+// inside the image, and every reading used over its image footprint (the box of its projected corners)
+// clears space beyond the voxel's far corner. The voxels a frame's discretised rays pass include voxels
+// they only graze (a ray to a far voxel's centre crosses the corner of a voxel that a surface fills in
+// part). A voxel the map holds occupied is cleared only when this holds, so a surface seen at a grazing
+// angle is not carved away from the side; every other voxel a ray passes is cleared as OctoMap does.
+struct SeeThrough {
+  const DepthImageView& depth;
+  const PinholeIntrinsics& k;
+  Eigen::Matrix3d R_camera_world;
+  Eigen::Vector3d origin;
+  const VolumetricMapConfig& c;
+  long stride;       // row stride of the depth image [elements]
+  double inv_scale;  // [m/unit]
+
+  bool operator()(const octomap::OcTree& tree, std::uint64_t packed) const {
+    const octomap::point3d centre = tree.keyToCoord(unpackKey(packed));
+    const double half = 0.5 * tree.getResolution();
+    double u_lo = kNoLimit, u_hi = -kNoLimit, v_lo = kNoLimit, v_hi = -kNoLimit, z_far = 0;
+    for (int i = 0; i < 8; ++i) {
+      const Eigen::Vector3d corner(centre.x() + ((i & 1) ? half : -half),
+                                   centre.y() + ((i & 2) ? half : -half),
+                                   centre.z() + ((i & 4) ? half : -half));
+      const Eigen::Vector3d p = R_camera_world * (corner - origin);
+      if (!(p.z() > c.min_range)) return false;  // reaches behind the camera or inside the unread range
+      const double u = k.fx * p.x() / p.z() + k.cx, v = k.fy * p.y() / p.z() + k.cy;
+      u_lo = std::min(u_lo, u), u_hi = std::max(u_hi, u), v_lo = std::min(v_lo, v), v_hi = std::max(v_hi, v);
+      z_far = std::max(z_far, p.z());
+    }
+    if (u_lo < 0 || v_lo < 0 || u_hi > depth.width - 1 || v_hi > depth.height - 1) return false;
+    const int step = c.pixel_stride;
+    const int u0 = static_cast<int>(std::ceil(u_lo / step)) * step;
+    const int v0 = static_cast<int>(std::ceil(v_lo / step)) * step;
+    int read = 0;
+    for (int v = v0; v <= v_hi; v += step) {
+      const double ry = (v - k.cy) / k.fy;
+      for (int u = u0; u <= u_hi; u += step) {
+        const long i = static_cast<long>(v) * stride + u;
+        const double z = depth.data16 ? depth.data16[i] * inv_scale : static_cast<double>(depth.data32f[i]);
+        if (!(std::isfinite(z) && z > 0)) return false;  // nothing read there: not seen through
+        const double rx = (u - k.cx) / k.fx;
+        const double per_z = std::sqrt(rx * rx + ry * ry + 1.0);  // range per metre of depth
+        double reach = std::min(z * per_z, c.max_range);
+        if (z * per_z < c.min_range) return false;
+        if (depth.clear_limit) {
+          const double limit = depth.clear_limit[static_cast<long>(v) * depth.width + u];
+          if (!std::isnan(limit)) reach = std::min(reach, limit);
+        }
+        if (!(reach / per_z > z_far)) return false;
+        ++read;
+      }
+    }
+    return read > 0;
+  }
+};
+
+// The octree's own occupancy of a voxel in Impl::occupied (which also holds the confirmed-glass layer).
+bool treeOccupied(const VolumetricMap::Impl& m, std::uint64_t packed) {
+  if (!m.glass.contains(packed)) return true;
+  const octomap::OcTreeNode* node = m.tree.search(unpackKey(packed));
+  return node != nullptr && m.tree.isNodeOccupied(node);
+}
+
 void integrate(VolumetricMap::Impl& m, const VolumetricMapConfig& c, const Eigen::Vector3d& origin,
-               InsertStats& st) {
+               InsertStats& st, const SeeThrough* see_through = nullptr) {
   const octomap::point3d o = toOcto(origin);
   octomap::OcTreeKey key_origin;
   if (!m.tree.coordToKeyChecked(o, key_origin)) return;  // checked by the callers already
@@ -214,9 +278,16 @@ void integrate(VolumetricMap::Impl& m, const VolumetricMapConfig& c, const Eigen
   m.updated.clear();
   m.ancestors.clear();
   m.free_cells.forEachFree([&](std::uint64_t f) {
-    ++st.free_voxels;
     const SaturationFlags::State was = m.saturation.get(f);
-    if (was == SaturationFlags::Free) return;
+    if (was == SaturationFlags::Free) {
+      ++st.free_voxels;
+      return;
+    }
+    if (see_through && m.occupied.contains(f) && treeOccupied(m, f) && !(*see_through)(m.tree, f)) {
+      ++st.kept_occupied;
+      return;
+    }
+    ++st.free_voxels;
     const octomap::OcTreeNode* node = m.tree.updateLeafLazily(unpackKey(f), false, m.ancestors);
     m.updated.push_back(mortonCode(f));
     const bool saturated = node != nullptr && node->getLogOdds() <= clamp_min;
@@ -309,7 +380,12 @@ InsertStats VolumetricMap::insertDepth(const DepthImageView& depth, const Pinhol
       classify(m, config_, origin, r * p_cam + origin, p_cam.norm(), std::isnan(limit) ? kNoLimit : limit, st);
     }
   }
-  integrate(m, config_, origin, st);
+  if (config_.conservative_clearing) {
+    const SeeThrough see{depth, intrinsics, r.transpose(), origin, config_, stride, inv_scale};
+    integrate(m, config_, origin, st, &see);
+  } else {
+    integrate(m, config_, origin, st);
+  }
   return st;
 }
 

@@ -617,3 +617,60 @@ TEST_CASE("VolumetricMap: the change journal stays bounded and answers changed f
   CHECK(map.changeStamp() > s1);
   CHECK_FALSE(map.changedSince(s1, far));
 }
+
+namespace {
+
+// The share of voxel [c − res/2, c + res/2]³ inside box `b`.
+double shareInside(const Eigen::Vector3d& c, double res, const Box& b) {
+  double share = 1.0;
+  for (int a = 0; a < 3; ++a)
+    share *= std::max(0.0, std::min(c[a] + res / 2, b.max[a]) - std::max(c[a] - res / 2, b.min[a])) / res;
+  return share;
+}
+
+// Voxels at least half inside a solid box that the map holds free, after a head-on frame of a duct whose
+// face is 1.3 cm into a voxel layer, then frames that look along that face from beside it (rays to far
+// voxels' centres cross the layer), from seeded poses.
+long grazedSolidVoxelsFreed(bool conservative, std::uint64_t seed) {
+  const Box duct{{3.013, -0.6, 0.513}, {3.6, 0.6, 0.887}};
+  const Box far_wall{{-2, 6.0, -4}, {9, 6.2, 4}};
+  const Box back_wall{{-2, -6.2, -4}, {9, -6.0, 4}};
+  const std::vector<Box> scene{duct, far_wall, back_wall, kWall};
+  VolumetricMapConfig c;
+  c.max_range = 12.0;
+  c.conservative_clearing = conservative;
+  VolumetricMap map(c);
+  const PinholeIntrinsics k = smallCamera();
+  const Eigen::Isometry3d head_on = cameraPose({0.5, 0.0, 0.7}, 0.0);
+  map.insertDepth(renderDepth(scene, k, head_on), 1000.0, k, head_on);
+  std::vector<Eigen::Vector3d> solid;  // at least half inside the duct and occupied after the head-on frames
+  for (double vx = 3.05; vx < 3.6; vx += 0.1)
+    for (double vy = -0.55; vy < 0.6; vy += 0.1)
+      for (double vz = 0.55; vz < 0.9; vz += 0.1) {
+        const Eigen::Vector3d v(vx, vy, vz);
+        if (shareInside(v, c.resolution, duct) >= 0.5 && map.state(v) == VoxelState::Occupied) solid.push_back(v);
+      }
+  REQUIRE(solid.size() >= 20);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> x(2.95, 3.01), y(-3.5, -1.5), z(0.55, 0.85), yaw(-0.08, 0.08);
+  for (int i = 0; i < 16; ++i) {
+    const Eigen::Isometry3d grazing = cameraPose({x(rng), y(rng), z(rng)}, M_PI / 2 + yaw(rng));
+    map.insertDepth(renderDepth(scene, k, grazing), 1000.0, k, grazing);
+  }
+  long freed = 0;
+  for (const Eigen::Vector3d& v : solid) freed += map.state(v) == VoxelState::Free;
+  return freed;
+}
+
+}  // namespace
+
+TEST_CASE("VolumetricMap: a solid surface seen edge-on keeps the voxels it fills in part occupied") {
+  long control = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    CAPTURE(seed);
+    CHECK(grazedSolidVoxelsFreed(true, seed) == 0);
+    control += grazedSolidVoxelsFreed(false, seed);
+  }
+  // OctoMap's rule carves the duct's face layer away from the side: what the rule above prevents.
+  CHECK(control > 0);
+}

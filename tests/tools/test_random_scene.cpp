@@ -91,12 +91,14 @@ TEST_CASE("segmentCrossesPane and RandomSceneConfig::validate", "[soak]") {
 
 namespace {
 
-RunResult runPaper(std::uint64_t seed, bool committed_safe = NavigatorConfig{}.safety.enabled) {
+RunResult runPaper(std::uint64_t seed, bool committed_safe = NavigatorConfig{}.safety.enabled,
+                   bool conservative_clearing = VolumetricMapConfig{}.conservative_clearing) {
   SimulatorConfig c;
   c.method = SimMethod::Proposed;
   c.policy = TouchPolicy::Paper;
   c.seed = seed;
   c.navigator.safety.enabled = committed_safe;
+  c.navigator.volumetric.conservative_clearing = conservative_clearing;
   return Simulator(randomScene(seed), c).run();
 }
 
@@ -128,8 +130,10 @@ TEST_CASE("soak seed 164: an opening judged unreachable from a partial view is j
 TEST_CASE("soak seed 175: braked to rest within the map's clearance, the vehicle steps out", "[soak]") {
   // A doorway post seen late: without the committed-safe rule the vehicle stops 0.32 m from it, inside
   // the map's 0.35 m clearance but clear of its own 0.25 m sphere; without the step out no plan could
-  // start there. (With the rule it slows before the post instead and never needs the step out.)
-  const RunResult r = runPaper(175, false);
+  // start there. (With the rule it slows before the post instead and never needs the step out.) That
+  // history was recorded with OctoMap's carving, which grazing rays thin the post's voxels with; the map's
+  // conservative clearing keeps them, and this run then does not come to rest there.
+  const RunResult r = runPaper(175, false, false);
   CHECK(r.reached_all);
   CHECK(r.collisions == 0);
   CHECK(logSays(r, "stepping out"));

@@ -36,6 +36,11 @@ struct VolumetricMapConfig {
   double clamp_min = 0.12;           ///< OctoMap lower clamping probability [-]
   double clamp_max = 0.97;           ///< OctoMap upper clamping probability [-]
   double occupancy_threshold = 0.5;  ///< occupied above this probability [-]
+  /// insertDepth clears a voxel it holds occupied only where the frame sees through the voxel's whole
+  /// extent (every reading over its image footprint ends beyond it), not where a ray grazes one of its
+  /// corners: a surface that fills part of a voxel keeps it occupied. false: OctoMap's rule (any ray
+  /// through the voxel clears it). insertPointCloud always uses OctoMap's rule (no image) [-].
+  bool conservative_clearing = true;
   AxisAlignedBox bounds;  ///< scene bounds for planning; outside is not free (default unbounded) [m]
 
   /// Throws glassnav::Error naming the field and value that is out of range.
@@ -84,6 +89,9 @@ struct InsertStats {
   long hit_voxels = 0;       ///< distinct voxels updated as occupied [-]
   long free_voxels = 0;      ///< distinct voxels updated as free [-]
   long changed_voxels = 0;   ///< voxels whose (depth or glass) occupancy flipped [-]
+  /// Occupied voxels rays passed but the frame did not see through (conservative_clearing): left as
+  /// they were, not counted in free_voxels [-].
+  long kept_occupied = 0;
 };
 
 /// OctoMap occupancy + confirmed-glass layer + inflated collision cache.
