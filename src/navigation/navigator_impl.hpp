@@ -225,7 +225,8 @@ struct Navigator::Impl {
   /// back the camera would still need to be (≤ 0: in view).
   struct Vantage {
     std::optional<MinSnapTrajectory> move;
-    double moved = 0.0;
+    double moved = 0.0;  // horizontally [m]
+    double drop = 0.0;   // down [m]
     double gap = std::numeric_limits<double>::infinity();
     Eigen::Vector3d to = Eigen::Vector3d::Zero();
     double heading = 0.0;

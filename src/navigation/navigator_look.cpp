@@ -41,10 +41,19 @@ Navigator::Impl::Vantage Navigator::Impl::findVantage(const VehicleState& state,
   Vantage best;
   best.to = state.position;
   best.heading = state.yaw;
-  for (const double turn : {0.0, M_PI / 4, -M_PI / 4, M_PI / 2, -M_PI / 2, 3 * M_PI / 4, -3 * M_PI / 4}) {
+  // Crept up under unobserved space (stopping short of it each time), the body's sphere reaches into it
+  // on any level move: for a look point above, lines a step and down to a body radius lower are tried.
+  std::vector<double> drops{0.0};
+  if (look.z() > state.position.z())
+    for (double drop = step; drop < config.planning.vehicle_radius + step - 1e-9; drop += step)
+      drops.push_back(drop);
+  std::vector<std::pair<double, double>> lines;  // (turn off the away heading [rad], drop [m])
+  for (const double turn : {0.0, M_PI / 4, -M_PI / 4, M_PI / 2, -M_PI / 2, 3 * M_PI / 4, -3 * M_PI / 4})
+    for (const double drop : drops) lines.emplace_back(turn, drop);
+  for (const auto& [turn, drop] : lines) {
     const Eigen::Vector3d away(std::cos(away_heading + turn), std::sin(away_heading + turn), 0.0);
     for (double s = step; s <= back + 1e-9; s += step) {
-      const Eigen::Vector3d to = state.position + s * away;
+      const Eigen::Vector3d to = state.position + s * away - Eigen::Vector3d(0.0, 0.0, drop);
       // Nearer than min_back counts as not far enough back by what is missing.
       const double gap = std::max(backNeeded(look, to, view, res), min_back - s);
       if (gap >= best.gap) continue;
@@ -54,7 +63,7 @@ Navigator::Impl::Vantage Navigator::Impl::findVantage(const VehicleState& state,
       std::optional<MinSnapTrajectory> m = straightMove(state, to, face, config.planning);
       if (!m) continue;
       if (!safety.check(*m, 0.0, m->duration(), surfaces).safe) break;
-      best = {std::move(m), s, gap, to, face};
+      best = {std::move(m), s, drop, gap, to, face};
       if (gap <= 0) break;  // in view from here: the nearest such point on this line
     }
     if (best.gap <= 0) break;
@@ -107,14 +116,15 @@ bool Navigator::Impl::lookBack(double t, const VehicleState& state, const Eigen:
       if ((*it - state.position).norm() < sc.trail_min_move) continue;
       std::optional<MinSnapTrajectory> m = straightMove(state, *it, state.yaw, config.planning);
       if (!m || !safety.check(*m, 0.0, m->duration(), surfaces).safe) continue;
-      best = {std::move(m), (*it - state.position).norm(), best.gap, *it, state.yaw};
+      best = {std::move(m), (*it - state.position).norm(), 0.0, best.gap, *it, state.yaw};
     }
   }
   if (!best.move) return false;
   ++stats.look_backs;
   setTrajectory(std::move(*best.move), t, NavigatorMode::Following,
-                detail::concat(why, "; backing off ", best.moved, " m to look at the unobserved space at (",
-                               look.transpose(), ")"));
+                detail::concat(why, "; backing off ", best.moved,
+                               best.drop > 0 ? detail::concat(" m and ", best.drop, " m down") : std::string(" m"),
+                               " to look at the unobserved space at (", look.transpose(), ")"));
   backup = {flight.version(), flight.trajectory()->duration(), holdTrajectory(best.to, best.heading)};
   return true;
 }

@@ -143,6 +143,27 @@ TEST_CASE("soak seed 175: braked to rest within the map's clearance, the vehicle
   CHECK(safe.last_resort_stops == 0);
 }
 
+TEST_CASE("soak enclosure seed 5057: crept up under unobserved space, the vehicle backs off down and away",
+          "[soak]") {
+  // Issue 14's held-out soak (docs/RELIABILITY.md, stop 40): the approach to the first pane climbed
+  // from take-off and stopped, again and again, each time a little higher, until the body's sphere
+  // reached the unobserved space above the take-off point; every level move to look at it then reached
+  // into it too, and the vehicle went back and forth under it for the whole run (both goals lost).
+  RandomSceneConfig rc;
+  rc.family = SceneFamily::Enclosure;
+  SimulatorConfig c;
+  c.method = SimMethod::Proposed;
+  c.policy = TouchPolicy::Paper;
+  c.seed = 5057;
+  const RunResult r = Simulator(randomScene(5057, rc), c).run();
+  CHECK(r.reached_all);
+  CHECK(r.collisions == 0);
+  CHECK(r.impacts == 0);
+  bool down = false;
+  for (const ModeChange& m : r.log) down = down || m.reason.find(" m down to look at") != std::string::npos;
+  CHECK(down);
+}
+
 // ---- Scene families (issue 14) ----
 
 namespace {
