@@ -28,13 +28,13 @@ void detectPartial(Navigator& nav, double y0, double y1) {
   nav.addDetections({partial});
 }
 
-// A navigator with the corridor's test config as `adjust` leaves it, one step into the flight toward
-// kTouchGoal.
+// The corridor's test config as `adjust` leaves it.
 NavigatorConfig corridorConfig(const std::function<void(NavigatorConfig&)>& adjust) {
   NavigatorConfig c = testConfig(kCorridor);
   adjust(c);
   return c;
 }
+// A navigator with corridorConfig(adjust), one step into the flight toward kTouchGoal.
 struct CorridorStart {
   explicit CorridorStart(const std::function<void(NavigatorConfig&)>& adjust)
       : nav(testIntrinsics(), corridorConfig(adjust)), f(nav, kTouchStart) {
@@ -214,8 +214,9 @@ TEST_CASE("a contact outside a touch: the pane is glass up to its frame beyond t
   const Eigen::Vector3d tip = T_world_body * nav.config().contact.tips[0];
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ(), side = T_world_body.rotation().col(1);
   VolumetricMap& map = nav.volumetricMap();
-  map.insertPointCloud(boxSurfacePoints(tip + Eigen::Vector3d(-0.05, -1.0, 0.8), tip + Eigen::Vector3d(0.05, 1.0, 0.9)),
-                       tip + Eigen::Vector3d(-0.6, 0.0, 0.85));
+  map.insertPointCloud(
+      boxSurfacePoints(tip + Eigen::Vector3d(-0.05, -1.0, 0.8), tip + Eigen::Vector3d(0.05, 1.0, 0.9)),
+      tip + Eigen::Vector3d(-0.6, 0.0, 0.85));
   REQUIRE(map.state(tip + 0.72 * up) != VoxelState::Occupied);
   nav.addContactEvent(event(ContactEventType::Contact, start.f.t), T_world_body);
   start.f.once();
