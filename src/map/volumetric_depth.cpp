@@ -193,59 +193,76 @@ void settleInnerNodes(octomap::OcTree& tree, octomap::OcTreeNode* node, unsigned
   if (!tree.pruneNode(node)) node->updateOccupancyChildren();
 }
 
-// Whether a depth frame sees through the whole of a voxel: the voxel lies in front of the camera
-// inside the image, and every reading used over its image footprint (the box of its projected corners)
-// clears space beyond the voxel's far corner. The voxels a frame's discretised rays pass include voxels
-// they only graze (a ray to a far voxel's centre crosses the corner of a voxel that a surface fills in
-// part). A voxel the map holds occupied is cleared only when this holds, so a surface seen at a grazing
-// angle is not carved away from the side; every other voxel a ray passes is cleared as OctoMap does.
+// Whether a depth frame sees through a voxel: the voxel lies in front of the camera and inside the
+// image, at least one reading used crosses it, and every reading whose pixel ray crosses it ends no
+// nearer than half a voxel before that ray leaves it. A reading that ends inside the voxel makes it a hit
+// voxel, never cleared in the same frame, so what this refuses is a pixel ray that a nearer surface stops
+// before the voxel or a clear limit stops in its near half (the voxel is not in view along it). The voxels a frame's discretised rays pass include voxels they only graze (a ray to
+// a far voxel's centre crosses the corner of a voxel that a surface fills in part, where the pixel rays
+// through that voxel end on the surface); a voxel the map holds occupied is cleared only when this holds,
+// so a surface seen at a grazing angle is not carved away from the side; every other voxel a ray passes
+// is cleared as OctoMap does.
 struct SeeThrough {
   const DepthImageView& depth;
   const PinholeIntrinsics& k;
-  Eigen::Matrix3d R_camera_world;
+  Eigen::Matrix3d R_world_camera;
   Eigen::Vector3d origin;
   const VolumetricMapConfig& c;
   long stride;       // row stride of the depth image [elements]
   double inv_scale;  // [m/unit]
 
   bool operator()(const octomap::OcTree& tree, std::uint64_t packed) const {
-    const octomap::point3d centre = tree.keyToCoord(unpackKey(packed));
+    const octomap::point3d w = tree.keyToCoord(unpackKey(packed));
     const double half = 0.5 * tree.getResolution();
-    double u_lo = kNoLimit, u_hi = -kNoLimit, v_lo = kNoLimit, v_hi = -kNoLimit, z_far = 0;
+    // The voxel's box relative to the camera centre.
+    const Eigen::Vector3d lo = Eigen::Vector3d(w.x(), w.y(), w.z()) - origin - Eigen::Vector3d::Constant(half);
+    const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(2 * half);
+    const Eigen::Matrix3d R_camera_world = R_world_camera.transpose();
+    double u_lo = kNoLimit, u_hi = -kNoLimit, v_lo = kNoLimit, v_hi = -kNoLimit;
     for (int i = 0; i < 8; ++i) {
-      const Eigen::Vector3d corner(centre.x() + ((i & 1) ? half : -half),
-                                   centre.y() + ((i & 2) ? half : -half),
-                                   centre.z() + ((i & 4) ? half : -half));
-      const Eigen::Vector3d p = R_camera_world * (corner - origin);
+      const Eigen::Vector3d corner((i & 1) ? hi.x() : lo.x(), (i & 2) ? hi.y() : lo.y(),
+                                   (i & 4) ? hi.z() : lo.z());
+      const Eigen::Vector3d p = R_camera_world * corner;
       if (!(p.z() > c.min_range)) return false;  // reaches behind the camera or inside the unread range
       const double u = k.fx * p.x() / p.z() + k.cx, v = k.fy * p.y() / p.z() + k.cy;
       u_lo = std::min(u_lo, u), u_hi = std::max(u_hi, u), v_lo = std::min(v_lo, v), v_hi = std::max(v_hi, v);
-      z_far = std::max(z_far, p.z());
     }
     if (u_lo < 0 || v_lo < 0 || u_hi > depth.width - 1 || v_hi > depth.height - 1) return false;
     const int step = c.pixel_stride;
     const int u0 = static_cast<int>(std::ceil(u_lo / step)) * step;
     const int v0 = static_cast<int>(std::ceil(v_lo / step)) * step;
-    int read = 0;
+    int crossing = 0;
     for (int v = v0; v <= v_hi; v += step) {
       const double ry = (v - k.cy) / k.fy;
       for (int u = u0; u <= u_hi; u += step) {
+        const double rx = (u - k.cx) / k.fx;
+        // The pixel ray (unit camera depth per step) against the voxel's box: where it leaves it.
+        const Eigen::Vector3d d = R_world_camera * Eigen::Vector3d(rx, ry, 1.0);
+        double t_in = 0, t_out = kNoLimit;
+        for (int a = 0; a < 3; ++a) {
+          if (d[a] == 0) {
+            if (lo[a] > 0 || hi[a] < 0) t_out = -1;
+            continue;
+          }
+          const double t0 = lo[a] / d[a], t1 = hi[a] / d[a];
+          t_in = std::max(t_in, std::min(t0, t1)), t_out = std::min(t_out, std::max(t0, t1));
+        }
+        if (!(t_out > t_in)) continue;  // this pixel's ray misses the voxel
+        ++crossing;
         const long i = static_cast<long>(v) * stride + u;
         const double z = depth.data16 ? depth.data16[i] * inv_scale : static_cast<double>(depth.data32f[i]);
-        if (!(std::isfinite(z) && z > 0)) return false;  // nothing read there: not seen through
-        const double rx = (u - k.cx) / k.fx;
-        const double per_z = std::sqrt(rx * rx + ry * ry + 1.0);  // range per metre of depth
-        double reach = std::min(z * per_z, c.max_range);
+        if (!(std::isfinite(z) && z > 0)) return false;  // nothing read along it: not seen through
+        const double per_z = d.norm();                    // range per metre of depth
         if (z * per_z < c.min_range) return false;
+        double reach = std::min(z * per_z, c.max_range);
         if (depth.clear_limit) {
           const double limit = depth.clear_limit[static_cast<long>(v) * depth.width + u];
           if (!std::isnan(limit)) reach = std::min(reach, limit);
         }
-        if (!(reach / per_z > z_far)) return false;
-        ++read;
+        if (reach < (t_out * per_z) - half) return false;
       }
     }
-    return read > 0;
+    return crossing > 0;
   }
 };
 
@@ -381,7 +398,7 @@ InsertStats VolumetricMap::insertDepth(const DepthImageView& depth, const Pinhol
     }
   }
   if (config_.conservative_clearing) {
-    const SeeThrough see{depth, intrinsics, r.transpose(), origin, config_, stride, inv_scale};
+    const SeeThrough see{depth, intrinsics, r, origin, config_, stride, inv_scale};
     integrate(m, config_, origin, st, &see);
   } else {
     integrate(m, config_, origin, st);

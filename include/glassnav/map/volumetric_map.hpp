@@ -36,10 +36,10 @@ struct VolumetricMapConfig {
   double clamp_min = 0.12;           ///< OctoMap lower clamping probability [-]
   double clamp_max = 0.97;           ///< OctoMap upper clamping probability [-]
   double occupancy_threshold = 0.5;  ///< occupied above this probability [-]
-  /// insertDepth clears a voxel it holds occupied only where the frame sees through the voxel's whole
-  /// extent (every reading over its image footprint ends beyond it), not where a ray grazes one of its
-  /// corners: a surface that fills part of a voxel keeps it occupied. false: OctoMap's rule (any ray
-  /// through the voxel clears it). insertPointCloud always uses OctoMap's rule (no image) [-].
+  /// insertDepth clears a voxel it holds occupied only where the frame sees through it (every pixel ray
+  /// that crosses it reads on to within half a voxel of where it leaves it), not where a discretised ray
+  /// grazes one of its corners: a surface that fills part of a voxel keeps it occupied. false: OctoMap's
+  /// rule (any ray through the voxel clears it). insertPointCloud always uses OctoMap's rule (no image) [-].
   bool conservative_clearing = true;
   AxisAlignedBox bounds;  ///< scene bounds for planning; outside is not free (default unbounded) [m]
 
