@@ -195,13 +195,14 @@ void settleInnerNodes(octomap::OcTree& tree, octomap::OcTreeNode* node, unsigned
 
 // Whether a depth frame sees through a voxel: the voxel lies in front of the camera and inside the
 // image, at least one reading used crosses it, and every reading whose pixel ray crosses it ends no
-// nearer than half a voxel before that ray leaves it. A reading that ends inside the voxel makes it a hit
-// voxel, never cleared in the same frame, so what this refuses is a pixel ray that a nearer surface stops
-// before the voxel or a clear limit stops in its near half (the voxel is not in view along it). The voxels a frame's discretised rays pass include voxels they only graze (a ray to
-// a far voxel's centre crosses the corner of a voxel that a surface fills in part, where the pixel rays
-// through that voxel end on the surface); a voxel the map holds occupied is cleared only when this holds,
-// so a surface seen at a grazing angle is not carved away from the side; every other voxel a ray passes
-// is cleared as OctoMap does.
+// nearer than half a voxel before that ray leaves it. A reading that ends inside the voxel makes it a
+// hit voxel, never cleared in the same frame, so what this refuses is a pixel ray that a nearer surface
+// stops before the voxel, or a clear limit in its near half (the voxel is not in view along it). The
+// voxels a frame's discretised rays pass include voxels they only graze (a ray to a far voxel's centre
+// crosses the corner of a voxel that a surface fills in part, where the pixel rays through that voxel end
+// on the surface); a voxel the map holds occupied is cleared only when this holds, so a surface seen at a
+// grazing angle is not carved away from the side. Every other voxel a ray passes is cleared as OctoMap
+// does.
 struct SeeThrough {
   const DepthImageView& depth;
   const PinholeIntrinsics& k;
@@ -215,7 +216,8 @@ struct SeeThrough {
     const octomap::point3d w = tree.keyToCoord(unpackKey(packed));
     const double half = 0.5 * tree.getResolution();
     // The voxel's box relative to the camera centre.
-    const Eigen::Vector3d lo = Eigen::Vector3d(w.x(), w.y(), w.z()) - origin - Eigen::Vector3d::Constant(half);
+    const Eigen::Vector3d lo =
+        Eigen::Vector3d(w.x(), w.y(), w.z()) - origin - Eigen::Vector3d::Constant(half);
     const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(2 * half);
     const Eigen::Matrix3d R_camera_world = R_world_camera.transpose();
     double u_lo = kNoLimit, u_hi = -kNoLimit, v_lo = kNoLimit, v_hi = -kNoLimit;
