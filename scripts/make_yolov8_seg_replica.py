@@ -140,6 +140,11 @@ def emit_head(g, feats, p, nc, n_anchor, variant="ok"):
                                       g.const(np.array([1, NM, -1], np.int64), "shape")]))
     mc = g.op("Concat", coefs, axis=2)
     x_cat = g.op("Concat", levels, axis=2)
+    if variant == "uneven-split":  # an identity through Split-18's num_outputs into unequal parts (33 + 32)
+        c = no - no // 2
+        parts = g.op("Split", [x_cat], 2, axis=1, num_outputs=2) if g.opset >= 18 else \
+            g.op("Split", [x_cat, g.const(np.array([c, no - c], np.int64), "split")], 2, axis=1)
+        x_cat = g.op("Concat", list(parts), axis=1)
     box, cls = g.split(x_cat, [4 * REG_MAX, nc], 1)
     # DFL
     d = g.op("Reshape", [box, g.const(np.array([1, 4, REG_MAX, n_anchor], np.int64), "shape")])
@@ -229,8 +234,11 @@ def main():
     parser.add_argument("--opsets", default="12,17", help="comma-separated opsets in [12, 19]")
     parser.add_argument("--nc", type=int, required=True, help="number of classes (1..1000)")
     parser.add_argument("--seed", type=int, default=1)
-    parser.add_argument("--variant", choices=["ok", "no-sigmoid", "computed-broadcast"], default="ok",
-                        help="ok: the export; others: broken graphs for the loader's error tests (model only)")
+    parser.add_argument("--variant", default="ok",
+                        choices=["ok", "no-sigmoid", "computed-broadcast", "uneven-split"],
+                        help="ok: the export; uneven-split: ok with an identity Split-18 into unequal parts on "
+                             "the head (model only, ok's weights); others: broken graphs for the loader's error "
+                             "tests (model only)")
     args = parser.parse_args()
     if not 1 <= args.nc <= 1000:
         raise SystemExit(f"--nc must be in [1, 1000] (got {args.nc})")
@@ -239,7 +247,8 @@ def main():
         raise SystemExit(f"--opsets must lie in [12, 19] (got {args.opsets})")
     os.makedirs(args.out_dir, exist_ok=True)
     base = os.path.join(args.out_dir, args.name)
-    params = ref.make_params(args.nc, args.seed, calibrate=args.variant == "ok")
+    # uneven-split computes what ok does, so it keeps ok's calibrated weights and expected outputs
+    params = ref.make_params(args.nc, args.seed, calibrate=args.variant in ("ok", "uneven-split"))
     for opset in opsets:
         onnx.save(build(params, args.nc, opset, args.variant), f"{base}_op{opset}.onnx")
     if args.variant != "ok":

@@ -119,6 +119,9 @@ struct Graph {
   std::string file;
   std::map<std::string, Shape> shapes;
   std::map<std::string, const onnx::TensorProto*> constants;
+  bool uneven_split = false;  // a Split-18 num_outputs rewritten: its outputs' shapes are to be inferred
+  bool defer_unknown = false;  // a sized Split whose input shape is unknown waits for the next pass
+  bool deferred = false;
 
   std::string where(const onnx::NodeProto& n) const {
     return detail::concat("node '", n.name(), "' (op ", n.op_type(), ") of '", file, "'");
@@ -169,7 +172,8 @@ void fixInput(Graph& g, int width, int height) {
   }
 }
 
-// One Slice per part of a Split with sizes; OpenCV 4.6 would split into equal parts instead.
+// One Slice per part of a Split with sizes, or with an uneven num_outputs; OpenCV 4.6 would split into equal
+// parts instead, or refuse.
 std::vector<onnx::NodeProto> splitToSlices(Graph& g, const onnx::NodeProto& n) {
   std::vector<double> sizes;
   std::int64_t axis = 0;
@@ -183,8 +187,29 @@ std::vector<onnx::NodeProto> splitToSlices(Graph& g, const onnx::NodeProto& n) {
       fail("YoloSegSegmenter: ", g.where(n), " has split sizes that are not a constant");
     sizes = values(*it->second, g.where(n));
   }
-  if (sizes.empty()) return {};  // equal parts: OpenCV runs it as written
   const Shape in = g.shape(n.input(0));
+  if (sizes.empty()) {
+    // Split-18's num_outputs: the last part is smaller when the axis does not divide evenly, which OpenCV
+    // 4.6 refuses; equal parts it runs as written.
+    const std::int64_t a = axis < 0 ? axis + static_cast<std::int64_t>(in.size()) : axis;
+    if (a < 0 || a >= static_cast<std::int64_t>(in.size()) || in[static_cast<size_t>(a)] < 0) {
+      g.deferred = g.deferred || g.defer_unknown;
+      return {};
+    }
+    const std::int64_t dim = in[static_cast<size_t>(a)], parts = n.output_size();
+    if (parts <= 1 || dim % parts == 0) return {};
+    const std::int64_t chunk = (dim + parts - 1) / parts, last = dim - chunk * (parts - 1);
+    if (last <= 0)
+      fail("YoloSegSegmenter: ", g.where(n), " splits ", dim, " channels into ", parts,
+           " parts of ", chunk, ", which leaves its last part empty");
+    sizes.assign(static_cast<size_t>(parts - 1), static_cast<double>(chunk));
+    sizes.push_back(static_cast<double>(last));
+    g.uneven_split = true;
+  }
+  if (in.empty() && g.defer_unknown) {
+    g.deferred = true;
+    return {};
+  }
   if (in.empty()) fail("YoloSegSegmenter: ", g.where(n), ": the shape of its input is unknown");
   if (axis < 0) axis += static_cast<std::int64_t>(in.size());
   if (axis < 0 || axis >= static_cast<std::int64_t>(in.size()) ||
@@ -265,6 +290,15 @@ void exposeRawHead(Graph& g, const OnnxRewrite& r) {
   for (auto d : g.shape(r.raw_head)) t->mutable_shape()->add_dim()->set_dim_value(d);
 }
 
+void inferShapes(Graph& g) {
+  try {
+    onnx::shape_inference::InferShapes(g.model);
+  } catch (const std::exception& e) {
+    fail("YoloSegSegmenter: ONNX shape inference failed on '", g.file, "': ", e.what());
+  }
+  g.index();
+}
+
 }  // namespace
 
 OnnxRewrite rewriteForOpenCv(const std::filesystem::path& file, int width, int height) {
@@ -277,26 +311,34 @@ OnnxRewrite rewriteForOpenCv(const std::filesystem::path& file, int width, int h
     fail("YoloSegSegmenter: cannot read ONNX model '", g.file, "': not an ONNX ModelProto");
   g.index();
   fixInput(g, width, height);
-  try {
-    onnx::shape_inference::InferShapes(g.model);
-  } catch (const std::exception& e) {
-    fail("YoloSegSegmenter: ONNX shape inference failed on '", g.file, "': ", e.what());
-  }
-  g.index();
+  inferShapes(g);
   OnnxRewrite r;
-  google::protobuf::RepeatedPtrField<onnx::NodeProto> nodes;
-  for (const auto& n : g.model.graph().node()) {
-    std::vector<onnx::NodeProto> slices =
-        n.op_type() == "Split" ? splitToSlices(g, n) : std::vector<onnx::NodeProto>{};
-    if (slices.empty()) {
-      *nodes.Add() = n;
+  // An uneven Split's outputs have no inferred shape (its schema in libonnx 1.12 asks for equal parts), and
+  // nor has what follows it: Splits below one wait for the next pass, after shapes are inferred again.
+  for (bool last = false;;) {
+    g.uneven_split = g.deferred = false;
+    g.defer_unknown = !last;
+    google::protobuf::RepeatedPtrField<onnx::NodeProto> nodes;
+    for (const auto& n : g.model.graph().node()) {
+      std::vector<onnx::NodeProto> slices =
+          n.op_type() == "Split" ? splitToSlices(g, n) : std::vector<onnx::NodeProto>{};
+      if (slices.empty()) {
+        *nodes.Add() = n;
+        continue;
+      }
+      ++r.splits_to_slices;
+      for (auto& s : slices) *nodes.Add() = std::move(s);
+    }
+    g.model.mutable_graph()->mutable_node()->Swap(&nodes);
+    if (g.uneven_split) {
+      g.model.mutable_graph()->clear_value_info();
+      inferShapes(g);
       continue;
     }
-    ++r.splits_to_slices;
-    for (auto& s : slices) *nodes.Add() = std::move(s);
+    g.index();  // Constant nodes were copied: point at the copies
+    if (!g.deferred || last) break;
+    last = true;  // no uneven Split left to explain an unknown shape: the next pass names the node
   }
-  g.model.mutable_graph()->mutable_node()->Swap(&nodes);
-  g.index();  // Constant nodes were copied: point at the copies
   for (auto& n : *g.model.mutable_graph()->mutable_node())
     if (n.op_type() == "Add" || n.op_type() == "Sub" || n.op_type() == "Mul" || n.op_type() == "Div")
       r.constants_expanded += expandBroadcasts(g, n);

@@ -62,7 +62,8 @@ endif()
 # YOLOv8n-seg replicas (scripts/make_yolov8_seg_replica.py): the Ultralytics export op for op at 640x640
 # with seeded weights, at opsets 12, 17, 18 and 19, and its numpy forward pass's outputs (~25 s and ~26 MB per
 # class count, generated at build time, never committed). GLASSNAV_YOLO_REPLICAS lists the class counts;
-# scripts/test's sanitized build asks for 1 only. Two broken variants test the loader's errors.
+# scripts/test's sanitized build asks for 1 only. Two broken variants test the loader's errors, a third its
+# rewrite of an uneven Split-18.
 set(GLASSNAV_YOLO_REPLICAS "1;80" CACHE STRING "Class counts of the YOLOv8n-seg replicas for the perception tests")
 if(GLASSNAV_PYTHON3 AND NOT onnx_missing AND GLASSNAV_YOLO_REPLICAS)
   set(script ${PROJECT_SOURCE_DIR}/scripts/make_yolov8_seg_replica.py)
@@ -86,6 +87,13 @@ if(GLASSNAV_PYTHON3 AND NOT onnx_missing AND GLASSNAV_YOLO_REPLICAS)
       COMMENT "Generating broken YOLOv8n-seg replica ${name}" VERBATIM)
     list(APPEND replicas ${dir}/${name}_op17.onnx)
   endforeach()
+  # An identity through Split-18's num_outputs into unequal parts, which OpenCV 4.6 refuses as written.
+  add_custom_command(OUTPUT ${dir}/yolov8n_seg_uneven_split_op18.onnx
+    COMMAND ${GLASSNAV_PYTHON3} ${script} ${dir} yolov8n_seg_uneven_split --opsets 18 --nc 1
+            --variant uneven-split
+    DEPENDS ${script} ${PROJECT_SOURCE_DIR}/scripts/yolo_replica_numpy.py
+    COMMENT "Generating YOLOv8n-seg replica yolov8n_seg_uneven_split" VERBATIM)
+  list(APPEND replicas ${dir}/yolov8n_seg_uneven_split_op18.onnx)
   add_custom_target(perception_yolo_replicas DEPENDS ${replicas})
   add_dependencies(test_perception perception_yolo_replicas)
   string(REPLACE ";" "," list "${GLASSNAV_YOLO_REPLICAS}")

@@ -124,6 +124,40 @@ TEST_CASE("YOLOv8n-seg replicas: every opset and class count equals the numpy fo
   }
 }
 
+TEST_CASE("YOLOv8n-seg replicas: a Split-18 into unequal parts runs as its ONNX meaning") {
+  // num_outputs = 2 on the head's 65 channels: ONNX's parts are 33 and 32, OpenCV 4.6 asks for equal ones.
+  YoloSegConfig cfg;
+  cfg.num_classes = 1;
+  YoloSegSegmenter seg(kDir / "yolov8n_seg_uneven_split_op18.onnx", cfg);
+  const YoloSegModelInfo& info = seg.modelInfo();
+  CHECK(info.splits_to_slices == 2);  // the uneven identity and the head's [64, 1]
+  CHECK(info.constants_expanded == 1);
+  CHECK(info.head_checked);
+  // Same weights as the 1-class replica, so the same output0 as its numpy pass and its opset-18 model.
+  if (!std::filesystem::exists(kDir / "yolov8n_seg_nc1_op18.onnx")) return;
+  const cv::Mat image = cv::imread((kDir / "yolov8n_seg_nc1.ppm").string());
+  const int n = 8400, channels = 4 + 1 + 32;
+  const auto expected0 =
+      readFloats(kDir / "yolov8n_seg_nc1.output0.f32", static_cast<std::size_t>(channels) * n);
+  const YoloSegTensors t = seg.infer(image);
+  const YoloSegTensors ok = YoloSegSegmenter(kDir / "yolov8n_seg_nc1_op18.onnx", cfg).infer(image);
+  REQUIRE(t.output0.total() == expected0.size());
+  REQUIRE(ok.output0.total() == expected0.size());
+  double box_err = 0, score_err = 0, vs_ok = 0;
+  for (std::size_t i = 0; i < expected0.size(); ++i) {
+    const double e = std::abs(t.output0.ptr<float>()[i] - expected0[i]);
+    if (i < 4u * n) box_err = std::max(box_err, e);
+    if (i >= 4u * n && i < 5u * n) score_err = std::max(score_err, e);
+    const double a = t.output0.ptr<float>()[i], b = ok.output0.ptr<float>()[i];
+    vs_ok = std::max(vs_ok, std::abs(a - b));
+  }
+  std::printf("replica uneven split opset 18: max |box error| %.3g px, |score error| %.3g, vs the export"
+              " %.3g\n", box_err, score_err, vs_ok);
+  CHECK(box_err <= 5e-3);
+  CHECK(score_err <= 5e-5);
+  CHECK(vs_ok <= 1e-6);
+}
+
 TEST_CASE("YOLOv8n-seg replicas: what OpenCV cannot run or ran wrongly is an error naming it") {
   // Scores left as logits: output0 breaks its layout, which the load-time check on the raw head sees.
   CHECK_THROWS_WITH(YoloSegSegmenter(kDir / "yolov8n_seg_no_sigmoid_op17.onnx"),
