@@ -257,7 +257,7 @@ bool CommittedSafety::tipsSafe(const Eigen::Vector3d& p, double yaw,
     if (s.id == exempt) continue;
     for (const Eigen::Vector3d& tip : tips_) {
       const Eigen::Vector3d w = tipAt(p, yaw, tip);
-      if (distanceToSurfacePolygon(s.frame, s.polygon, w) < tips.clearance[i]) {
+      if (nearerThanSurfacePolygon(s.frame, s.polygon, w, tips.clearance[i])) {
         if (problem)
           *problem = detail::concat("a module tip within ", tips.clearance[i], " m of surface ", s.id,
                                     " at (", w.transpose(), ")");
@@ -331,7 +331,7 @@ bool CommittedSafety::safeAt(const Eigen::Vector3d& p, const std::vector<GlassSu
     const GlassSurface& s = surfaces[i];
     if (s.id == exempt) continue;
     const double clearance = origin ? origin->clearance[i] : surfaceClearance();
-    if (distanceToSurfacePolygon(s.frame, s.polygon, p) < clearance) {
+    if (nearerThanSurfacePolygon(s.frame, s.polygon, p, clearance)) {
       if (problem) *problem = detail::concat("surface ", s.id, " within ", clearance, " m at (", p.transpose(), ")");
       return false;
     }

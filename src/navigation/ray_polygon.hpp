@@ -24,8 +24,13 @@ struct Crosser {
   Eigen::Vector2d lo, hi;
   int bands = 1;
   double per_band = 1.0;                  // bands per metre of the plane's y [1/m]
+  // An edge (i, i + 1) as its two vertices, copied so that the per-pixel loops neither wrap an index
+  // (an integer division) nor chase the polygon.
+  struct Edge {
+    Eigen::Vector2d a, b;  // polygon[i], polygon[(i + 1) % n]
+  };
   std::vector<std::uint32_t> band_begin;  // edges of band b: band_edges[band_begin[b] .. band_begin[b + 1])
-  std::vector<std::uint32_t> band_edges;
+  std::vector<Edge> band_edges;
 
   Crosser(const GlassSurface& surface, const Eigen::Vector3d& e, double r, double tol)
       : g(surface),
@@ -56,7 +61,7 @@ struct Crosser {
     band_begin.reserve(bins.size() + 1);
     for (const auto& bin : bins) {
       band_begin.push_back(static_cast<std::uint32_t>(band_edges.size()));
-      band_edges.insert(band_edges.end(), bin.begin(), bin.end());
+      for (std::uint32_t i : bin) band_edges.push_back({g.polygon[i], g.polygon[(i + 1) % n]});
     }
     band_begin.push_back(static_cast<std::uint32_t>(band_edges.size()));
   }
@@ -73,19 +78,18 @@ struct Crosser {
     const Eigen::Vector2d q = g.frame.to2d(eye + at * dir);
     if (!((q.array() >= lo.array()).all() && (q.array() <= hi.array()).all())) return std::nullopt;
     const int k = band(q.y());
-    const std::uint32_t* first = band_edges.data() + band_begin[static_cast<size_t>(k)];
-    const std::uint32_t* last = band_edges.data() + band_begin[static_cast<size_t>(k) + 1];
+    const Edge* first = band_edges.data() + band_begin[static_cast<size_t>(k)];
+    const Edge* last = band_edges.data() + band_begin[static_cast<size_t>(k) + 1];
     if (!inside(q, first, last) && !nearBoundary(q, first, last)) return std::nullopt;
     return at;
   }
   // Even-odd rule only: the boundary is nearBoundary's (polygon.hpp's contains() measures the distance
   // to every edge for it, too slow per pixel). Edges that do not span q's y never toggle it.
-  bool inside(const Eigen::Vector2d& q, const std::uint32_t* first, const std::uint32_t* last) const {
+  bool inside(const Eigen::Vector2d& q, const Edge* first, const Edge* last) const {
     bool in = false;
-    const size_t n = g.polygon.size();
-    for (const std::uint32_t* e = first; e != last; ++e) {
-      const Eigen::Vector2d& b = g.polygon[*e];  // edge (i, i + 1) is the pair (a, b) of the plain loop
-      const Eigen::Vector2d& a = g.polygon[(*e + 1) % n];
+    for (const Edge* e = first; e != last; ++e) {
+      const Eigen::Vector2d& b = e->a;  // edge (i, i + 1) is the pair (a, b) of the plain loop
+      const Eigen::Vector2d& a = e->b;
       if ((a.y() > q.y()) != (b.y() > q.y()) &&
           q.x() < (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x())
         in = !in;
@@ -93,12 +97,11 @@ struct Crosser {
     return in;
   }
   // Within the tolerance of an edge (squared distances; most edges rejected by their box).
-  bool nearBoundary(const Eigen::Vector2d& q, const std::uint32_t* first, const std::uint32_t* last) const {
+  bool nearBoundary(const Eigen::Vector2d& q, const Edge* first, const Edge* last) const {
     const double t2 = tolerance * tolerance;
-    const size_t n = g.polygon.size();
-    for (const std::uint32_t* e = first; e != last; ++e) {
-      const Eigen::Vector2d& a = g.polygon[*e];
-      const Eigen::Vector2d& b = g.polygon[(*e + 1) % n];
+    for (const Edge* e = first; e != last; ++e) {
+      const Eigen::Vector2d& a = e->a;
+      const Eigen::Vector2d& b = e->b;
       if (q.x() < std::min(a.x(), b.x()) - tolerance || q.x() > std::max(a.x(), b.x()) + tolerance ||
           q.y() < std::min(a.y(), b.y()) - tolerance || q.y() > std::max(a.y(), b.y()) + tolerance)
         continue;

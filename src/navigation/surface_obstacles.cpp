@@ -14,6 +14,12 @@ double distanceToSurfacePolygon(const PlaneFrame& frame, const Polygon2& polygon
   return std::hypot(normal_distance, in_plane);
 }
 
+bool nearerThanSurfacePolygon(const PlaneFrame& frame, const Polygon2& polygon, const Eigen::Vector3d& p,
+                              double d) {
+  if (std::abs((p - frame.origin).dot(frame.normal)) >= d) return false;
+  return distanceToSurfacePolygon(frame, polygon, p) < d;
+}
+
 SurfaceObstacles::SurfaceObstacles(const CollisionChecker& base, double clearance)
     : base_(base), clearance_(clearance) {
   require(std::isfinite(clearance) && clearance >= 0, "SurfaceObstacles clearance", clearance,
@@ -131,8 +137,8 @@ std::optional<SurfaceApproach> firstSurfaceApproach(const MinSnapTrajectory& tra
     const Eigen::Vector3d p = trajectory.position(ts);
     for (const Candidate& c : candidates) {
       if ((p - c.centre).norm() > c.reach) continue;
-      const double d = distanceToSurfacePolygon(c.s->frame, c.s->polygon, p);
-      if (d < c.clearance) return SurfaceApproach{c.s->id, ts, d};
+      if (!nearerThanSurfacePolygon(c.s->frame, c.s->polygon, p, c.clearance)) continue;
+      return SurfaceApproach{c.s->id, ts, distanceToSurfacePolygon(c.s->frame, c.s->polygon, p)};
     }
     if (ts >= end) return std::nullopt;
   }

@@ -78,6 +78,11 @@ class SurfaceObstacles : public CollisionChecker {
 /// the in-plane distance to the polygon (0 inside it).
 double distanceToSurfacePolygon(const PlaneFrame& frame, const Polygon2& polygon, const Eigen::Vector3d& p);
 
+/// distanceToSurfacePolygon(frame, polygon, p) < d, without the in-plane distance when the plane
+/// distance alone is at least d (hypot never falls below either side, so the answer is the same).
+bool nearerThanSurfacePolygon(const PlaneFrame& frame, const Polygon2& polygon, const Eigen::Vector3d& p,
+                              double d);
+
 /// Where a trajectory first comes within a clearance of a surface polygon.
 struct SurfaceApproach {
   int surface_id = -1;    ///< GlassSurface::id
