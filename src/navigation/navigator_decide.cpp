@@ -176,8 +176,8 @@ Navigator::Impl::Pass Navigator::Impl::decidePass(double t, const VehicleState& 
     }
     std::string problem;
     const auto commitStandard = [&] {
-      return commit(t, state, standard.trajectory, blocked, NavigatorMode::Following, why + notes,
-                    std::nullopt, problem);
+      return commit(t, state, standard.trajectory, blocked, NavigatorMode::Following, why + notes, std::nullopt,
+                    problem);
     };
     if (commitStandard()) return Pass::Done;
     const std::string unsafe = why + notes + "; no plan with a verified backup (" + problem + ")";

@@ -140,9 +140,8 @@ bool Navigator::Impl::commit(double t, const VehicleState& state, MinSnapTraject
   if (stalled(state.position)) {
     // Another plan from here would start and lose its backup at the same voxel at a check soon after
     // (a shorter or slower one only at a later check): the caller looks at that space instead.
-    problem = detail::concat("the last ", stall.checks,
-                             " checks from here lost the backup at unobserved space at (", stall.where.x(), ", ",
-                             stall.where.y(), ", ", stall.where.z(), ")");
+    problem = detail::concat("the last ", stall.checks, " checks from here lost the backup at unobserved space at (",
+                             stall.where.x(), ", ", stall.where.y(), ", ", stall.where.z(), ")");
     unsafe_where = stall.where;
     stall = {};
     stall_refused = true;
@@ -207,8 +206,7 @@ ReplanResult Navigator::Impl::planApproach(const TouchAction& action, const Obst
   return b;
 }
 
-void Navigator::Impl::noteFailedCheck(const Eigen::Vector3d& body,
-                                      const std::optional<Eigen::Vector3d>& unobserved) {
+void Navigator::Impl::noteFailedCheck(const Eigen::Vector3d& body, const std::optional<Eigen::Vector3d>& unobserved) {
   const double half = 0.5 * vmap.config().resolution;
   if (unobserved && stall.checks > 0 && ((*unobserved - stall.where).array().abs() < half).all() &&
       (body - stall.position).norm() < config.safety.stall_radius) {
@@ -219,9 +217,8 @@ void Navigator::Impl::noteFailedCheck(const Eigen::Vector3d& body,
 }
 
 bool Navigator::Impl::stalled(const Eigen::Vector3d& body) const {
-  const CommittedSafetyConfig& sc = config.safety;
-  return sc.enabled && sc.stall_checks > 0 && stall.checks >= sc.stall_checks &&
-         (body - stall.position).norm() < sc.stall_radius;
+  return config.safety.enabled && config.safety.stall_checks > 0 && stall.checks >= config.safety.stall_checks &&
+         (body - stall.position).norm() < config.safety.stall_radius;
 }
 
 std::string Navigator::Impl::monitor(double t, bool approaching) {
