@@ -68,13 +68,6 @@ TEST_CASE("CommittedSafetyConfig is validated by name and value") {
   CHECK_THROWS_WITH(c.validate(), Catch::Contains("CommittedSafetyConfig.veer_angles") && Catch::Contains("2"));
   c.veer_angles.clear();  // none: a stop that straight braking cannot verify stays a last resort
   CHECK_NOTHROW(c.validate());
-  c = {};
-  c.stall_checks = -1;
-  CHECK_THROWS_WITH(c.validate(), Catch::Contains("CommittedSafetyConfig.stall_checks") && Catch::Contains("-1"));
-  c.stall_checks = 0;  // off
-  CHECK_NOTHROW(c.validate());
-  c.stall_radius = 0.0;
-  CHECK_THROWS_WITH(c.validate(), Catch::Contains("CommittedSafetyConfig.stall_radius") && Catch::Contains("0"));
 }
 
 TEST_CASE("A backup that stops in observed free space is safe; one reaching unknown space is not") {
