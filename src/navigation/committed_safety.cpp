@@ -57,10 +57,6 @@ void CommittedSafetyConfig::validate() const {
   require(std::isfinite(unresolved_near_fraction) && unresolved_near_fraction >= 0 &&
               unresolved_near_fraction <= 1,
           "CommittedSafetyConfig.unresolved_near_fraction", unresolved_near_fraction, "must be in [0, 1]");
-  require(stall_checks >= 0 && stall_checks <= 1000, "CommittedSafetyConfig.stall_checks", stall_checks,
-          "must be in [0, 1000]");
-  require(std::isfinite(stall_radius) && stall_radius > 0 && stall_radius <= 10.0,
-          "CommittedSafetyConfig.stall_radius", stall_radius, "must be in (0, 10] m");
   require(std::isfinite(glass_look_back) && glass_look_back >= 0 && glass_look_back <= 20.0,
           "CommittedSafetyConfig.glass_look_back", glass_look_back, "must be in [0, 20] m");
   require(veer_angles.size() <= 8, "CommittedSafetyConfig.veer_angles", veer_angles.size(),

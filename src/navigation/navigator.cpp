@@ -161,7 +161,6 @@ bool Navigator::addContactEvent(const ContactEvent& event, const PoseBuffer& pos
 
 void Navigator::Impl::advance(double t, const VehicleState& state, const std::optional<std::string>& request) {
   const bool goal_changed = flight.goalChanged();
-  if (goal_changed) stall = {};
   switch (flight.mode()) {
     case NavigatorMode::Idle:
     case NavigatorMode::Reached:

@@ -262,23 +262,10 @@ Navigator::Impl::Choice Navigator::Impl::considerTouch(double t, const VehicleSt
       const std::string what = detail::concat("detour around surface ", surface.id, " (", d.detour, " s <= ",
                                               config.detour_advantage, " x touch ", d.expected_touch, " s)");
       std::string unsafe;
-      const auto commitDetour = [&] {
-        return commit(t, state, detour->trajectory, detour_set, NavigatorMode::Following, what, std::nullopt,
-                      unsafe);
-      };
-      if (!commitDetour()) {
-        // Refused for a stall: look at that space, or (nowhere to look from) fly the detour as before.
-        const std::string unverified = what + "; no verified backup (" + unsafe + ")";
-        const bool stalled_here = stall_refused;
-        if (stalled_here && lookBack(t, state, unsafe_where, flight.goal(), unverified)) {
-          why = flight.reason();
-          return Choice::Brake;
-        }
-        if (!stalled_here || !commitDetour()) {
-          brake(t, state, detour_set, unverified + ": stopping");
-          why = flight.reason();
-          return Choice::Brake;
-        }
+      if (!commit(t, state, detour->trajectory, detour_set, NavigatorMode::Following, what, std::nullopt, unsafe)) {
+        brake(t, state, detour_set, what + "; no verified backup (" + unsafe + "): stopping");
+        why = flight.reason();
+        return Choice::Brake;
       }
       flight.setLeg(FlightState::Leg::Detour);
       why = flight.reason();
@@ -308,16 +295,8 @@ Navigator::Impl::Choice Navigator::Impl::commitApproach(double t, const VehicleS
   touch.reset();
   const std::string unverified =
       detail::concat("the approach to surface ", surface.id, " has no verified backup (", unsafe, ")");
-  const bool stalled_here = stall_refused;
-  if (lookBack(t, state, unsafe_where, action.ready_position, unverified)) return Choice::Brake;
-  // Refused for a stall with nowhere to look from: the approach as before, with its verified backup.
-  if (stalled_here) {
-    touch.approach(action, aim, shift);
-    if (commit(t, state, approach.trajectory, checked, NavigatorMode::Approaching, what, action.yaw, unsafe))
-      return Choice::Touch;
-    touch.reset();
-  }
-  brake(t, state, approach_set, unverified + ": stopping");
+  if (!lookBack(t, state, unsafe_where, action.ready_position, unverified))
+    brake(t, state, approach_set, unverified + ": stopping");
   return Choice::Brake;
 }
 

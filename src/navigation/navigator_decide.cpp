@@ -175,16 +175,11 @@ Navigator::Impl::Pass Navigator::Impl::decidePass(double t, const VehicleState& 
       return Pass::Again;
     }
     std::string problem;
-    const auto commitStandard = [&] {
-      return commit(t, state, standard.trajectory, blocked, NavigatorMode::Following, why + notes, std::nullopt,
-                    problem);
-    };
-    if (commitStandard()) return Pass::Done;
+    if (commit(t, state, standard.trajectory, blocked, NavigatorMode::Following, why + notes, std::nullopt,
+               problem))
+      return Pass::Done;
     const std::string unsafe = why + notes + "; no plan with a verified backup (" + problem + ")";
-    const bool stalled_here = stall_refused;
-    // Refused for a stall with nowhere to look from: the plan as before, with its verified backup.
-    if (!lookBack(t, state, unsafe_where, flight.goal(), unsafe) && !(stalled_here && commitStandard()))
-      brake(t, state, blocked, unsafe + ": stopping");
+    if (!lookBack(t, state, unsafe_where, flight.goal(), unsafe)) brake(t, state, blocked, unsafe + ": stopping");
     return Pass::Done;
   }
   const GlassSurface& surface = smap.surface(crossing->surface_id);

@@ -118,16 +118,6 @@ struct Navigator::Impl {
   double next_retry_time = 0.0;
   std::vector<int> confirmed_observations;  // per id: observations when last written to the glass layer
   Eigen::Vector3d unsafe_where = Eigen::Vector3d::Zero();  // first failing sample of the last commit
-  // Checks of the flown trajectory that failed at one unobserved voxel with the body in one place, passing
-  // checks between them included (CommittedSafetyConfig::stall_checks).
-  struct Stall {
-    Eigen::Vector3d where = Eigen::Vector3d::Zero();     // the voxel [m]
-    Eigen::Vector3d position = Eigen::Vector3d::Zero();  // the body at the first of them [m]
-    int checks = 0;
-  } stall;
-  bool stall_refused = false;  // the last commit was refused for a stall (its caller may commit it again)
-  void noteFailedCheck(const Eigen::Vector3d& body, const std::optional<Eigen::Vector3d>& unobserved);
-  bool stalled(const Eigen::Vector3d& body) const;
   std::vector<Eigen::Vector3d> scanned_at;  // where the vehicle turned a full circle to look round
   std::deque<Eigen::Vector3d> came_from;    // the last body positions (swept, so verified)
 

@@ -136,18 +136,6 @@ bool Navigator::Impl::commit(double t, const VehicleState& state, MinSnapTraject
       note = "; turning to face the direction of travel first";
     }
   }
-  stall_refused = false;
-  if (stalled(state.position)) {
-    // Another plan from here would start and lose its backup at the same voxel at a check soon after
-    // (a shorter or slower one only at a later check): the caller looks at that space instead.
-    problem = detail::concat("the last ", stall.checks, " checks from here lost the backup at unobserved space at (",
-                             stall.where.x(), ", ", stall.where.y(), ", ", stall.where.z(), ")");
-    unsafe_where = stall.where;
-    stall = {};
-    stall_refused = true;
-    ++stats.stalls;
-    return false;
-  }
   BackupVerdict v = safety.check(candidate, 0.0, horizon, surfaces, exempt);
   if (v.safe) {
     setTrajectory(std::move(candidate), t, new_mode, why + note);
@@ -206,21 +194,6 @@ ReplanResult Navigator::Impl::planApproach(const TouchAction& action, const Obst
   return b;
 }
 
-void Navigator::Impl::noteFailedCheck(const Eigen::Vector3d& body, const std::optional<Eigen::Vector3d>& unobserved) {
-  const double half = 0.5 * vmap.config().resolution;
-  if (unobserved && stall.checks > 0 && ((*unobserved - stall.where).array().abs() < half).all() &&
-      (body - stall.position).norm() < config.safety.stall_radius) {
-    ++stall.checks;
-    return;
-  }
-  stall = unobserved ? Stall{*unobserved, body, 1} : Stall{};
-}
-
-bool Navigator::Impl::stalled(const Eigen::Vector3d& body) const {
-  return config.safety.enabled && config.safety.stall_checks > 0 && stall.checks >= config.safety.stall_checks &&
-         (body - stall.position).norm() < config.safety.stall_radius;
-}
-
 std::string Navigator::Impl::monitor(double t, bool approaching) {
   if (!flight.trajectory() || t - last_check_time < config.collision_check_interval) return {};
   // The step out starts inside the map's clearance by definition; stepOut checked its way itself.
@@ -235,7 +208,6 @@ std::string Navigator::Impl::monitor(double t, bool approaching) {
                                    ruleSurfaces(flown.position(tau0), exemptId(mode())), exemptId(mode()));
     if (!v.safe) {
       ++stats.backup_replans;
-      noteFailedCheck(flown.position(tau0), v.unobserved);
       return "no verified backup (" + v.problem + ")";
     }
     backup = {flight.version(), v.commit_time, std::move(v.backup)};

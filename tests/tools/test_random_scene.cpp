@@ -1,7 +1,6 @@
 // The soak's scene generator: seeded, valid, and fair (frames, confidences, a way through, a pane on
 // the way to the first goal).
 #include "glassnav/error.hpp"
-#include "glassnav/sim/goal_sampler.hpp"
 #include "glassnav/sim/random_scene.hpp"
 #include "glassnav/sim/scene_truth.hpp"
 #include "glassnav/sim/simulator.hpp"
@@ -163,37 +162,6 @@ TEST_CASE("soak enclosure seed 5057: crept up under unobserved space, the vehicl
   bool down = false;
   for (const ModeChange& m : r.log) down = down || m.reason.find(" m down to look at") != std::string::npos;
   CHECK(down);
-}
-
-TEST_CASE("protocol enclosure_7020, run seed 3: plans that lose their backup under unobserved space at their "
-          "first checks make way for a look at it",
-          "[soak]") {
-  // Issue 16's protocol (docs/RELIABILITY.md, stop 42): the approach to the third goal's pane had to
-  // climb to its ready pose, under a voxel above the camera's view. Each commit passed (its first 0.3 s
-  // were observed), a check or two later its backup reached that voxel, and the next, slower plan did
-  // the same: 145 s of replans every 0.2 s with the body within 2 cm of one point, and the goal timed out.
-  RandomSceneConfig rc;
-  rc.family = SceneFamily::Enclosure;
-  Scene scene = randomScene(7020, rc);
-  GoalSamplerConfig g;
-  g.goals = 10;
-  scene.goals = sampleGoals(scene, 7020ULL * 1000003ULL + 3, g);  // glassnav-sim --benchmark's goal seed
-  scene.goals.resize(3);  // the run up to the third goal's outcome is that of the protocol's
-  SimulatorConfig c;
-  c.method = SimMethod::Proposed;
-  c.policy = TouchPolicy::Paper;
-  c.seed = 3;
-  const RunResult r = Simulator(scene, c).run();
-  REQUIRE(r.goals.size() == 3);
-  CHECK(r.reached_all);
-  CHECK(r.collisions == 0);
-  CHECK(logSays(r, "checks from here lost the backup at unobserved space"));
-  c.navigator.safety.stall_checks = 0;  // the control: the livelock
-  const RunResult off = Simulator(scene, c).run();
-  REQUIRE(off.goals.size() == 3);
-  CHECK(off.goals[2].status == GoalStatus::Timeout);
-  CHECK(off.goals[2].path_length < 6.0);
-  CHECK(off.collisions == 0);
 }
 
 // ---- Scene families (issue 14) ----

@@ -125,16 +125,6 @@ struct CommittedSafetyConfig {
   /// whose mask had no plane, goes at least this far (if it can): a view that shows the pane's frame is
   /// farther back than one that shows a voxel [m].
   double glass_look_back = 1.0;
-  /// Plans that make no progress: each commit passes (its first horizon is observed) and one of its first
-  /// checks fails at the same unobserved voxel, again and again, while the body stays where it was (a
-  /// climb to space above the camera's view: each slower or shorter plan starts, and its backup from a
-  /// check or two later reaches that space, which moving along the plan never brings into view). After
-  /// this many failed checks at one voxel with the body in one place (passing checks between them
-  /// included), the next commit counts as failed at that voxel, so the vehicle looks at it instead
-  /// (backing off, as a failed commit does); 0 turns this off [-] ...
-  int stall_checks = 5;
-  /// ... with the body within this distance of where the first of them failed [m].
-  double stall_radius = 0.1;
   /// Throws glassnav::Error naming the field and value of the first invalid field.
   void validate() const;
 };

@@ -205,9 +205,6 @@ struct NavigatorStats {
   int veering_stops = 0;      ///< verified stops turned off the direction of travel (veer_angles) [-]
   /// Moves back from rest, facing unobserved space the next plan needs, until the camera sees it [-].
   int look_backs = 0;
-  /// Commits refused because the plans from here kept losing their backup at the same unobserved voxel at
-  /// their first check (CommittedSafetyConfig::stall_checks) [-].
-  int stalls = 0;
   /// Full turns on the spot to observe the space round the body, when backing off was not possible [-].
   int look_arounds = 0;
   /// Rejected instances of addFrame whose glass had no plane (wantsPlane); with
