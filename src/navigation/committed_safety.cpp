@@ -19,6 +19,8 @@ void CommittedSafetyConfig::validate() const {
           sample_step, "must be in (0, 0.5] m");
   require(std::isfinite(surface_margin) && surface_margin >= 0 && surface_margin <= 0.5,
           "CommittedSafetyConfig.surface_margin", surface_margin, "must be in [0, 0.5] m");
+  require(std::isfinite(touch_corridor_radius) && touch_corridor_radius >= 0 && touch_corridor_radius <= 2.0,
+          "CommittedSafetyConfig.touch_corridor_radius", touch_corridor_radius, "must be in [0, 2] m");
   for (const double s : slowdown_scales)
     require(std::isfinite(s) && s > 1.0 && s <= 20.0, "CommittedSafetyConfig.slowdown_scales", s,
             "must each be in (1, 20]");
@@ -70,7 +72,7 @@ void CommittedSafetyConfig::validate() const {
 class RuleChecker final : public CollisionChecker {
  public:
   RuleChecker(const CommittedSafety& rule, const std::vector<GlassSurface>& surfaces,
-              std::optional<CommittedSafety::Origin> origin, int exempt, AxisAlignedBox bounds,
+              std::optional<CommittedSafety::Origin> origin, const Exemption& exempt, AxisAlignedBox bounds,
               std::optional<CommittedSafety::TipCheck> tips = std::nullopt)
       : rule_(rule),
         surfaces_(surfaces),
@@ -80,7 +82,7 @@ class RuleChecker final : public CollisionChecker {
         bounds_(bounds) {}
   // The rule for a stop from `state` (safeStop, veeringStop): its start, and the tips at its yaw.
   static RuleChecker forStop(const CommittedSafety& rule, const VehicleState& state,
-                             const std::vector<GlassSurface>& surfaces, int exempt) {
+                             const std::vector<GlassSurface>& surfaces, const Exemption& exempt) {
     rule.memo_.clear();
     return RuleChecker(
         rule, surfaces, rule.startOf(surfaces, state.position), exempt, rule.map_.bounds(),
@@ -110,7 +112,7 @@ class RuleChecker final : public CollisionChecker {
   const std::vector<GlassSurface>& surfaces_;
   std::optional<CommittedSafety::Origin> origin_;  // strict_glass only
   std::optional<CommittedSafety::TipCheck> tips_;  // with tips, at the stop's fixed yaw
-  int exempt_;
+  Exemption exempt_;
   AxisAlignedBox bounds_;
 };
 
@@ -250,11 +252,11 @@ std::optional<CommittedSafety::TipCheck> CommittedSafety::tipStart(const std::ve
 }
 
 bool CommittedSafety::tipsSafe(const Eigen::Vector3d& p, double yaw,
-                               const std::vector<GlassSurface>& surfaces, const TipCheck& tips, int exempt,
-                               std::string* problem) const {
+                               const std::vector<GlassSurface>& surfaces, const TipCheck& tips,
+                               const Exemption& exempt, std::string* problem) const {
   for (size_t i = 0; i < surfaces.size() && i < tips.clearance.size(); ++i) {
     const GlassSurface& s = surfaces[i];
-    if (s.id == exempt) continue;
+    if (exempts(exempt, s.id, p)) continue;
     for (const Eigen::Vector3d& tip : tips_) {
       const Eigen::Vector3d w = tipAt(p, yaw, tip);
       if (nearerThanSurfacePolygon(s.frame, s.polygon, w, tips.clearance[i])) {
@@ -268,14 +270,33 @@ bool CommittedSafety::tipsSafe(const Eigen::Vector3d& p, double yaw,
   return true;
 }
 
-bool CommittedSafety::isSafe(const Eigen::Vector3d& p, const std::vector<GlassSurface>& surfaces, int exempt,
+int CommittedSafety::exemptAt(const Exemption& exempt, const Eigen::Vector3d& p) const {
+  if (exempt.id < 0 || !exempt.line) return exempt.id;
+  // Distance from p to the segment from → to.
+  const Eigen::Vector3d d = exempt.line->to - exempt.line->from;
+  const double len2 = d.squaredNorm();
+  const double u = len2 > 0 ? std::clamp((p - exempt.line->from).dot(d) / len2, 0.0, 1.0) : 0.0;
+  const double r = config_.touch_corridor_radius;
+  return (exempt.line->from + u * d - p).squaredNorm() <= r * r ? exempt.id : -1;
+}
+
+bool CommittedSafety::exempts(const Exemption& exempt, int id, const Eigen::Vector3d& p) const {
+  if (exempt.id < 0) return false;
+  const auto& same = exempt.same_pane;
+  if (id != exempt.id && std::find(same.begin(), same.end(), id) == same.end()) return false;
+  return exemptAt(exempt, p) >= 0;
+}
+
+bool CommittedSafety::isSafe(const Eigen::Vector3d& p, const std::vector<GlassSurface>& surfaces,
+                             const Exemption& exempt,
                              std::string* problem, Eigen::Vector3d* unobserved) const {
   return safeAt(p, surfaces, nullptr, exempt, problem, unobserved);
 }
 
 bool CommittedSafety::safeAt(const Eigen::Vector3d& p, const std::vector<GlassSurface>& surfaces,
-                             const Origin* origin, int exempt, std::string* problem,
+                             const Origin* origin, const Exemption& exemption, std::string* problem,
                              Eigen::Vector3d* unobserved) const {
+  const int exempt = exemptAt(exemption, p);
   if (!p.allFinite()) {
     if (problem) *problem = "a non-finite position";
     return false;
@@ -329,7 +350,9 @@ bool CommittedSafety::safeAt(const Eigen::Vector3d& p, const std::vector<GlassSu
   if (!observed) return false;
   for (size_t i = 0; i < surfaces.size(); ++i) {
     const GlassSurface& s = surfaces[i];
-    if (s.id == exempt) continue;
+    if (exempt >= 0 && (s.id == exempt || std::find(exemption.same_pane.begin(), exemption.same_pane.end(),
+                                                     s.id) != exemption.same_pane.end()))
+      continue;
     const double clearance = origin ? origin->clearance[i] : surfaceClearance();
     if (nearerThanSurfacePolygon(s.frame, s.polygon, p, clearance)) {
       if (problem) *problem = detail::concat("surface ", s.id, " within ", clearance, " m at (", p.transpose(), ")");
@@ -340,7 +363,8 @@ bool CommittedSafety::safeAt(const Eigen::Vector3d& p, const std::vector<GlassSu
 }
 
 BackupVerdict CommittedSafety::check(const MinSnapTrajectory& trajectory, double tau_now, double horizon,
-                                     const std::vector<GlassSurface>& surfaces, int exempt) const {
+                                     const std::vector<GlassSurface>& surfaces,
+                                     const Exemption& exempt) const {
   if (trajectory.empty()) fail("CommittedSafety::check: the trajectory is empty");
   if (!std::isfinite(tau_now) || !std::isfinite(horizon) || horizon < 0)
     fail("CommittedSafety::check: tau_now and horizon must be finite, horizon >= 0 (got ", tau_now, ", ",
@@ -392,13 +416,14 @@ BackupVerdict CommittedSafety::check(const MinSnapTrajectory& trajectory, double
 }
 
 StopPlan CommittedSafety::safeStop(const VehicleState& state, const std::vector<GlassSurface>& surfaces,
-                                   int exempt) const {
+                                   const Exemption& exempt) const {
   const RuleChecker checker = RuleChecker::forStop(*this, state, surfaces, exempt);
   return planStop(state, planning_, &checker, rest_speed_, config_.sample_step);
 }
 
 std::optional<StopPlan> CommittedSafety::veeringStop(const VehicleState& state,
-                                                    const std::vector<GlassSurface>& surfaces, int exempt) const {
+                                                    const std::vector<GlassSurface>& surfaces,
+                                                    const Exemption& exempt) const {
   const RuleChecker checker = RuleChecker::forStop(*this, state, surfaces, exempt);
   return planVeeringStop(state, planning_, checker, config_.veer_angles, rest_speed_, config_.sample_step);
 }

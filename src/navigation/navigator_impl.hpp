@@ -156,9 +156,11 @@ struct Navigator::Impl {
   /// What the committed-safe rule keeps clear of, framed: where keepsSightings() every blocking surface
   /// seen at least once and every confirmed one, none left out (the rule lets a check that starts near
   /// one only leave it); else every actionable and confirmed surface except those the vehicle at
-  /// `position` is already within the vehicle radius of (it may only leave) other than `keep` (the touch
-  /// target, which the rule exempts itself).
-  std::vector<GlassSurface> ruleSurfaces(const Eigen::Vector3d& position, int keep = -1) const;
+  /// `position` is already within the vehicle radius of (it may only leave) other than `keep`'s target
+  /// (which the rule exempts itself). The target's pane's other surfaces are left out where `keep`
+  /// exempts the target everywhere (a touch: the tips meet their common plane first); with a touch line
+  /// (an approach) the rule exempts them on the line only.
+  std::vector<GlassSurface> ruleSurfaces(const Eigen::Vector3d& position, const Exemption& keep = {}) const;
   /// Every surface of the map in any state, framed and without its cloud: glass whose mask the detector
   /// could not fit a plane to again is not unresolved where it lies on one of these.
   std::vector<GlassSurface> knownSurfaces() const;
@@ -177,6 +179,9 @@ struct Navigator::Impl {
   /// The surface exempt from the rule for the trajectory of `mode`: the touch target while approaching
   /// or touching it, else -1.
   int exemptId(NavigatorMode mode) const;
+  /// The rule's exemption for the trajectory of `mode`: the target everywhere while touching it; while
+  /// approaching it, the target and its pane's other surfaces on the touch line only.
+  Exemption exemption(NavigatorMode mode) const;
   /// The state with velocity and acceleration clipped to v_m and a_m (tracking error may exceed them).
   VehicleState plannable(const VehicleState& state) const { return planning.plannable(state); }
   void setTrajectory(MinSnapTrajectory trajectory, double t0, NavigatorMode new_mode, const std::string& why);

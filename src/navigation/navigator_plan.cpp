@@ -15,6 +15,13 @@ int Navigator::Impl::exemptId(NavigatorMode m) const {
   return m == NavigatorMode::Approaching || m == NavigatorMode::Touching ? touch.targetId() : -1;
 }
 
+Exemption Navigator::Impl::exemption(NavigatorMode m) const {
+  const int id = exemptId(m);
+  if (id < 0 || m != NavigatorMode::Approaching || !touch.action()) return Exemption(id);
+  const TouchAction& a = *touch.action();
+  return Exemption(id, TouchLine{a.ready_position, a.end_position}, smap.lyingOn(id));
+}
+
 void Navigator::Impl::setTrajectory(MinSnapTrajectory t_new, double t0, NavigatorMode new_mode,
                                     const std::string& why) {
   flight.set(std::move(t_new), t0, new_mode, why);
@@ -74,7 +81,7 @@ bool Navigator::Impl::verifiedStop(double t, const VehicleState& state, MinSnapT
   if (flight.trajectory() && backup.version == flight.version() && tau <= backup.commit_time) {
     MinSnapTrajectory spliced = spliceTrajectory(*flight.trajectory(), tau, backup.commit_time, backup.brake,
                                                  config.planning.yaw_sample_interval);
-    const BackupVerdict v = safety.check(spliced, 0.0, spliced.duration(), surfaces, exemptId(mode()));
+    const BackupVerdict v = safety.check(spliced, 0.0, spliced.duration(), surfaces, exemption(mode()));
     if (v.safe) {
       out = std::move(spliced);
       how = detail::concat("the committed backup: on for ", backup.commit_time - tau, " s, then braking");
@@ -122,8 +129,8 @@ bool Navigator::Impl::commit(double t, const VehicleState& state, MinSnapTraject
     return true;
   }
   const double horizon = config.collision_check_interval + config.safety.latency;
-  const std::vector<GlassSurface> surfaces = ruleSurfaces(state.position, exemptId(new_mode));
-  const int exempt = exemptId(new_mode);
+  const Exemption exempt = exemption(new_mode);
+  const std::vector<GlassSurface> surfaces = ruleSurfaces(state.position, exempt);
   std::string note;
   // Look before moving: from rest, face the direction of travel before leaving.
   if (state.velocity.norm() < config.rest_speed && new_mode != NavigatorMode::Touching) {
@@ -148,7 +155,9 @@ bool Navigator::Impl::commit(double t, const VehicleState& state, MinSnapTraject
   // not already avoid.
   std::vector<GlassSurface> crossing_list;
   for (const GlassSurface& s : surfaces)
-    if (s.id != exempt && !avoided.count(s.id)) crossing_list.push_back(s);
+    if (s.id != exempt.id && !avoided.count(s.id) &&
+        std::find(exempt.same_pane.begin(), exempt.same_pane.end(), s.id) == exempt.same_pane.end())
+      crossing_list.push_back(s);
   for (const double scale : config.safety.slowdown_scales) {
     std::optional<MinSnapTrajectory> slower = slowDown(candidate, avoided, state, scale, final_yaw);
     if (!slower || findFirstGlassCrossing(*slower, crossing_list, config.planning)) continue;
@@ -205,7 +214,7 @@ std::string Navigator::Impl::monitor(double t, bool approaching) {
     const MinSnapTrajectory& flown = *flight.trajectory();
     const double tau0 = std::max(0.0, t - flight.startTime());
     BackupVerdict v = safety.check(flown, tau0, config.collision_check_interval + config.safety.latency,
-                                   ruleSurfaces(flown.position(tau0), exemptId(mode())), exemptId(mode()));
+                                   ruleSurfaces(flown.position(tau0), exemption(mode())), exemption(mode()));
     if (!v.safe) {
       ++stats.backup_replans;
       return "no verified backup (" + v.problem + ")";
@@ -228,7 +237,7 @@ Navigator::Impl::TouchStop Navigator::Impl::monitorTouch(double t) {
   const MinSnapTrajectory& flown = *flight.trajectory();
   const double tau0 = std::max(0.0, t - flight.startTime());
   BackupVerdict v = safety.check(flown, tau0, config.collision_check_interval + config.safety.latency,
-                                 ruleSurfaces(flown.position(tau0), exemptId(mode())), exemptId(mode()));
+                                 ruleSurfaces(flown.position(tau0), exemption(mode())), exemption(mode()));
   if (v.safe) {
     backup = {flight.version(), v.commit_time, std::move(v.backup)};
     return {};

@@ -163,11 +163,14 @@ const Polygon2& Navigator::Impl::framedPolygon(const GlassSurface& s) const {
   return f.polygon;
 }
 
-std::vector<GlassSurface> Navigator::Impl::ruleSurfaces(const Eigen::Vector3d& position, int keep) const {
+std::vector<GlassSurface> Navigator::Impl::ruleSurfaces(const Eigen::Vector3d& position,
+                                                        const Exemption& exemption) const {
+  const int keep = exemption.id;
   std::vector<GlassSurface> out;
   // A second surface of the touch target's pane is the target too: the tips meet their common plane
   // first, and keeping clear of it would stop every touch of either short of the plane.
-  const std::vector<int> same = keep >= 0 && smap.contains(keep) ? smap.lyingOn(keep) : std::vector<int>{};
+  const std::vector<int> same =
+      keep >= 0 && !exemption.line && smap.contains(keep) ? smap.lyingOn(keep) : std::vector<int>{};
   for (const GlassSurface& s : smap.surfaces()) {
     if (std::find(same.begin(), same.end(), s.id) != same.end()) continue;
     // Every blocking surface seen at least once: a pane seen once is not yet acted on (obstacleIds

@@ -68,6 +68,10 @@ TEST_CASE("CommittedSafetyConfig is validated by name and value") {
   CHECK_THROWS_WITH(c.validate(), Catch::Contains("CommittedSafetyConfig.veer_angles") && Catch::Contains("2"));
   c.veer_angles.clear();  // none: a stop that straight braking cannot verify stays a last resort
   CHECK_NOTHROW(c.validate());
+  c = {};
+  c.touch_corridor_radius = -0.1;
+  CHECK_THROWS_WITH(c.validate(), Catch::Contains("CommittedSafetyConfig.touch_corridor_radius") &&
+                                      Catch::Contains("-0.1"));
 }
 
 TEST_CASE("A backup that stops in observed free space is safe; one reaching unknown space is not") {
@@ -141,6 +145,55 @@ TEST_CASE("Glass surfaces block the backup, except the exempt touch target") {
   CHECK_THAT(blocked.problem, Catch::Contains("surface 3"));
   CHECK(rule.check(t, 0.0, 0.3, {pane}, 3).safe);
   CHECK(rule.check(t, 0.0, 0.3, {}).safe);
+}
+
+TEST_CASE("An approach exempts its target and the target's pane's other surfaces on the touch line only") {
+  // Held-out enclosure seed 5161 (paper, with a stall rule tried in stop 42): approaching a potential
+  // pane seen in part, the approach swung past the plane 0.7 m beside the aim point, where the rule had
+  // exempted the target (and dropped the pane's second surface) for the whole approach; the body met
+  // the pane. Pane plane x = 2 (observed free space round it, the rule's unknown space out of the way):
+  // the target (id 0) spans y in [-0.2, 1.5], its pane's second surface (id 1) y in [0.9, 2.0]; the
+  // touch line runs along x through y = 1.
+  const VolumetricMap map = observedMap(std::nullopt, 6.0);
+  CommittedSafety rule(map, PlanningConfig{}, CommittedSafetyConfig{});
+  const double z = kOrigin.z();
+  GlassSurface target = makePane({{2.0, -0.2, 0.5}, {2.0, 1.5, 0.5}, {2.0, 1.5, 2.2}, {2.0, -0.2, 2.2}});
+  target.id = 0;
+  GlassSurface second = makePane({{2.0, 0.9, 0.5}, {2.0, 2.0, 0.5}, {2.0, 2.0, 2.2}, {2.0, 0.9, 2.2}});
+  second.id = 1;
+  const std::vector<GlassSurface> both{target, second};
+  const Exemption approach(0, TouchLine{{1.0, 1.0, z}, {3.0, 1.0, z}}, {1});
+  const Eigen::Vector3d on_line(1.8, 1.0, z), beside(1.8, 0.0, z), near_line(1.8, 1.25, z);
+  REQUIRE(map.isFree(on_line));
+  REQUIRE(map.isFree(beside));
+  // On the line both surfaces are the touch's: its tips meet their common plane first.
+  CHECK(rule.isSafe(on_line, both, approach));
+  CHECK(rule.isSafe(near_line, both, approach));  // 0.25 m off the line, within touch_corridor_radius
+  // A plain id exempts the target everywhere but not its pane's other surface.
+  std::string problem;
+  CHECK_FALSE(rule.isSafe(on_line, both, 0, &problem));
+  CHECK_THAT(problem, Catch::Contains("surface 1"));
+  // Beside the line (1 m from it, 0.2 m from the target's plane inside its polygon) nothing is exempt.
+  CHECK(rule.isSafe(beside, both, 0));
+  problem.clear();
+  CHECK_FALSE(rule.isSafe(beside, both, approach, &problem));
+  CHECK_THAT(problem, Catch::Contains("surface 0"));
+  // A narrower corridor leaves the sample 0.25 m off the line outside it.
+  CommittedSafetyConfig narrow;
+  narrow.touch_corridor_radius = 0.2;
+  CommittedSafety narrow_rule(map, PlanningConfig{}, narrow);
+  CHECK(narrow_rule.isSafe(on_line, both, approach));
+  CHECK_FALSE(narrow_rule.isSafe(near_line, both, approach));
+  // Braking along the line toward the plane (an approach's end at 1 m/s) is the touch's; the same
+  // braking 1 m beside the line is not.
+  const auto along = [&](double y) {
+    MinSnapTrajectory t = MinSnapTrajectory::constantVelocity({1.2, y, z}, Eigen::Vector3d(1.0, 0, 0), 0.3);
+    t.setYaw(YawProfile::constant(0.0, 0.3));
+    return t;
+  };
+  CHECK(rule.check(along(1.0), 0.0, 0.3, both, approach).safe);
+  CHECK_FALSE(rule.check(along(0.0), 0.0, 0.3, both, approach).safe);
+  CHECK(rule.check(along(0.0), 0.0, 0.3, both, 0).safe);
 }
 
 TEST_CASE("safeStop verifies a hold where the vehicle is and braking into observed space") {

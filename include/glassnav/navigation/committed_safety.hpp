@@ -41,6 +41,13 @@ struct CommittedSafetyConfig {
   /// glass_bounds_depth or strict_glass a check that starts nearer than that to a surface (it got there
   /// touching, or the surface grew) may only move away from it.
   double surface_margin = 0.05;
+  /// A touch's approach exempts its target (and the target's pane's other surfaces) only within this of
+  /// the touch line, from the ready pose through the aim point to the touch's end: where the approach
+  /// ends and its braking runs on toward the plane, the modules' tips lead the body and meet the pane
+  /// first. Elsewhere, e.g. an approach swinging past the plane beside the aim point, the target is glass
+  /// like any other (held-out enclosure seed 5161: the body met the unseen part of the target's pane
+  /// 0.7 m beside its aim point) [m].
+  double touch_corridor_radius = 0.3;
   /// Duration scales of the slower plans tried when a plan has no verified backup, in order [-] (> 1).
   std::vector<double> slowdown_scales{1.5, 2.0, 3.0, 4.0};
   /// A plan that starts at rest heading more than this away from the camera's yaw turns on the spot
@@ -129,6 +136,25 @@ struct CommittedSafetyConfig {
   void validate() const;
 };
 
+/// The line of a touch: from its ready pose through the aim point to its end (TouchAction) [m].
+struct TouchLine {
+  Eigen::Vector3d from = Eigen::Vector3d::Zero();  ///< ready pose [m]
+  Eigen::Vector3d to = Eigen::Vector3d::Zero();    ///< end of the touch segment [m]
+};
+
+/// What a check exempts. A plain id (implicit) exempts that surface (a touch's target) at every sample.
+/// With a line, the target and `same_pane` (its pane's other surfaces) are exempt only at samples within
+/// CommittedSafetyConfig::touch_corridor_radius of it, and nothing is exempt elsewhere: a touch's
+/// approach, which may pass the target's plane away from the aim point.
+struct Exemption {
+  Exemption(int target = -1) : id(target) {}  // NOLINT: an id is the common case
+  Exemption(int target, const TouchLine& touch, std::vector<int> others)
+      : id(target), line(touch), same_pane(std::move(others)) {}
+  int id = -1;                    ///< GlassSurface::id of the touch target, or −1: none
+  std::optional<TouchLine> line;  ///< where the exemption holds; nullopt: everywhere
+  std::vector<int> same_pane;     ///< exempt with the target on the line [-]
+};
+
 /// Why a committed trajectory's backup failed (empty `problem` when it is safe).
 struct BackupVerdict {
   bool safe = false;
@@ -214,30 +240,30 @@ class CommittedSafety {
 
   /// True when the sphere at `p` is free in the map, every voxel whose centre lies within observedRadius()
   /// + res/2 of `p` is observed free or swept, and `p` is at least surfaceClearance() from every
-  /// surface polygon in `surfaces` except the one with id `exempt`. For the exempt surface (a touch's
+  /// surface polygon in `surfaces` except those `exempt` exempts at `p`. For the exempt target (a touch's
   /// target) unresolved voxels across its plane from `p` are not required either: a pane behind the
   /// target is met by the touch's modules first, and a touch of an opening must reach the plane. Sets
   /// `problem` when not.
   /// `unobserved`, when given, gets the centre of the unobserved voxel that failed it [m].
-  bool isSafe(const Eigen::Vector3d& p, const std::vector<GlassSurface>& surfaces, int exempt = -1,
-              std::string* problem = nullptr, Eigen::Vector3d* unobserved = nullptr) const;
+  bool isSafe(const Eigen::Vector3d& p, const std::vector<GlassSurface>& surfaces,
+              const Exemption& exempt = {}, std::string* problem = nullptr, Eigen::Vector3d* unobserved = nullptr) const;
 
   /// Checks `trajectory` as committed at trajectory time `tau_now` [s] for `horizon` [s]: the piece up to
-  /// tau_now + horizon, then planStop's braking from the state there. With `exempt` ≥ 0 that surface is
-  /// ignored (the touch segment and its approach toward their own target). A surface nearer than
-  /// surfaceClearance() to the position at tau_now must not come nearer anywhere after it.
+  /// tau_now + horizon, then planStop's braking from the state there. The exempt surface is ignored (the
+  /// touch segment toward its own target; an approach only on its touch line, see Exemption). A surface
+  /// nearer than surfaceClearance() to the position at tau_now must not come nearer anywhere after it.
   BackupVerdict check(const MinSnapTrajectory& trajectory, double tau_now, double horizon,
-                      const std::vector<GlassSurface>& surfaces, int exempt = -1) const;
+                      const std::vector<GlassSurface>& surfaces, const Exemption& exempt = {}) const;
 
   /// planStop from `state` with the rule as its collision check: verified_free tells whether the braking
   /// path lies in observed free space. Surfaces nearer than surfaceClearance() to `state.position` must
   /// not come nearer, as in check().
   StopPlan safeStop(const VehicleState& state, const std::vector<GlassSurface>& surfaces,
-                    int exempt = -1) const;
+                    const Exemption& exempt = {}) const;
   /// planVeeringStop over CommittedSafetyConfig::veer_angles with the rule as its check (as safeStop):
   /// a verified stop turned off the direction of travel, or nothing.
   std::optional<StopPlan> veeringStop(const VehicleState& state, const std::vector<GlassSurface>& surfaces,
-                                      int exempt = -1) const;
+                                      const Exemption& exempt = {}) const;
 
  private:
   friend class RuleChecker;
@@ -267,12 +293,16 @@ class CommittedSafety {
   }
   /// True when every tip of the body at `p` with `yaw` keeps `tips.clearance` from its surface.
   bool tipsSafe(const Eigen::Vector3d& p, double yaw, const std::vector<GlassSurface>& surfaces,
-                const TipCheck& tips, int exempt, std::string* problem) const;
+                const TipCheck& tips, const Exemption& exempt, std::string* problem) const;
   /// The start of a check: origin() with strict glass or glass_bounds_depth; else none.
   std::optional<Origin> startOf(const std::vector<GlassSurface>& surfaces, const Eigen::Vector3d& from) const;
   /// isSafe() from `origin` (nullptr: no start, surfaceClearance() for every surface).
   bool safeAt(const Eigen::Vector3d& p, const std::vector<GlassSurface>& surfaces, const Origin* origin,
-              int exempt, std::string* problem, Eigen::Vector3d* unobserved) const;
+              const Exemption& exempt, std::string* problem, Eigen::Vector3d* unobserved) const;
+  /// Whether surface `id` is exempt for the body at `p`.
+  bool exempts(const Exemption& exempt, int id, const Eigen::Vector3d& p) const;
+  /// The target's id where the exemption holds at `p`, else −1.
+  int exemptAt(const Exemption& exempt, const Eigen::Vector3d& p) const;
   template <typename F>
   void forSphere(const Eigen::Vector3d& p, double radius, F&& visit) const;
   /// One depth frame as the unresolved layer reads it (committed_safety_unresolved.cpp).
