@@ -281,10 +281,7 @@ int CommittedSafety::exemptAt(const Exemption& exempt, const Eigen::Vector3d& p)
 }
 
 bool CommittedSafety::exempts(const Exemption& exempt, int id, const Eigen::Vector3d& p) const {
-  if (exempt.id < 0) return false;
-  const auto& same = exempt.same_pane;
-  if (id != exempt.id && std::find(same.begin(), same.end(), id) == same.end()) return false;
-  return exemptAt(exempt, p) >= 0;
+  return exempt.names(id) && exemptAt(exempt, p) >= 0;
 }
 
 bool CommittedSafety::isSafe(const Eigen::Vector3d& p, const std::vector<GlassSurface>& surfaces,
@@ -350,9 +347,7 @@ bool CommittedSafety::safeAt(const Eigen::Vector3d& p, const std::vector<GlassSu
   if (!observed) return false;
   for (size_t i = 0; i < surfaces.size(); ++i) {
     const GlassSurface& s = surfaces[i];
-    if (exempt >= 0 && (s.id == exempt || std::find(exemption.same_pane.begin(), exemption.same_pane.end(),
-                                                     s.id) != exemption.same_pane.end()))
-      continue;
+    if (exempt >= 0 && exemption.names(s.id)) continue;
     const double clearance = origin ? origin->clearance[i] : surfaceClearance();
     if (nearerThanSurfacePolygon(s.frame, s.polygon, p, clearance)) {
       if (problem) *problem = detail::concat("surface ", s.id, " within ", clearance, " m at (", p.transpose(), ")");

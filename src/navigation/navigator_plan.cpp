@@ -155,9 +155,7 @@ bool Navigator::Impl::commit(double t, const VehicleState& state, MinSnapTraject
   // not already avoid.
   std::vector<GlassSurface> crossing_list;
   for (const GlassSurface& s : surfaces)
-    if (s.id != exempt.id && !avoided.count(s.id) &&
-        std::find(exempt.same_pane.begin(), exempt.same_pane.end(), s.id) == exempt.same_pane.end())
-      crossing_list.push_back(s);
+    if (!exempt.names(s.id) && !avoided.count(s.id)) crossing_list.push_back(s);
   for (const double scale : config.safety.slowdown_scales) {
     std::optional<MinSnapTrajectory> slower = slowDown(candidate, avoided, state, scale, final_yaw);
     if (!slower || findFirstGlassCrossing(*slower, crossing_list, config.planning)) continue;
@@ -213,8 +211,9 @@ std::string Navigator::Impl::monitor(double t, bool approaching) {
     last_check_time = t;
     const MinSnapTrajectory& flown = *flight.trajectory();
     const double tau0 = std::max(0.0, t - flight.startTime());
+    const Exemption exempt = exemption(mode());
     BackupVerdict v = safety.check(flown, tau0, config.collision_check_interval + config.safety.latency,
-                                   ruleSurfaces(flown.position(tau0), exemption(mode())), exemption(mode()));
+                                   ruleSurfaces(flown.position(tau0), exempt), exempt);
     if (!v.safe) {
       ++stats.backup_replans;
       return "no verified backup (" + v.problem + ")";
@@ -236,8 +235,9 @@ Navigator::Impl::TouchStop Navigator::Impl::monitorTouch(double t) {
   last_check_time = t;
   const MinSnapTrajectory& flown = *flight.trajectory();
   const double tau0 = std::max(0.0, t - flight.startTime());
+  const Exemption exempt = exemption(mode());
   BackupVerdict v = safety.check(flown, tau0, config.collision_check_interval + config.safety.latency,
-                                 ruleSurfaces(flown.position(tau0), exemption(mode())), exemption(mode()));
+                                 ruleSurfaces(flown.position(tau0), exempt), exempt);
   if (v.safe) {
     backup = {flight.version(), v.commit_time, std::move(v.backup)};
     return {};

@@ -15,6 +15,7 @@
 #include "glassnav/planning/planning_config.hpp"
 #include "glassnav/planning/replanner.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -153,6 +154,12 @@ struct Exemption {
   int id = -1;                    ///< GlassSurface::id of the touch target, or −1: none
   std::optional<TouchLine> line;  ///< where the exemption holds; nullopt: everywhere
   std::vector<int> same_pane;     ///< exempt with the target on the line [-]
+
+  /// Whether surface `surface_id` is the target or one of same_pane (where the exemption holds).
+  bool names(int surface_id) const {
+    return id >= 0 && (surface_id == id || std::find(same_pane.begin(), same_pane.end(), surface_id) !=
+                                               same_pane.end());
+  }
 };
 
 /// Why a committed trajectory's backup failed (empty `problem` when it is safe).
