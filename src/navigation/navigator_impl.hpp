@@ -226,6 +226,11 @@ struct Navigator::Impl {
   /// the way up or down to it as well.
   bool lookBack(double t, const VehicleState& state, const Eigen::Vector3d& where,
                 const std::optional<Eigen::Vector3d>& target, const std::string& why);
+  /// Look before moving, for a plan from rest: the first unobserved voxel its swept sphere needs when
+  /// that voxel stays outside the camera's vertical view from every point of the plan before it (a
+  /// climb into a column above the view: following the plan never observes it, and each plan creeps up
+  /// to it and stops, a livelock); nullopt when there is none.
+  std::optional<Eigen::Vector3d> blindEntry(const MinSnapTrajectory& trajectory) const;
   /// Where backing off ends: the move there, how far, the point and the heading, and how much farther
   /// back the camera would still need to be (≤ 0: in view).
   struct Vantage {

@@ -71,6 +71,23 @@ Navigator::Impl::Vantage Navigator::Impl::findVantage(const VehicleState& state,
   return best;
 }
 
+std::optional<Eigen::Vector3d> Navigator::Impl::blindEntry(const MinSnapTrajectory& trajectory) const {
+  // The whole plan as if committed (unobserved voxels beside the start fail only nearer to them), glass
+  // left out: the first unobserved voxel it needs, and where.
+  const BackupVerdict v = safety.check(trajectory, 0.0, trajectory.duration(), {});
+  if (v.safe || !v.unobserved) return std::nullopt;
+  const double view = config.safety.view_fraction * std::atan(0.5 * intrinsics.height / intrinsics.fy);
+  const double res = vmap.config().resolution;
+  const double step = config.safety.sample_step;
+  const double dt = step / config.planning.limits.max_velocity;
+  for (double tau = 0.0; tau <= trajectory.duration() + dt; tau += dt) {
+    const Eigen::Vector3d q = trajectory.position(std::min(tau, trajectory.duration()));
+    if (backNeeded(*v.unobserved, q, view, res) <= 0.0) return std::nullopt;  // in view on the way
+    if ((q - v.where).norm() <= step) break;  // reached the sample that needs it
+  }
+  return v.unobserved;
+}
+
 bool Navigator::Impl::lookBack(double t, const VehicleState& state, const Eigen::Vector3d& where,
                                const std::optional<Eigen::Vector3d>& target, const std::string& why) {
   const CommittedSafetyConfig& sc = config.safety;

@@ -143,6 +143,16 @@ bool Navigator::Impl::commit(double t, const VehicleState& state, MinSnapTraject
       note = "; turning to face the direction of travel first";
     }
   }
+  // Creeping up under a column the camera cannot see never observes it: look at it first.
+  if (state.velocity.norm() < config.rest_speed && new_mode != NavigatorMode::Touching) {
+    if (const auto blind = blindEntry(candidate)) {
+      ++stats.blind_entries;
+      problem = detail::concat("the plan climbs or descends into unobserved space at (", blind->transpose(),
+                               ") outside the camera's view on the way");
+      unsafe_where = *blind;
+      return false;
+    }
+  }
   BackupVerdict v = safety.check(candidate, 0.0, horizon, surfaces, exempt);
   if (v.safe) {
     setTrajectory(std::move(candidate), t, new_mode, why + note);

@@ -8,6 +8,7 @@
 #include "glassnav/planning/yaw.hpp"
 #include "nav_fixtures.hpp"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -466,6 +467,37 @@ TEST_CASE("A goal above the camera's view is reached by looking round and back, 
   requireReached(f, {2.6, 0.0, 2.0}, 120.0);
   CHECK(nav.stats().look_arounds >= 1);
   CHECK(nav.stats().look_backs >= 1);
+}
+
+TEST_CASE("From rest the vehicle looks at a column above the camera's view before it climbs into it") {
+  // The goal 0.45 m up and 0.3 m ahead: the voxels its sphere needs above the take-off cylinder are
+  // 50-70 deg above the camera's horizon from every point of the climb, so following a climb toward
+  // them never observes them. The rule refuses such a plan from rest (counted) and the vehicle looks
+  // before it has risen toward the goal; then it gets there.
+  Navigator nav(testIntrinsics(), safeTestConfig(5.0));
+  Flight f(nav, {2.0, 0.0, 1.2});
+  f.before_step = feedHallDepth;
+  nav.setGoal({2.3, 0.0, 1.65});
+  const auto looked = [](const Flight& g) {
+    return std::any_of(g.reasons.begin(), g.reasons.end(), [](const std::string& r) {
+      return r.find("to look at the unobserved space") != std::string::npos ||
+             r.find("turning a full circle") != std::string::npos;
+    });
+  };
+  double rise = 0.0;
+  f.after_step = [&](Flight& g) { rise = std::max(rise, g.state.position.z() - 1.2); };
+  const bool first_look = f.runUntil(looked, 20.0);
+  INFO(lastReasons(f));
+  REQUIRE(first_look);
+  REQUIRE(rise < 0.05);
+  REQUIRE(nav.stats().blind_entries >= 1);
+  CHECK(std::any_of(f.reasons.begin(), f.reasons.end(), [](const std::string& r) {
+    return r.find("outside the camera's view on the way") != std::string::npos;
+  }));
+  f.after_step = nullptr;
+  REQUIRE(f.runToEnd(120.0));
+  CHECK(f.command.mode == NavigatorMode::Reached);
+  CHECK(nav.stats().last_resort_stops == 0);
 }
 
 TEST_CASE("The navigator counts the detector's rejections by reason") {

@@ -143,7 +143,7 @@ TEST_CASE("soak seed 175: braked to rest within the map's clearance, the vehicle
   CHECK(safe.last_resort_stops == 0);
 }
 
-TEST_CASE("soak enclosure seed 5057: crept up under unobserved space, the vehicle backs off down and away",
+TEST_CASE("soak enclosure seed 5057: under unobserved space above the take-off, the vehicle looks",
           "[soak]") {
   // Issue 14's held-out soak (docs/RELIABILITY.md, stop 40): the approach to the first pane climbed
   // from take-off and stopped, again and again, each time a little higher, until the body's sphere
@@ -159,9 +159,13 @@ TEST_CASE("soak enclosure seed 5057: crept up under unobserved space, the vehicl
   CHECK(r.reached_all);
   CHECK(r.collisions == 0);
   CHECK(r.impacts == 0);
-  bool down = false;
-  for (const ModeChange& m : r.log) down = down || m.reason.find(" m down to look at") != std::string::npos;
-  CHECK(down);
+  // It looks: backing off down from under the column (stop 40), or, since stop 44, refusing from rest
+  // the plan that would creep up into the column the camera cannot see on the way (blind entry).
+  bool looked = false;
+  for (const ModeChange& m : r.log)
+    looked = looked || m.reason.find(" m down to look at") != std::string::npos ||
+             m.reason.find("outside the camera's view on the way") != std::string::npos;
+  CHECK(looked);
 }
 
 // ---- Scene families (issue 14) ----

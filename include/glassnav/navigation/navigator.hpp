@@ -205,6 +205,9 @@ struct NavigatorStats {
   int veering_stops = 0;      ///< verified stops turned off the direction of travel (veer_angles) [-]
   /// Moves back from rest, facing unobserved space the next plan needs, until the camera sees it [-].
   int look_backs = 0;
+  /// Plans from rest refused because they would enter unobserved space that stays outside the camera's
+  /// vertical view on the way (Navigator::Impl::blindEntry); the vehicle looks first [-].
+  int blind_entries = 0;
   /// Full turns on the spot to observe the space round the body, when backing off was not possible [-].
   int look_arounds = 0;
   /// Rejected instances of addFrame whose glass had no plane (wantsPlane); with
