@@ -1,7 +1,8 @@
 // Depth and point-cloud integration of VolumetricMap with discretised rays: readings that end in the
-// same voxel share one ray, cast from the sensor to that voxel's centre, and every voxel is updated at
-// most once per frame (free first, then occupied, a voxel hit in this frame never also cleared). A voxel
-// held occupied is cleared only by a frame that sees through all of it (conservative_clearing).
+// same voxel share one ray, cast from the sensor to the mean of their end points (rayEnd), and every
+// voxel is updated at most once per frame (free first, then occupied, a voxel hit in this frame never
+// also cleared). A voxel held occupied is cleared only by a frame that sees through all of it
+// (conservative_clearing).
 // Ray casting per voxel instead of per pixel is what makes a 640×480 frame cheap.
 #include "glassnav/error.hpp"
 #include "glassnav/map/volumetric_map.hpp"
@@ -16,6 +17,19 @@ namespace glassnav {
 namespace {
 
 constexpr double kNoLimit = std::numeric_limits<double>::infinity();
+
+// Adds a reading's end point to its voxel's sum. Neighbouring pixels mostly end in one voxel: a repeat
+// of the last key needs no probe.
+inline void accumulate(std::uint64_t key, const Eigen::Vector3d& point, FlatKeySet& set, std::uint64_t& last,
+                       size_t& last_index, std::vector<Eigen::Vector3d>& sum, std::vector<std::uint32_t>& count) {
+  if (key != last) {
+    last_index = set.indexOf(key);
+    last = key;
+    if (last_index == sum.size()) sum.emplace_back(Eigen::Vector3d::Zero()), count.push_back(0);
+  }
+  sum[last_index] += point;
+  ++count[last_index];
+}
 
 // Sorts one reading (a world point observed from `origin` at ray length `range`) into hits or clipped
 // ends, counting what it skips. `limit` bounds the space the reading may clear (DepthImageView::
@@ -42,8 +56,7 @@ void classify(VolumetricMap::Impl& m, const VolumetricMapConfig& c, const Eigen:
       if (!bounded) ++st.skipped_outside;
       return;
     }
-    const std::uint64_t key = packKey(k);
-    if (key != m.last_end) m.ends.insert(key), m.last_end = key;
+    accumulate(packKey(k), end, m.ends, m.last_end, m.last_end_index, m.end_sum, m.end_count);
     if (!bounded) {
       ++st.beyond_range;
       ++st.used;
@@ -54,9 +67,7 @@ void classify(VolumetricMap::Impl& m, const VolumetricMapConfig& c, const Eigen:
     ++st.skipped_outside;
     return;
   }
-  // Neighbouring pixels mostly end in one voxel: a repeat of the last key needs no probe.
-  const std::uint64_t key = packKey(k);
-  if (key != m.last_hit) m.hits.insert(key), m.last_hit = key;
+  accumulate(packKey(k), point, m.hits, m.last_hit, m.last_hit_index, m.hit_sum, m.hit_count);
   ++st.used;
 }
 
@@ -268,6 +279,25 @@ struct SeeThrough {
   }
 };
 
+// Where a voxel's one ray ends: the mean of the end points of the readings in it, not the voxel's
+// centre. Every reading's ray from the sensor is observed space, so a ray to a convex combination of their
+// ends stays inside what they saw: on the near side of any plane none of them crosses, such as a pane
+// that depth cannot see, met at a grazing angle next to its frame. A ray to the centre of a frame post's
+// voxel can run behind the pane over its last voxels and clear them. The end moves a thousandth of the
+// way to the centre (under 0.1 mm): readings on a voxel's face, as a synthetic wall on the grid gives, would
+// end the ray on the boundary, and the walk's rounding would then leave the voxel before it out.
+// (Rounding can still put the end on the next voxel's side: then the centre.)
+octomap::point3d rayEnd(const VolumetricMap::Impl& m, std::uint64_t packed, const Eigen::Vector3d& sum,
+                        std::uint32_t count) {
+  const octomap::point3d centre = m.tree.keyToCoord(unpackKey(packed));
+  const Eigen::Vector3d mean = sum / static_cast<double>(count);
+  const octomap::point3d end =
+      toOcto(mean + 1e-3 * (Eigen::Vector3d(centre.x(), centre.y(), centre.z()) - mean));
+  octomap::OcTreeKey k;
+  if (m.keyOf(end, k) && packKey(k) == packed) return end;
+  return centre;
+}
+
 // The octree's own occupancy of a voxel in Impl::occupied (which also holds the confirmed-glass layer).
 bool treeOccupied(const VolumetricMap::Impl& m, std::uint64_t packed) {
   if (!m.glass.contains(packed)) return true;
@@ -282,12 +312,13 @@ void integrate(VolumetricMap::Impl& m, const VolumetricMapConfig& c, const Eigen
   if (!m.tree.coordToKeyChecked(o, key_origin)) return;  // checked by the callers already
   m.free_cells.reset(key_origin, static_cast<int>(std::ceil(c.max_range / m.tree.getResolution())) + 2);
   for (std::uint64_t h : m.hits.keys()) m.free_cells.markHit(h);
-  for (std::uint64_t h : m.hits.keys())
-    castRay(m, key_origin, o, m.tree.keyToCoord(unpackKey(h)), m.free_cells);
-  for (std::uint64_t e : m.ends.keys()) {
-    const octomap::OcTreeKey k = unpackKey(e);
-    castRay(m, key_origin, o, m.tree.keyToCoord(k), m.free_cells);
-    m.free_cells.insert(k);  // a clipped ray passes through its last voxel
+  const std::vector<std::uint64_t>& hit_keys = m.hits.keys();
+  for (size_t j = 0; j < hit_keys.size(); ++j)
+    castRay(m, key_origin, o, rayEnd(m, hit_keys[j], m.hit_sum[j], m.hit_count[j]), m.free_cells);
+  const std::vector<std::uint64_t>& end_keys = m.ends.keys();
+  for (size_t j = 0; j < end_keys.size(); ++j) {
+    castRay(m, key_origin, o, rayEnd(m, end_keys[j], m.end_sum[j], m.end_count[j]), m.free_cells);
+    m.free_cells.insert(unpackKey(end_keys[j]));  // a clipped ray passes through its last voxel
   }
   // A voxel already at a clamping threshold does not change when updated toward it (OctoMap returns
   // early after a search from the root): `saturation` remembers those voxels,
@@ -376,9 +407,7 @@ InsertStats VolumetricMap::insertDepth(const DepthImageView& depth, const Pinhol
 
   InsertStats st;
   Impl& m = *impl_;
-  m.hits.clear();
-  m.ends.clear();
-  m.last_hit = m.last_end = ~std::uint64_t{0};
+  m.clearReadings();
   const Eigen::Matrix3d r = T_world_camera.linear();
   const int step = config_.pixel_stride;
   const double inv_scale = depth.data16 ? 1.0 / depth.depth_scale : 1.0;
@@ -425,9 +454,7 @@ InsertStats VolumetricMap::insertPointCloud(const std::vector<Eigen::Vector3d>& 
   checkOrigin(impl_->tree, sensor_origin, "VolumetricMap::insertPointCloud");
   InsertStats st;
   Impl& m = *impl_;
-  m.hits.clear();
-  m.ends.clear();
-  m.last_hit = m.last_end = ~std::uint64_t{0};
+  m.clearReadings();
   for (const auto& p : points) {
     ++st.pixels_visited;
     if (!p.allFinite()) {

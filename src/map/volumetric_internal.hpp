@@ -27,16 +27,22 @@ class FlatKeySet {
  public:
   /// True when `key` was not in the set yet.
   bool insert(std::uint64_t key) {
+    const size_t n = keys_.size();
+    return indexOf(key) == n;
+  }
+  /// The position of `key` in keys(), inserting it at the end when it was not in the set yet.
+  size_t indexOf(std::uint64_t key) {
     if ((keys_.size() + 1) * 2 > table_.size()) grow();
     size_t i = slot(key);
     while (table_[i] != kEmpty) {
-      if (table_[i] == key) return false;
+      if (table_[i] == key) return index_[i];
       i = (i + 1) & mask_;
     }
     table_[i] = key;
+    index_[i] = static_cast<std::uint32_t>(keys_.size());
     keys_.push_back(key);
     slots_.push_back(i);
-    return true;
+    return keys_.size() - 1;
   }
   bool contains(std::uint64_t key) const {
     if (table_.empty()) return false;
@@ -61,6 +67,7 @@ class FlatKeySet {
   std::vector<std::uint64_t> table_;
   std::vector<std::uint64_t> keys_;
   std::vector<size_t> slots_;  // where each of keys_ sits in table_
+  std::vector<std::uint32_t> index_;  // per slot of table_: the key's position in keys_
   size_t mask_ = 0;
 
   size_t slot(std::uint64_t key) const {
@@ -69,11 +76,13 @@ class FlatKeySet {
   void grow() {
     const size_t n = table_.empty() ? 1024 : table_.size() * 2;
     table_.assign(n, kEmpty);
+    index_.assign(n, 0);
     mask_ = n - 1;
     for (size_t j = 0; j < keys_.size(); ++j) {
       size_t i = slot(keys_[j]);
       while (table_[i] != kEmpty) i = (i + 1) & mask_;
       table_[i] = keys_[j];
+      index_[i] = static_cast<std::uint32_t>(j);
       slots_[j] = i;
     }
   }
@@ -340,6 +349,16 @@ struct VolumetricMap::Impl {
   // Per-insertion scratch, kept to avoid re-allocation.
   FlatKeySet hits, ends;
   std::uint64_t last_hit = ~std::uint64_t{0}, last_end = ~std::uint64_t{0};  // the last key put in each
+  size_t last_hit_index = 0, last_end_index = 0;                              // its position in keys()
+  // Per key of hits and ends (same positions): the sum of the readings' end points that fell in it and
+  // their count. Each voxel's ray is cast to their mean (volumetric_depth.cpp).
+  std::vector<Eigen::Vector3d> hit_sum, end_sum;
+  std::vector<std::uint32_t> hit_count, end_count;
+  void clearReadings() {
+    hits.clear(), ends.clear();
+    last_hit = last_end = ~std::uint64_t{0};
+    hit_sum.clear(), end_sum.clear(), hit_count.clear(), end_count.clear();
+  }
   LocalKeySet free_cells;
   std::vector<std::uint64_t> updated;  // Morton codes of the voxels updated in the frame
   DepthOcTree::Ancestors ancestors;    // of this frame's lazy updates

@@ -8,6 +8,7 @@
 
 #include <random>
 #include <sstream>
+#include <unordered_map>
 #include <unordered_set>
 
 #include "../../src/map/volumetric_internal.hpp"
@@ -16,13 +17,20 @@ using namespace glassnav;
 
 namespace {
 
-// The integration as OctoMap's own calls write it, with VolumetricMap's discretised rays and order.
+octomap::point3d toPoint(const Eigen::Vector3d& p) {
+  return octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+}
+
+// The integration as OctoMap's own calls write it, with VolumetricMap's discretised rays (one per voxel
+// that readings end in, cast to the mean of their end points moved a thousandth toward the voxel's
+// centre) and order.
 void referenceInsert(octomap::OcTree& tree, const VolumetricMapConfig& c,
                      const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin) {
-  const octomap::point3d o(static_cast<float>(origin.x()), static_cast<float>(origin.y()),
-                           static_cast<float>(origin.z()));
+  const octomap::point3d o = toPoint(origin);
   std::vector<octomap::OcTreeKey> hits, ends, free_cells;
   std::unordered_set<std::uint64_t> hit_set, end_set, free_set;
+  // End points per voxel, readings within range and clipped ones apart.
+  std::unordered_map<std::uint64_t, std::pair<Eigen::Vector3d, int>> hit_sums, end_sums;
   for (const Eigen::Vector3d& p : points) {
     const double range = (p - origin).norm();
     if (range < c.min_range) continue;
@@ -38,16 +46,26 @@ void referenceInsert(octomap::OcTree& tree, const VolumetricMapConfig& c,
     } else if (hit_set.insert(packKey(k)).second) {
       hits.push_back(k);
     }
+    auto& sums = range > c.max_range ? end_sums : hit_sums;
+    auto& sum = sums.emplace(packKey(k), std::make_pair(Eigen::Vector3d::Zero().eval(), 0)).first->second;
+    sum.first += q;
+    ++sum.second;
   }
   octomap::KeyRay ray;
-  const auto cast = [&](const octomap::OcTreeKey& k) {
-    if (!tree.computeRayKeys(o, tree.keyToCoord(k), ray)) return;
+  const auto cast = [&](const octomap::OcTreeKey& k, const auto& sums) {
+    const auto& sum = sums.at(packKey(k));
+    const octomap::point3d centre = tree.keyToCoord(k);
+    const Eigen::Vector3d mean = sum.first / static_cast<double>(sum.second);
+    octomap::point3d end = toPoint(mean + 1e-3 * (Eigen::Vector3d(centre.x(), centre.y(), centre.z()) - mean));
+    octomap::OcTreeKey end_key;
+    if (!tree.coordToKeyChecked(end, end_key) || !(end_key == k)) end = centre;
+    if (!tree.computeRayKeys(o, end, ray)) return;
     for (const auto& r : ray)
       if (free_set.insert(packKey(r)).second) free_cells.push_back(r);
   };
-  for (const auto& h : hits) cast(h);
+  for (const auto& h : hits) cast(h, hit_sums);
   for (const auto& e : ends) {
-    cast(e);
+    cast(e, end_sums);
     if (free_set.insert(packKey(e)).second) free_cells.push_back(e);
   }
   for (const auto& f : free_cells)
@@ -165,4 +183,48 @@ TEST_CASE("LocalKeySet: forEachFree visits each key passed and not hit once, ins
     CHECK(visited.size() == expected.size());
     CHECK(std::unordered_set<std::uint64_t>(visited.begin(), visited.end()) == expected);
   }
+}
+
+// A pane that depth cannot see, met at a grazing angle where it joins its frame: the readings end on the
+// near side of its plane, and so must every ray the map casts for them. A voxel wholly behind the plane
+// was never in view; cleared, it lets the committed-safe rule verify a stop through the pane (held-out
+// enclosure seeds 5063 and 5159, before rays ended at the mean of their readings).
+TEST_CASE("VolumetricMap: rays seen along an unseen plane clear no voxel wholly behind it") {
+  const double theta = GENERATE(0.31, 0.52, 0.87);  // the plane's heading off the grid's x axis [rad]
+  const Eigen::Vector3d along(std::cos(theta), std::sin(theta), 0.0);
+  const Eigen::Vector3d normal(-std::sin(theta), std::cos(theta), 0.0);  // toward "behind"
+  const Eigen::Vector3d p0(0.53, 0.47, 1.2);                             // a point of the plane
+  const Eigen::Vector3d origin = p0 - 0.12 * normal;                     // the camera, 12 cm in front
+  std::mt19937_64 rng(static_cast<std::uint64_t>(theta * 1000));
+  std::uniform_real_distribution<double> s(2.0, 4.5), depth(0.001, 0.15), z(-0.25, 0.25);
+  std::vector<Eigen::Vector3d> points;  // the frame's face beside the pane, in front of the plane
+  for (int i = 0; i < 6000; ++i) points.push_back(p0 + s(rng) * along - depth(rng) * normal + Eigen::Vector3d(0, 0, z(rng)));
+  VolumetricMapConfig c;
+  VolumetricMap map(c);
+  map.insertPointCloud(points, origin);
+  const double h = 0.5 * c.resolution;
+  long behind = 0, straddling = 0, free_voxels = 0;
+  const octomap::OcTree& tree = map.octree();
+  for (auto it = tree.begin_leafs(); it != tree.end_leafs(); ++it) {
+    if (tree.isNodeOccupied(*it)) continue;
+    const double size = it.getSize();
+    const int n = static_cast<int>(std::lround(size / c.resolution));
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b)
+        for (int k = 0; k < n; ++k) {
+          const Eigen::Vector3d centre =
+              Eigen::Vector3d(it.getX(), it.getY(), it.getZ()) +
+              (Eigen::Vector3d(a, b, k) - Eigen::Vector3d::Constant(0.5 * (n - 1))) * c.resolution;
+          ++free_voxels;
+          // The voxel's nearest corner to the camera's side of the plane.
+          const double nearest = normal.dot(centre - p0) - h * (std::abs(normal.x()) + std::abs(normal.y()));
+          const double farthest = normal.dot(centre - p0) + h * (std::abs(normal.x()) + std::abs(normal.y()));
+          behind += nearest > 1e-9;
+          straddling += nearest < 0 && farthest > 0;
+        }
+  }
+  INFO("heading " << theta << " rad: " << free_voxels << " free voxels, " << straddling << " across the plane");
+  CHECK(free_voxels > 100);
+  CHECK(straddling > 20);  // the rays run along the plane through the voxels it cuts
+  CHECK(behind == 0);
 }

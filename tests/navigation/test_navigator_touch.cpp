@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <optional>
 
 using namespace glassnav;
 using namespace glassnav::test;
@@ -309,6 +310,50 @@ TEST_CASE("an opening judged unreachable from a partial view is judged again onc
   CHECK(nav.stats().reconsidered_surfaces >= 1);
   REQUIRE(nav.stats().touches.size() == 1);
   CHECK(nav.stats().touches[0].outcome == TouchOutcome::Invalidated);
+  CHECK(f.command.mode == NavigatorMode::Reached);
+}
+
+TEST_CASE("at rest within the map's clearance of a post seen late: the vehicle steps out") {
+  VehicleGeometry geometry;
+  geometry.map_clearance = 0.05;  // the simulator's: the map keeps 5 cm more than the body sphere
+  NavigatorConfig config = testConfig(kCorridor).withGeometry(geometry);
+  Navigator nav(testIntrinsics(), config);
+  Flight f(nav, kTouchStart);
+  nav.setGoal(Eigen::Vector3d(2.0, 0, 1.2));
+  REQUIRE(f.runToEnd(30.0));
+  REQUIRE(f.command.mode == NavigatorMode::Reached);
+  const Eigen::Vector3d rest = f.state.position;
+  VolumetricMap& map = nav.volumetricMap();
+  const double res = map.config().resolution;
+  const double body = nav.config().planning.vehicle_radius + 0.5 * res;
+  const double clearance = map.config().collision_radius + 0.5 * res;  // the sphere check's
+  REQUIRE(clearance > body + 0.02);
+  // One voxel beside the body, nearer than the planner's clearance, farther than the body sphere: no
+  // plan can start there, and a step out can.
+  std::optional<Eigen::Vector3d> post;  // to the side (+y), as level with the body as the grid allows
+  const Eigen::Vector3d centre = ((rest / res).array().floor() + 0.5).matrix() * res;
+  for (int i = -4; i <= 4; ++i)
+    for (int j = 1; j <= 4; ++j)
+      for (int k = -4; k <= 4; ++k) {
+        const Eigen::Vector3d c = centre + res * Eigen::Vector3d(i, j, k);
+        const double d = (c - rest).norm();
+        const auto offAxis = [&](const Eigen::Vector3d& q) { return std::abs(q.x() - rest.x()) + std::abs(q.z() - rest.z()); };
+        if (d > body + 0.005 && d < clearance - 0.005 && (!post || offAxis(c) < offAxis(*post))) post = c;
+      }
+  REQUIRE(post);
+  map.insertPointCloud(std::vector<Eigen::Vector3d>(5, *post), rest);
+  REQUIRE(map.state(*post) == VoxelState::Occupied);
+  nav.setGoal(kTouchGoal);
+  f.once();
+  INFO(f.command.reason);
+  REQUIRE(nav.stats().step_outs == 1);
+  CHECK_THAT(f.reasons.back(), Catch::Contains("stepping out"));
+  REQUIRE(f.command.trajectory);
+  const MinSnapTrajectory out = *f.command.trajectory;
+  CHECK((out.position(out.duration()) - *post).norm() > (rest - *post).norm());
+  CHECK(voxelClearance(map, out.position(out.duration()), 1.0) >= clearance - 1e-9);
+  // From there a plan starts to the goal.
+  CHECK(f.runToEnd(60.0));
   CHECK(f.command.mode == NavigatorMode::Reached);
 }
 

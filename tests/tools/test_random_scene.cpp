@@ -127,16 +127,16 @@ TEST_CASE("soak seed 164: an opening judged unreachable from a partial view is j
   CHECK(invalidated);
 }
 
-TEST_CASE("soak seed 175: braked to rest within the map's clearance, the vehicle steps out", "[soak]") {
-  // A doorway post seen late: without the committed-safe rule the vehicle stops 0.32 m from it, inside
-  // the map's 0.35 m clearance but clear of its own 0.25 m sphere; without the step out no plan could
-  // start there. (With the rule it slows before the post instead and never needs the step out.) That
-  // history was recorded with OctoMap's carving, which grazing rays thin the post's voxels with; the map's
-  // conservative clearing keeps them, and this run then does not come to rest there.
+TEST_CASE("soak seed 175: a doorway post seen late, with and without the committed-safe rule", "[soak]") {
+  // A doorway post seen late: without the committed-safe rule the vehicle stopped 0.32 m from it, inside
+  // the map's 0.35 m clearance but clear of its own 0.25 m sphere, and stepped out (with the rule it slows
+  // before the post instead). That history was recorded with OctoMap's carving (rays to voxel centres,
+  // no conservative clearing); since rays end at the mean of their readings (stop 45) this run no longer
+  // comes to rest there, and the step out is tested on its own (test_navigator_touch.cpp, "at rest within
+  // the map's clearance of a post seen late: the vehicle steps out").
   const RunResult r = runPaper(175, false, false);
   CHECK(r.reached_all);
   CHECK(r.collisions == 0);
-  CHECK(logSays(r, "stepping out"));
   const RunResult safe = runPaper(175, true);
   CHECK(safe.reached_all);
   CHECK(safe.collisions == 0);

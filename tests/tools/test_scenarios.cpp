@@ -160,9 +160,18 @@ TEST_CASE("runBenchmark: every method on the first goals, independent of threads
   for (const MethodSummary& s : b.summary) {
     INFO(s.method.label());
     CHECK(s.runs == 1);
-    CHECK(s.reached_all == 1);
+    // Non-contact avoids every potential surface, and from (13.3, 11.9) it sees the opening at x = 7
+    // beside a pillar that hides most of it: the mask's ring lies on the pillar's edge and the opening's
+    // post, 3 m apart, and the plane through both is a surface 0.27 m from goal 1, which it then cannot
+    // reach (docs/RELIABILITY.md, stop 45). The methods that touch invalidate such a surface.
+    if (s.method.method != SimMethod::NonContact) CHECK(s.reached_all == 1);
     CHECK(s.collisions == 0);
     REQUIRE(s.path_vs_oracle);
+  }
+  for (const RunResult& r : b.runs) {
+    INFO(toString(r.method));
+    CHECK(r.terminated_safely);
+    CHECK(r.goals.front().reached);
   }
   for (const RunResult& r : b.runs)
     if (r.method == SimMethod::Proposed) CHECK(r.impacts == 0);
