@@ -20,8 +20,9 @@ constexpr double kNoLimit = std::numeric_limits<double>::infinity();
 
 // Adds a reading's end point to its voxel's sum. Neighbouring pixels mostly end in one voxel: a repeat
 // of the last key needs no probe.
-inline void accumulate(std::uint64_t key, const Eigen::Vector3d& point, FlatKeySet& set, std::uint64_t& last,
-                       size_t& last_index, std::vector<Eigen::Vector3d>& sum, std::vector<std::uint32_t>& count) {
+inline void accumulate(std::uint64_t key, const Eigen::Vector3d& point, FlatKeySet& set,
+                       std::uint64_t& last, size_t& last_index, std::vector<Eigen::Vector3d>& sum,
+                       std::vector<std::uint32_t>& count) {
   if (key != last) {
     last_index = set.indexOf(key);
     last = key;
@@ -284,8 +285,8 @@ struct SeeThrough {
 // ends stays inside what they saw: on the near side of any plane none of them crosses, such as a pane
 // that depth cannot see, met at a grazing angle next to its frame. A ray to the centre of a frame post's
 // voxel can run behind the pane over its last voxels and clear them. The end moves a thousandth of the
-// way to the centre (under 0.1 mm): readings on a voxel's face, as a synthetic wall on the grid gives, would
-// end the ray on the boundary, and the walk's rounding would then leave the voxel before it out.
+// way to the centre (under 0.1 mm): readings on a voxel's face, as a synthetic wall on the grid gives,
+// would end the ray on the boundary, and the walk's rounding would then leave the voxel before it out.
 // (Rounding can still put the end on the next voxel's side: then the centre.)
 octomap::point3d rayEnd(const VolumetricMap::Impl& m, std::uint64_t packed, const Eigen::Vector3d& sum,
                         std::uint32_t count) {

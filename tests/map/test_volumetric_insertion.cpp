@@ -56,7 +56,8 @@ void referenceInsert(octomap::OcTree& tree, const VolumetricMapConfig& c,
     const auto& sum = sums.at(packKey(k));
     const octomap::point3d centre = tree.keyToCoord(k);
     const Eigen::Vector3d mean = sum.first / static_cast<double>(sum.second);
-    octomap::point3d end = toPoint(mean + 1e-3 * (Eigen::Vector3d(centre.x(), centre.y(), centre.z()) - mean));
+    const Eigen::Vector3d to_centre = Eigen::Vector3d(centre.x(), centre.y(), centre.z()) - mean;
+    octomap::point3d end = toPoint(mean + 1e-3 * to_centre);
     octomap::OcTreeKey end_key;
     if (!tree.coordToKeyChecked(end, end_key) || !(end_key == k)) end = centre;
     if (!tree.computeRayKeys(o, end, ray)) return;
@@ -198,7 +199,8 @@ TEST_CASE("VolumetricMap: rays seen along an unseen plane clear no voxel wholly 
   std::mt19937_64 rng(static_cast<std::uint64_t>(theta * 1000));
   std::uniform_real_distribution<double> s(2.0, 4.5), depth(0.001, 0.15), z(-0.25, 0.25);
   std::vector<Eigen::Vector3d> points;  // the frame's face beside the pane, in front of the plane
-  for (int i = 0; i < 6000; ++i) points.push_back(p0 + s(rng) * along - depth(rng) * normal + Eigen::Vector3d(0, 0, z(rng)));
+  for (int i = 0; i < 6000; ++i)
+    points.push_back(p0 + s(rng) * along - depth(rng) * normal + Eigen::Vector3d(0, 0, z(rng)));
   VolumetricMapConfig c;
   VolumetricMap map(c);
   map.insertPointCloud(points, origin);
@@ -223,7 +225,8 @@ TEST_CASE("VolumetricMap: rays seen along an unseen plane clear no voxel wholly 
           straddling += nearest < 0 && farthest > 0;
         }
   }
-  INFO("heading " << theta << " rad: " << free_voxels << " free voxels, " << straddling << " across the plane");
+  INFO("heading " << theta << " rad: " << free_voxels << " free voxels, " << straddling
+                  << " across the plane");
   CHECK(free_voxels > 100);
   CHECK(straddling > 20);  // the rays run along the plane through the voxels it cuts
   CHECK(behind == 0);

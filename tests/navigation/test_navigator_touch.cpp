@@ -332,12 +332,14 @@ TEST_CASE("at rest within the map's clearance of a post seen late: the vehicle s
   // plan can start there, and a step out can.
   std::optional<Eigen::Vector3d> post;  // to the side (+y), as level with the body as the grid allows
   const Eigen::Vector3d centre = ((rest / res).array().floor() + 0.5).matrix() * res;
+  const auto offAxis = [&](const Eigen::Vector3d& q) {
+    return std::abs(q.x() - rest.x()) + std::abs(q.z() - rest.z());
+  };
   for (int i = -4; i <= 4; ++i)
     for (int j = 1; j <= 4; ++j)
       for (int k = -4; k <= 4; ++k) {
         const Eigen::Vector3d c = centre + res * Eigen::Vector3d(i, j, k);
         const double d = (c - rest).norm();
-        const auto offAxis = [&](const Eigen::Vector3d& q) { return std::abs(q.x() - rest.x()) + std::abs(q.z() - rest.z()); };
         if (d > body + 0.005 && d < clearance - 0.005 && (!post || offAxis(c) < offAxis(*post))) post = c;
       }
   REQUIRE(post);
