@@ -629,8 +629,10 @@ double shareInside(const Eigen::Vector3d& c, double res, const Box& b) {
 }
 
 // Voxels at least half inside a solid box that the map holds free, after a head-on frame of a duct whose
-// face is 1.3 cm into a voxel layer, then frames that look along that face from beside it (rays to far
-// voxels' centres cross the layer), from seeded poses.
+// face is 1.3 cm into a voxel layer, then frames that look along that face from beside it, from seeded
+// poses up to 2.3 cm in front of it: readings run through the layer's outer 1.3 cm on their way to the far
+// wall. (Since rays end at the mean of their readings, not at far voxels' centres, a camera 6 cm off the
+// face no longer carves it even with OctoMap's rule, so the poses moved closer, stop 45.)
 long grazedSolidVoxelsFreed(bool conservative, std::uint64_t seed) {
   const Box duct{{3.013, -0.6, 0.513}, {3.6, 0.6, 0.887}};
   const Box far_wall{{-2, 6.0, -4}, {9, 6.2, 4}};
@@ -652,7 +654,7 @@ long grazedSolidVoxelsFreed(bool conservative, std::uint64_t seed) {
       }
   REQUIRE(solid.size() >= 20);
   std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> x(2.95, 3.01), y(-3.5, -1.5), z(0.55, 0.85), yaw(-0.08, 0.08);
+  std::uniform_real_distribution<double> x(2.99, 3.012), y(-3.5, -1.5), z(0.55, 0.85), yaw(-0.08, 0.08);
   for (int i = 0; i < 16; ++i) {
     const Eigen::Isometry3d grazing = cameraPose({x(rng), y(rng), z(rng)}, M_PI / 2 + yaw(rng));
     map.insertDepth(renderDepth(scene, k, grazing), 1000.0, k, grazing);
@@ -672,5 +674,6 @@ TEST_CASE("VolumetricMap: a solid surface seen edge-on keeps the voxels it fills
     control += grazedSolidVoxelsFreed(false, seed);
   }
   // OctoMap's rule carves the duct's face layer away from the side: what the rule above prevents.
+  INFO("control " << control);
   CHECK(control > 0);
 }
