@@ -129,10 +129,22 @@ void RunLoop::senseContact(double t) {
   int pane = -1;
   if (nav_) {
     flex_.advance(t, T_world_body_, speed);
-    for (int m = 0; m < flex_.modules() && !touching_glass; ++m) {
+    bool touching_solid = false;
+    ContactRecord solid;
+    for (int m = 0; m < flex_.modules(); ++m) {
       const Penetration& p = flex_.penetration(m);
-      if (p.kind == TruthKind::Glass && p.depth > 0) touching_glass = true, point = p.point, pane = p.index;
+      if (p.depth <= 0 || p.kind == TruthKind::None) continue;
+      if (p.kind == TruthKind::Glass && !touching_glass) touching_glass = true, point = p.point, pane = p.index;
+      if (p.kind != TruthKind::Glass && !touching_solid) {
+        touching_solid = true;
+        solid = {t, p.point, p.index, speed, speed > config_.impact_speed_factor * v_touch_};
+      }
     }
+    if (touching_solid && !solid_contact_) {
+      r_.solid_contact_log.push_back(solid);
+      if (solid.impact) ++r_.solid_tip_strikes;
+    }
+    solid_contact_ = touching_solid;
     samples_.clear();
     events_.clear();
     monitor_.poll(0.0, samples_, events_);

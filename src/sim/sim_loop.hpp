@@ -62,7 +62,7 @@ class RunLoop {
   bool goal_active_ = false, goal_collided_ = false;
   double goal_start_ = 0.0, goal_path_start_ = 0.0, hover_since_ = -1.0, first_goal_time_ = 0.0;
   std::size_t goal_contacts_start_ = 0;  // contact_log entries before the current goal
-  bool in_collision_ = false, glass_contact_ = false, bumper_contact_ = false;
+  bool in_collision_ = false, glass_contact_ = false, bumper_contact_ = false, solid_contact_ = false;
   double last_glass_contact_ = -1e300;
   double render_s_ = 0.0;  // RunTiming::render [s]
 };

@@ -1,6 +1,7 @@
 // Randomized soak (issue: reliability): every method on N seeded random glass scenes. Fails (exit 1)
-// when the proposed method collides or impacts, misses a goal that the oracle reached, or a run ends
-// with an error or past its bound in simulated time. Prints the counts as JSON on stdout.
+// when the proposed method collides or impacts, a navigator-based method's module tip strikes a box or
+// frame, the proposed method misses a goal that the oracle reached, or a run ends with an error or past
+// its bound in simulated time. Prints the counts as JSON on stdout.
 //
 //   soak N [first_seed] [threads] [--family NAME] [--segmenter-noise] [--wall-touch-limit X]
 //        [--no-committed-safe] [--strict-glass]
@@ -38,7 +39,7 @@ namespace {
 
 struct Counts {
   int runs = 0, goals = 0, reached = 0, collisions = 0, impacts = 0, contacts = 0, errors = 0, overtime = 0;
-  int wall_touches = 0, last_resort_stops = 0;
+  int wall_touches = 0, last_resort_stops = 0, solid_tip_strikes = 0;
   double sim_time = 0.0;
   double min_clearance = std::numeric_limits<double>::infinity();  // over the runs [m]
   double speed_at_min_clearance = 0.0;                             // [m/s]
@@ -46,6 +47,18 @@ struct Counts {
 
 // A touch aimed at no pane (glass or opening) of the scene: at a false positive on a wall or a box.
 // Its point is the contact point or the aim point; a pane within 0.3 m of it, frame included, owns it.
+// " (first at t = …, (x, y, z), box or frame i, v m/s)" of a run's first solid tip strike.
+std::string firstStrike(const RunResult& r) {
+  for (const ContactRecord& c : r.solid_contact_log)
+    if (c.impact) {
+      char b[160];
+      std::snprintf(b, sizeof b, " (first at t = %.2f s, (%.2f, %.2f, %.2f), solid %d, %.2f m/s)", c.time,
+                    c.point.x(), c.point.y(), c.point.z(), c.pane, c.speed);
+      return b;
+    }
+  return {};
+}
+
 int wallTouches(const Scene& scene, const RunResult& r) {
   int n = 0;
   for (const TouchRecord& t : r.touches) {
@@ -74,6 +87,7 @@ nlohmann::json toJson(const Counts& c) {
           {"sim_time_s", c.sim_time},
           {"wall_touches", c.wall_touches},
           {"last_resort_stops", c.last_resort_stops},
+          {"solid_tip_strikes", c.solid_tip_strikes},
           {"min_clearance_m",
            std::isfinite(c.min_clearance) ? nlohmann::json(c.min_clearance) : nlohmann::json(nullptr)},
           {"speed_at_min_clearance_mps", c.speed_at_min_clearance}};
@@ -153,6 +167,7 @@ int main(int argc, char** argv) try {
       c.wall_touches += wallTouches(scene, r);
       c.sim_time += r.sim_time_s;
       c.last_resort_stops += r.last_resort_stops;
+      c.solid_tip_strikes += r.solid_tip_strikes;
       if (r.min_clearance_m < c.min_clearance)
         c.min_clearance = r.min_clearance_m, c.speed_at_min_clearance = r.speed_at_min_clearance_mps;
       const auto fail_run = [&](const std::string& why) {
@@ -172,6 +187,10 @@ int main(int argc, char** argv) try {
       // Outside the room family every navigator-based method must be collision-free (issue 14).
       if (!room && r.method != SimMethod::Proposed && r.method != SimMethod::ContactBased && r.collisions > 0)
         fail_run(std::to_string(r.collisions) + " collision(s)" + first_collision());
+      // A module's tip striking a box or frame is a collision of the vehicle too (the tips reach past
+      // the safety sphere), for every navigator-based method in every family.
+      if (r.method != SimMethod::ContactBased && r.solid_tip_strikes > 0)
+        fail_run(std::to_string(r.solid_tip_strikes) + " solid tip strike(s)" + firstStrike(r));
       if (r.method != SimMethod::Proposed) continue;
       if (r.collisions > 0)
         fail_run(std::to_string(r.collisions) + " collision(s)" + (r.collision_log.empty() ? "" : first_collision()));

@@ -61,9 +61,9 @@ nlohmann::json touchesJson(const RunResult& r) {
   return touches;
 }
 
-nlohmann::json contactLogJson(const RunResult& r) {
+nlohmann::json contactLogJson(const std::vector<ContactRecord>& log) {
   nlohmann::json contact_log = nlohmann::json::array();
-  for (const ContactRecord& c : r.contact_log)
+  for (const ContactRecord& c : log)
     contact_log.push_back({{"time", round3(c.time)},
                            {"point", vec(c.point)},
                            {"pane", c.pane},
@@ -122,7 +122,7 @@ nlohmann::json timingToJson(const RunTiming& t) {  // declared in output.hpp
 
 nlohmann::json runToJson(const RunResult& r) {
   const nlohmann::json goals = goalsJson(r), touches = touchesJson(r), surfaces = surfacesJson(r);
-  const nlohmann::json contact_log = contactLogJson(r), collision_log = collisionLogJson(r);
+  const nlohmann::json contact_log = contactLogJson(r.contact_log), collision_log = collisionLogJson(r);
   const nlohmann::json track = trackJson(r), rejected = rejectedJson(r), log = modeLogJson(r);
   return {{"scene", r.scene},
           {"method", toString(r.method)},
@@ -136,6 +136,7 @@ nlohmann::json runToJson(const RunResult& r) {
           {"contacts", r.contacts},
           {"impacts", r.impacts},
           {"collisions", r.collisions},
+          {"solid_tip_strikes", r.solid_tip_strikes},
           {"min_clearance_m", clearanceJson(r.min_clearance_m)},
           {"speed_at_min_clearance_mps", round3(r.speed_at_min_clearance_mps)},
           {"min_clearance_time_s", round3(r.min_clearance_time_s)},
@@ -154,6 +155,7 @@ nlohmann::json runToJson(const RunResult& r) {
           {"unreachable_surfaces", r.unreachable_surfaces},
           {"bumper_contacts", r.bumper_contacts},
           {"contact_log", contact_log},
+          {"solid_contact_log", contactLogJson(r.solid_contact_log)},
           {"collision_log", collision_log},
           {"frames", r.frames},
           {"sim_time_s", round3(r.sim_time_s)},
@@ -198,9 +200,10 @@ std::string runSummary(const RunResult& r) {
       r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0, r.peak_rss_mb);
   os << b;
   if (std::isfinite(r.min_clearance_m)) {
-    std::snprintf(b, sizeof b, "  min clearance %.3f m at %.2f m/s (t = %.1f s), last-resort stops %d\n",
-                  r.min_clearance_m, r.speed_at_min_clearance_mps, r.min_clearance_time_s,
-                  r.last_resort_stops);
+    std::snprintf(b, sizeof b,
+                  "  min clearance %.3f m at %.2f m/s (t = %.1f s), last-resort stops %d, solid tip strikes %d\n",
+                  r.min_clearance_m, r.speed_at_min_clearance_mps, r.min_clearance_time_s, r.last_resort_stops,
+                  r.solid_tip_strikes);
     os << b;
   }
   if (!r.error.empty()) os << "  ERROR: the run ended early: " << r.error << "\n";

@@ -192,6 +192,10 @@ struct RunResult {
   int contacts = 0;                     ///< ground-truth contact episodes with glass [-]
   int impacts = 0;                      ///< of which faster than impact_speed_factor · v_touch [-]
   int collisions = 0;                   ///< safety-sphere collision episodes [-]
+  /// Episodes in which a contact module's tip met a box or a frame (not glass) faster than
+  /// impact_speed_factor · v_touch: the modules reach past the safety sphere, so the body can pass a
+  /// post cleanly while a tip strikes it. 0 for ContactBased (its bumper stops it) [-].
+  int solid_tip_strikes = 0;
   /// Smallest true clearance of the run, sampled every time_step with the collision check's geometry:
   /// distance from the vehicle centre to the nearest box, frame or glass minus safety_radius (0:
   /// touching, < 0: a collision, −safety_radius: the centre inside a solid or on a pane). While the
@@ -211,6 +215,9 @@ struct RunResult {
   std::vector<TouchRecord> touches;     ///< touch actions (Proposed) with their outcome
   std::vector<SurfaceRecord> surfaces;  ///< final glass map (empty for ContactBased)
   std::vector<ContactRecord> contact_log;
+  /// Onsets of module contacts with boxes and frames (pane: the box or frame's index, −1 unknown), every
+  /// speed; `impact` marks the solid_tip_strikes.
+  std::vector<ContactRecord> solid_contact_log;
   std::vector<CollisionRecord> collision_log;
   std::vector<TrackPoint> track;      ///< every record_interval
   std::vector<ModeChange> log;        ///< every new trajectory or mode change
