@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace glassnav {
 
@@ -302,6 +303,27 @@ VoxelState VolumetricMap::state(const Eigen::Vector3d& p) const {
 bool VolumetricMap::isGlass(const Eigen::Vector3d& p) const {
   octomap::OcTreeKey k;
   return p.allFinite() && impl_->tree.coordToKeyChecked(toOcto(p), k) && impl_->glass.contains(packKey(k));
+}
+
+double VolumetricMap::nearestOccupied(const Eigen::Vector3d& p, double radius) const {
+  double best = std::numeric_limits<double>::infinity();
+  octomap::OcTreeKey k;
+  if (!p.allFinite() || !(radius >= 0) || !impl_->tree.coordToKeyChecked(toOcto(p), k)) return best;
+  const double res = config_.resolution;
+  const int n = static_cast<int>(std::ceil(radius / res));
+  for (int dz = -n; dz <= n; ++dz)
+    for (int dy = -n; dy <= n; ++dy)
+      for (int dx = -n; dx <= n; ++dx) {
+        const int x = k[0] + dx, y = k[1] + dy, z = k[2] + dz;
+        if (x < 0 || y < 0 || z < 0 || x > 0xffff || y > 0xffff || z > 0xffff) continue;
+        const octomap::OcTreeKey q(static_cast<octomap::key_type>(x), static_cast<octomap::key_type>(y),
+                                   static_cast<octomap::key_type>(z));
+        if (!impl_->occupied.contains(packKey(q))) continue;
+        const octomap::point3d c = impl_->tree.keyToCoord(q);
+        const double d = (Eigen::Vector3d(c.x(), c.y(), c.z()) - p).norm();
+        if (d <= radius) best = std::min(best, d);
+      }
+  return best;
 }
 
 bool VolumetricMap::Impl::unknownNear(const octomap::OcTreeKey& k) const {

@@ -59,6 +59,9 @@ void CommittedSafetyConfig::validate() const {
   require(std::isfinite(unresolved_near_fraction) && unresolved_near_fraction >= 0 &&
               unresolved_near_fraction <= 1,
           "CommittedSafetyConfig.unresolved_near_fraction", unresolved_near_fraction, "must be in [0, 1]");
+  require(std::isfinite(tip_obstacle_clearance) && tip_obstacle_clearance >= 0 &&
+              tip_obstacle_clearance <= 1.0,
+          "CommittedSafetyConfig.tip_obstacle_clearance", tip_obstacle_clearance, "must be in [0, 1] m");
   require(std::isfinite(glass_look_back) && glass_look_back >= 0 && glass_look_back <= 20.0,
           "CommittedSafetyConfig.glass_look_back", glass_look_back, "must be in [0, 20] m");
   require(veer_angles.size() <= 8, "CommittedSafetyConfig.veer_angles", veer_angles.size(),
@@ -248,6 +251,10 @@ std::optional<CommittedSafety::TipCheck> CommittedSafety::tipStart(const std::ve
       nearest = std::min(nearest, distanceToSurfacePolygon(s.frame, s.polygon, tipAt(from, yaw, tip)));
     t.clearance.push_back(std::min(config_.surface_margin, nearest - 1e-9));
   }
+  const double keep = config_.tip_obstacle_clearance;
+  for (const Eigen::Vector3d& tip : tips_)
+    t.obstacle_clearance.push_back(
+        keep > 0 ? std::min(keep, map_.nearestOccupied(tipAt(from, yaw, tip), keep) - 1e-9) : 0.0);
   return t;
 }
 
@@ -265,6 +272,16 @@ bool CommittedSafety::tipsSafe(const Eigen::Vector3d& p, double yaw,
                                     " at (", w.transpose(), ")");
         return false;
       }
+    }
+  }
+  for (size_t k = 0; k < tips_.size() && k < tips.obstacle_clearance.size(); ++k) {
+    const double keep = tips.obstacle_clearance[k];
+    if (!(keep > 0)) continue;
+    const Eigen::Vector3d w = tipAt(p, yaw, tips_[k]);
+    if (map_.nearestOccupied(w, keep) < keep) {
+      if (problem)
+        *problem = detail::concat("a module tip within ", keep, " m of a mapped obstacle at (", w.transpose(), ")");
+      return false;
     }
   }
   return true;

@@ -677,3 +677,21 @@ TEST_CASE("VolumetricMap: a solid surface seen edge-on keeps the voxels it fills
   INFO("control " << control);
   CHECK(control > 0);
 }
+
+TEST_CASE("VolumetricMap: nearestOccupied is the distance to the nearest occupied voxel centre within a radius") {
+  VolumetricMap map;
+  // One point: its voxel (centre (1.05, 0.45, 1.55)) is occupied, every other voxel unknown.
+  map.insertPointCloud({Eigen::Vector3d(1.02, 0.42, 1.52)}, Eigen::Vector3d(-1.0, 0.0, 1.5));
+  const Eigen::Vector3d centre(1.05, 0.45, 1.55);
+  REQUIRE(map.state(centre) == VoxelState::Occupied);
+  CHECK(map.nearestOccupied(centre, 0.01) == Approx(0.0).margin(1e-6));
+  const Eigen::Vector3d p(1.05, 0.35, 1.5);
+  CHECK(map.nearestOccupied(p, 0.2) == Approx(std::hypot(0.1, 0.05)).margin(1e-6));
+  CHECK(std::isinf(map.nearestOccupied(p, 0.1)));  // 0.112 m away: outside the radius
+  CHECK(std::isinf(map.nearestOccupied(Eigen::Vector3d(2.0, 0.0, 1.5), 0.5)));
+  CHECK(std::isinf(map.nearestOccupied(Eigen::Vector3d(std::nan(""), 0.0, 1.5), 0.5)));
+  // The glass layer counts as occupied.
+  map.insertGlassPoints({Eigen::Vector3d(1.02, 0.22, 1.52)});
+  CHECK(map.nearestOccupied(p, 0.2) == Approx(std::hypot(0.1, 0.05)).margin(1e-6));  // (1.05, 0.25, 1.55)
+  CHECK(map.nearestOccupied(Eigen::Vector3d(1.05, 0.25, 1.55), 0.05) == Approx(0.0).margin(1e-6));
+}

@@ -763,3 +763,55 @@ TEST_CASE("With the modules' tips the rule keeps them off glass the body passes,
   CHECK(rule.check(flight({0.15, 0, 0}, 3 * M_PI / 8, M_PI / 32), 0.0, 0.3, {near}).safe);
   CHECK_THROWS_WITH(rule.setTips({Eigen::Vector3d(0.35, std::nan(""), 0.0)}), Catch::Contains("tip"));
 }
+
+TEST_CASE("With the modules' tips the rule keeps them off mapped obstacles the body passes") {
+  // Held-out enclosure seed 5010 (paper): flying on sideways past a corner post, the body 0.08 m clear of
+  // it, a module's tip (0.35 m ahead of the body) struck the post at 0.74 m/s. Here a post stands at
+  // x = 1.05, y = 0.45 (voxel centres), the body flies along x at y = 0.05: 0.40 m from it, clear.
+  VolumetricMap map = observedMap(std::nullopt, 5.0);
+  std::vector<Eigen::Vector3d> post;
+  for (double z = 1.02; z <= 1.99; z += 0.05) post.push_back({1.02, 0.42, z});
+  map.insertPointCloud(post, kOrigin);
+  REQUIRE(map.state({1.05, 0.45, 1.55}) == VoxelState::Occupied);
+  CommittedSafety rule(map, PlanningConfig{}, CommittedSafetyConfig{});
+  for (double x = 0.0; x <= 2.0; x += 0.1) rule.markSwept({x, 0.05, kOrigin.z()});
+  const auto along = [](double yaw, double speed) {
+    const double duration = 1.6 / speed;
+    MinSnapTrajectory t =
+        MinSnapTrajectory::constantVelocity({0.0, 0.05, kOrigin.z()}, Eigen::Vector3d(speed, 0, 0), duration);
+    t.setYaw(YawProfile::constant(yaw, duration));
+    return t;
+  };
+  const auto whole = [](const MinSnapTrajectory& t) { return t.duration(); };
+  const MinSnapTrajectory sideways = along(M_PI / 2, 0.3);  // facing the post's side of the path
+  CHECK(rule.check(sideways, 0.0, whole(sideways), {}).safe);  // no tips set: the body alone
+  rule.setTips(ContactGeometryConfig{}.tips);
+  const BackupVerdict strike = rule.check(sideways, 0.0, whole(sideways), {});
+  CHECK_FALSE(strike.safe);
+  CHECK_THAT(strike.problem, Catch::Contains("tip") && Catch::Contains("mapped obstacle"));
+  CHECK(strike.where.x() == Approx(1.05).margin(0.2));
+  const MinSnapTrajectory ahead = along(0.0, 0.3);  // facing the way it flies: tips 0.3 m off the post
+  CHECK(rule.check(ahead, 0.0, whole(ahead), {}).safe);
+  const MinSnapTrajectory slow = along(M_PI / 2, 0.15);  // at the touch speed the modules may touch
+  CHECK(rule.check(slow, 0.0, whole(slow), {}).safe);
+  // Braking toward the post with the tips facing it, from 0.5 m/s (over 0.19 m): the body stops 0.36 m
+  // from the post's voxel centres, clear; a tip, 0.21 m from them at the start, would not.
+  VehicleState s;
+  s.position = {0.95, -0.1, kOrigin.z()};
+  s.velocity = {0.0, 0.5, 0.0};
+  s.yaw = 0.0;
+  const StopPlan clear = rule.safeStop(s, {});
+  INFO(clear.message);
+  CHECK(clear.verified_free);
+  s.yaw = M_PI / 2;
+  CHECK_FALSE(rule.safeStop(s, {}).verified_free);
+  // 0 turns the test off.
+  CommittedSafetyConfig off;
+  off.tip_obstacle_clearance = 0.0;
+  CommittedSafety without(map, PlanningConfig{}, off);
+  for (double x = 0.0; x <= 2.0; x += 0.1) without.markSwept({x, 0.05, kOrigin.z()});
+  without.setTips(ContactGeometryConfig{}.tips);
+  CHECK(without.check(sideways, 0.0, whole(sideways), {}).safe);
+  off.tip_obstacle_clearance = -0.1;
+  CHECK_THROWS_WITH(CommittedSafety(map, PlanningConfig{}, off), Catch::Contains("tip_obstacle_clearance"));
+}

@@ -102,12 +102,6 @@ RunResult runPaper(std::uint64_t seed, bool committed_safe = NavigatorConfig{}.s
   return Simulator(randomScene(seed), c).run();
 }
 
-bool logSays(const RunResult& r, const std::string& text) {
-  for (const ModeChange& m : r.log)
-    if (m.reason.find(text) != std::string::npos) return true;
-  return false;
-}
-
 }  // namespace
 
 // Two soak findings (docs/RELIABILITY.md), kept as regressions: the paper policy missed a goal the
@@ -166,6 +160,33 @@ TEST_CASE("soak enclosure seed 5057: under unobserved space above the take-off, 
     looked = looked || m.reason.find(" m down to look at") != std::string::npos ||
              m.reason.find("outside the camera's view on the way") != std::string::npos;
   CHECK(looked);
+}
+
+TEST_CASE("soak enclosure seed 5010: a tip that struck a corner post is kept off it", "[soak]") {
+  // Issue 14's held-out soak (docs/RELIABILITY.md, stop 46): flying on sideways past the enclosure's
+  // corner post at 0.74 m/s, the body 0.08 m clear of it, a module's tip struck the post; the unexpected
+  // contact then put glass past the post onto the way to goal 1 (a last-resort stop, goal 1 lost). The
+  // simulator did not count it (it logged contacts with glass only).
+  RandomSceneConfig rc;
+  rc.family = SceneFamily::Enclosure;
+  SimulatorConfig c;
+  c.method = SimMethod::Proposed;
+  c.policy = TouchPolicy::Paper;
+  c.seed = 5010;
+  SimulatorConfig without = c;
+  without.navigator.safety.tip_obstacle_clearance = 0.0;
+  const RunResult struck = Simulator(randomScene(5010, rc), without).run();
+  CHECK(struck.solid_tip_strikes >= 1);
+  REQUIRE(!struck.solid_contact_log.empty());
+  const auto strike = std::find_if(struck.solid_contact_log.begin(), struck.solid_contact_log.end(),
+                                   [](const ContactRecord& x) { return x.impact; });
+  REQUIRE(strike != struck.solid_contact_log.end());
+  CHECK(strike->speed > 1.5 * c.navigator.planning.touch.touch_velocity);
+  const RunResult r = Simulator(randomScene(5010, rc), c).run();
+  CHECK(r.solid_tip_strikes == 0);
+  CHECK(r.collisions == 0);
+  CHECK(r.impacts == 0);
+  CHECK(r.reached_all);
 }
 
 // ---- Scene families (issue 14) ----

@@ -58,6 +58,7 @@ void checkFamilyScene(const std::string& family) {
     INFO(family << ", " << bc.methods[i].label() << ", seed " << r.seed << "\n" << collisionReport(r));
     CHECK(r.error.empty());
     CHECK(r.collisions == 0);
+    CHECK(r.solid_tip_strikes == 0);
     const bool vision_only = bc.methods[i].method == SimMethod::NonContact;
     const std::vector<bool>& goals = vision_only ? reachable_by_vision : reachable;
     REQUIRE(r.goals.size() == goals.size());

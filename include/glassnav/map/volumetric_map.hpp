@@ -136,6 +136,10 @@ class VolumetricMap : public CollisionChecker {
   VoxelState state(const Eigen::Vector3d& p) const;
   /// True when the voxel of `p` is in the glass layer.
   bool isGlass(const Eigen::Vector3d& p) const;
+  /// Distance from `p` to the nearest centre of an occupied voxel (octree or glass layer) within
+  /// `radius` of it, +∞ when there is none (or `p` is not finite) [m]. A point farther than
+  /// res·√3/2 from every occupied centre lies outside every occupied voxel.
+  double nearestOccupied(const Eigen::Vector3d& p, double radius) const;
   /// Sphere check: false when an occupied (or glass) voxel centre lies within collision_radius + res/2
   /// of the centre of p's voxel, when p is outside `bounds`, or (unknown_is_free = false) when a voxel
   /// of that sphere is unknown. A point within 10 µm of a voxel face must pass for the voxels on both

@@ -129,6 +129,13 @@ struct CommittedSafetyConfig {
   /// from a surface found within its clearance, or from unobserved space, may be verified where braking
   /// straight on is not [rad] (each in (0, π/2]).
   std::vector<double> veer_angles{0.35, 0.7, 1.05};
+  /// Each contact module's tip (setTips) keeps this from every occupied voxel centre of the map (or,
+  /// nearer at a check's start, comes no nearer), wherever the body moves faster than v_touch: the tips
+  /// reach past the body sphere, so a body that clears a post can still strike it with a tip (held-out
+  /// enclosure seed 5010: a tip met a corner post at 0.74 m/s while the body passed it 0.08 m clear).
+  /// res·√3/2 (0.087 m at 0.1 m voxels) keeps a tip outside every occupied voxel; 0 turns the test off
+  /// [m].
+  double tip_obstacle_clearance = 0.1;
   /// Backing off to look at unresolved glass, or at space the last frame's depth saw only through glass
   /// whose mask had no plane, goes at least this far (if it can): a view that shows the pane's frame is
   /// farther back than one that shows a voxel [m].
@@ -284,10 +291,12 @@ class CommittedSafety {
   };
   Origin origin(const std::vector<GlassSurface>& surfaces, const Eigen::Vector3d& from) const;
   /// The tips' side of a check (setTips): per surface the distance each tip keeps (surface_margin, or
-  /// less where a tip is nearer at the start already); `yaw` is the body's where the check fixes it
+  /// less where a tip is nearer at the start already), per tip the distance it keeps from occupied
+  /// voxels (tip_obstacle_clearance, or less as before); `yaw` is the body's where the check fixes it
   /// (a backup brakes at the yaw it starts with) [rad].
   struct TipCheck {
     std::vector<double> clearance;
+    std::vector<double> obstacle_clearance;  ///< per tip: from the map's occupied voxels [m]
     double yaw = 0.0;
   };
   /// The tip check of a start at `from` with body yaw `yaw`; none without tips or with a non-finite yaw.
