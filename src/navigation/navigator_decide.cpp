@@ -164,7 +164,13 @@ Navigator::Impl::Pass Navigator::Impl::decidePass(double t, const VehicleState& 
                                                   ObstacleSet& grazed, std::string& notes) {
   ObstacleSet blocked = obstacleIds();
   blocked.insert(grazed.begin(), grazed.end());
-  const ReplanResult standard = planStandard(state, blocked);
+  // The plan to the goal keeps the rule's clearance from confirmed glass too; touch choices plan with
+  // `blocked` as before (an approach ends near the panes it touches).
+  ObstacleSet planned = withConfirmed(blocked);
+  const ReplanResult standard = planStandard(state, planned);
+  // planStandard lifts the surfaces the vehicle itself stands within the clearance of: from `blocked` too.
+  for (auto it = blocked.begin(); it != blocked.end();)
+    it = planned.count(*it) ? std::next(it) : blocked.erase(it);
   if (!standard.ok()) return noStandardPlan(t, measured, state, why, standard, blocked, notes);
   const auto crossing = findFirstGlassCrossing(standard.trajectory, safetyList(blocked), config.planning);
   if (!crossing) {
@@ -175,7 +181,7 @@ Navigator::Impl::Pass Navigator::Impl::decidePass(double t, const VehicleState& 
       return Pass::Again;
     }
     std::string problem;
-    if (commit(t, state, standard.trajectory, blocked, NavigatorMode::Following, why + notes, std::nullopt,
+    if (commit(t, state, standard.trajectory, planned, NavigatorMode::Following, why + notes, std::nullopt,
                problem))
       return Pass::Done;
     const std::string unsafe = why + notes + "; no plan with a verified backup (" + problem + ")";

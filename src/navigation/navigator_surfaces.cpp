@@ -100,6 +100,13 @@ ObstacleSet Navigator::Impl::withAllActionable(ObstacleSet ids) const {
   return ids;
 }
 
+ObstacleSet Navigator::Impl::withConfirmed(ObstacleSet ids) const {
+  if (!config.safety.enabled) return ids;
+  for (const GlassSurface& s : smap.surfaces())
+    if (s.state == SurfaceState::Confirmed && !isDegenerate(s.polygon)) ids.insert(s.id);
+  return ids;
+}
+
 ObstacleSet Navigator::Impl::withoutSurfacesAt(ObstacleSet ids, const Eigen::Vector3d& position) const {
   for (auto it = ids.begin(); it != ids.end();) {
     const GlassSurface& s = smap.surface(*it);

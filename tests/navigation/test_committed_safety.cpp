@@ -764,6 +764,31 @@ TEST_CASE("With the modules' tips the rule keeps them off glass the body passes,
   CHECK_THROWS_WITH(rule.setTips({Eigen::Vector3d(0.35, std::nan(""), 0.0)}), Catch::Contains("tip"));
 }
 
+TEST_CASE("Past a pane it has confirmed the vehicle plans the rule's clearance from it and does not stall") {
+  // Held-out enclosure seed 5036 (paper): after a touch confirmed a pane, each plan to the goal ran
+  // along it a voxel inflation from its glass layer, nearer to its polygon than the rule's surface
+  // clearance; no plan had a verified backup, and the vehicle stopped, backed off 0.15 m and tried
+  // again beside the pane until its time ran out. Here the pane stands across most of the hall at x = 4,
+  // the way round on the +y side past its edge: planned off the glass layer alone, the path hugs the
+  // edge and its backups reach the space behind the pane that depth (bounded by the glass) has not
+  // observed, 5 decisions without a verified plan.
+  NavigatorConfig config = safeTestConfig(5.0);
+  Navigator nav(testIntrinsics(), config);
+  const GlassSurface pane = paneAtX(4.0, -1.9, 0.3, 0.3, 2.2);
+  nav.addDetections({pane});
+  nav.addDetections({pane});
+  Flight f(nav, {0.0, 0.0, 1.2});
+  f.glass = {pane};
+  requireReached(f, {8.0, 0.0, 1.2}, 120.0);
+  REQUIRE(!nav.stats().touches.empty());
+  CHECK(nav.stats().touches.front().outcome == TouchOutcome::Confirmed);
+  int unverified = 0;  // decisions that found no plan with a verified backup
+  for (const std::string& r : f.reasons) unverified += r.find("no plan with a verified backup") != std::string::npos;
+  INFO(lastReasons(f, 12));
+  CHECK(unverified == 0);
+  CHECK(f.min_glass_distance >= config.planning.vehicle_radius + config.safety.surface_margin - 0.02);
+}
+
 TEST_CASE("With the modules' tips the rule keeps them off mapped obstacles the body passes") {
   // Held-out enclosure seed 5010 (paper): flying on sideways past a corner post, the body 0.08 m clear of
   // it, a module's tip (0.35 m ahead of the body) struck the post at 0.74 m/s. Here a post stands at
