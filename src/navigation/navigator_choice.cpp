@@ -138,10 +138,10 @@ Navigator::Impl::Choice Navigator::Impl::chooseAim(double t, const VehicleState&
   std::vector<std::optional<Eigen::Vector3d>> aims;
   if (config.planning.touch.target == TouchTarget::Crossing) aims.push_back(crossing.point);
   aims.push_back(std::nullopt);
-  // One try: the touch seen from `from`, flown at `aim`.
   using Outcome = AimTry::Outcome;
   const std::vector<GlassSurface> others = ruleSurfaces(state.position, surface.id);
   bool fitted = true;  // the last attempt's segment fitted past the plane
+  // One try: the touch seen from `from` (which sets the side of its ready pose), flown at `aim`.
   auto attempt = [&](const Eigen::Vector3d& from, const std::optional<Eigen::Vector3d>& aim) {
     action = touch.planner().prepare(surface, from, aim);
     fitted = fitTouchEnd(action, surface, others);
@@ -150,34 +150,33 @@ Navigator::Impl::Choice Navigator::Impl::chooseAim(double t, const VehicleState&
                     "past its plane the body would meet its frame or another surface before the tips decide"};
     return tryAim(t, state, surface, action, blocked, approach_set, approach);
   };
-  std::string problem;
-  bool no_approach = false;  // a ready pose on this side that could be touched from but has no path to it
-  bool unfit = true;         // every aim failed fitTouchEnd
-  for (const auto& aim : aims) {
-    AimTry found;
-    try {
-      found = attempt(state.position, aim);
-    } catch (const Error& e) {
-      markUnreachable(surface.id);
-      why = detail::concat("surface ", surface.id, " cannot be touched (", e.what(), "): an obstacle");
-      return Choice::Unreachable;
+  // Every aim from one side: the crossing point and the centroid, then, when no segment fitted past the
+  // plane, aims elsewhere inside the polygon, nearest first (the body may pass the plane clear of what
+  // the centroid's segment met; one approach is planned, for the first aim that fits). A choice, or
+  // nothing with `problem` and `no_approach` (a ready pose on this side that could be touched from but
+  // has no path to it) set.
+  auto fromSide = [&](const Eigen::Vector3d& from, std::string& problem, bool& no_approach) -> std::optional<Choice> {
+    bool unfit = true;  // every aim failed fitTouchEnd
+    const auto decided = [&](const AimTry& found) -> std::optional<Choice> {
+      if (found.outcome == Outcome::Braked) {
+        why = flight.reason();
+        return Choice::Brake;
+      }
+      if (found.outcome == Outcome::Flyable) return Choice::Touch;
+      no_approach = no_approach || found.outcome == Outcome::NoPath;
+      return std::nullopt;
+    };
+    for (const auto& aim : aims) {
+      const AimTry found = attempt(from, aim);
+      if (const std::optional<Choice> c = decided(found)) {
+        if (*c == Choice::Touch) used_aim = aim;
+        return c;
+      }
+      problem = problem.empty() ? found.problem : problem + "; at the centroid: " + found.problem;
+      unfit = unfit && found.outcome == Outcome::SegmentBlocked && !fitted;
     }
-    if (found.outcome == Outcome::Braked) {
-      why = flight.reason();
-      return Choice::Brake;
-    }
-    if (found.outcome == Outcome::Flyable) {
-      used_aim = aim;
-      return Choice::Touch;
-    }
-    problem = problem.empty() ? found.problem : problem + "; at the centroid: " + found.problem;
-    no_approach = no_approach || found.outcome == Outcome::NoPath;
-    unfit = unfit && found.outcome == Outcome::SegmentBlocked && !fitted;
-  }
-  if (unfit && config.touch_aim_shift > 0) {
-    // Aimed elsewhere inside the polygon, nearest first, the body may pass the plane clear of what the
-    // centroid's segment met. One approach is planned, for the first aim that fits.
-    const TouchAction base = touch.planner().prepare(surface, state.position, std::nullopt);
+    if (!unfit || config.touch_aim_shift <= 0) return std::nullopt;
+    const TouchAction base = touch.planner().prepare(surface, from, std::nullopt);
     const double res = vmap.config().resolution;
     const Eigen::Vector2d c = surface.frame.to2d(base.target);
     const int n = static_cast<int>(std::floor(config.touch_aim_shift / res));
@@ -195,40 +194,41 @@ Navigator::Impl::Choice Navigator::Impl::chooseAim(double t, const VehicleState&
       action = touch.planner().aimedAt(base, surface.frame.to3d(q));
       if (!fitTouchEnd(action, surface, others)) continue;
       const AimTry found = tryAim(t, state, surface, action, blocked, approach_set, approach);
-      if (found.outcome == Outcome::Braked) {
-        why = flight.reason();
-        return Choice::Brake;
-      }
-      if (found.outcome == Outcome::Flyable) {
-        used_aim = std::nullopt;
-        used_shift = action.target - base.target;
-        return Choice::Touch;
+      if (const std::optional<Choice> choice = decided(found)) {
+        if (*choice == Choice::Touch) used_aim = std::nullopt, used_shift = action.target - base.target;
+        return choice;
       }
       problem += detail::concat("; aimed ", d, " m off: ", found.problem);
       break;
     }
+    return std::nullopt;
+  };
+  std::string problem;
+  bool no_approach = false;
+  try {
+    if (const std::optional<Choice> c = fromSide(state.position, problem, no_approach)) return *c;
+  } catch (const Error& e) {
+    markUnreachable(surface.id);
+    why = detail::concat("surface ", surface.id, " cannot be touched (", e.what(), "): an obstacle");
+    return Choice::Unreachable;
   }
   // The ready pose lies on the vehicle's side of the surface. A far pane seen through a near one (an
   // enclosure's far side) has that side inside, behind glass, and no path to it; its other side may be
-  // reachable round it. (Where this side's ready pose or segment is blocked, or the approach only fails
-  // the limits, the surface is left to be flown round as an obstacle: once round it, no touch is needed.)
+  // reachable round it, with the same aims. (Where this side's ready pose or segment is blocked, or the
+  // approach only fails the limits, the surface is left to be flown round as an obstacle: once round
+  // it, no touch is needed.)
   if (no_approach) {
     const Plane plane = Plane::fromPointNormal(surface.centroid, surface.normal);
-    AimTry found;
+    std::string other;
+    bool unused = false;
     try {
-      found = attempt(state.position - 2.0 * plane.signedDistance(state.position) * plane.normal, std::nullopt);
+      if (const std::optional<Choice> c =
+              fromSide(state.position - 2.0 * plane.signedDistance(state.position) * plane.normal, other, unused))
+        return *c;
     } catch (const Error& e) {
-      found = {Outcome::ApproachFailed, e.what()};
+      other = e.what();
     }
-    if (found.outcome == Outcome::Braked) {
-      why = flight.reason();
-      return Choice::Brake;
-    }
-    if (found.outcome == Outcome::Flyable) {
-      used_aim = std::nullopt;
-      return Choice::Touch;
-    }
-    problem += "; from its other side: " + found.problem;
+    problem += "; from its other side: " + other;
   }
   markUnreachable(surface.id);
   why = detail::concat("surface ", surface.id, " unreachable (", problem, "): an obstacle");
@@ -263,7 +263,11 @@ Navigator::Impl::Choice Navigator::Impl::considerTouch(double t, const VehicleSt
                                               config.detour_advantage, " x touch ", d.expected_touch, " s)");
       std::string unsafe;
       if (!commit(t, state, detour->trajectory, detour_set, NavigatorMode::Following, what, std::nullopt, unsafe)) {
-        brake(t, state, detour_set, what + "; no verified backup (" + unsafe + "): stopping");
+        // As for any plan without a verified backup: look at what it lacks, else stop. Stopping alone
+        // decides the same detour again from the same place (held-out enclosure seed 5077, smart).
+        const std::string unverified = what + "; no verified backup (" + unsafe + ")";
+        if (!lookBack(t, state, unsafe_where, flight.goal(), unverified))
+          brake(t, state, detour_set, unverified + ": stopping");
         why = flight.reason();
         return Choice::Brake;
       }
