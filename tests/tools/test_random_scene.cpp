@@ -91,12 +91,24 @@ TEST_CASE("segmentCrossesPane and RandomSceneConfig::validate", "[soak]") {
 
 namespace {
 
-RunResult runPaper(std::uint64_t seed, bool committed_safe = NavigatorConfig{}.safety.enabled,
-                   bool conservative_clearing = VolumetricMapConfig{}.conservative_clearing) {
+// The paper policy's configuration with `seed`, and the soak's `enclosure` scene of a seed.
+SimulatorConfig paperConfig(std::uint64_t seed) {
   SimulatorConfig c;
   c.method = SimMethod::Proposed;
   c.policy = TouchPolicy::Paper;
   c.seed = seed;
+  return c;
+}
+
+Scene enclosureScene(std::uint64_t seed) {
+  RandomSceneConfig rc;
+  rc.family = SceneFamily::Enclosure;
+  return randomScene(seed, rc);
+}
+
+RunResult runPaper(std::uint64_t seed, bool committed_safe = NavigatorConfig{}.safety.enabled,
+                   bool conservative_clearing = VolumetricMapConfig{}.conservative_clearing) {
+  SimulatorConfig c = paperConfig(seed);
   c.navigator.safety.enabled = committed_safe;
   c.navigator.volumetric.conservative_clearing = conservative_clearing;
   return Simulator(randomScene(seed), c).run();
@@ -143,13 +155,7 @@ TEST_CASE("soak enclosure seed 5057: under unobserved space above the take-off, 
   // from take-off and stopped, again and again, each time a little higher, until the body's sphere
   // reached the unobserved space above the take-off point; every level move to look at it then reached
   // into it too, and the vehicle went back and forth under it for the whole run (both goals lost).
-  RandomSceneConfig rc;
-  rc.family = SceneFamily::Enclosure;
-  SimulatorConfig c;
-  c.method = SimMethod::Proposed;
-  c.policy = TouchPolicy::Paper;
-  c.seed = 5057;
-  const RunResult r = Simulator(randomScene(5057, rc), c).run();
+  const RunResult r = Simulator(enclosureScene(5057), paperConfig(5057)).run();
   CHECK(r.reached_all);
   CHECK(r.collisions == 0);
   CHECK(r.impacts == 0);
@@ -167,22 +173,17 @@ TEST_CASE("soak enclosure seed 5010: a tip that struck a corner post is kept off
   // corner post at 0.74 m/s, the body 0.08 m clear of it, a module's tip struck the post; the unexpected
   // contact then put glass past the post onto the way to goal 1 (a last-resort stop, goal 1 lost). The
   // simulator did not count it (it logged contacts with glass only).
-  RandomSceneConfig rc;
-  rc.family = SceneFamily::Enclosure;
-  SimulatorConfig c;
-  c.method = SimMethod::Proposed;
-  c.policy = TouchPolicy::Paper;
-  c.seed = 5010;
+  const SimulatorConfig c = paperConfig(5010);
   SimulatorConfig without = c;
   without.navigator.safety.tip_obstacle_clearance = 0.0;
-  const RunResult struck = Simulator(randomScene(5010, rc), without).run();
+  const RunResult struck = Simulator(enclosureScene(5010), without).run();
   CHECK(struck.solid_tip_strikes >= 1);
   REQUIRE(!struck.solid_contact_log.empty());
   const auto strike = std::find_if(struck.solid_contact_log.begin(), struck.solid_contact_log.end(),
                                    [](const ContactRecord& x) { return x.impact; });
   REQUIRE(strike != struck.solid_contact_log.end());
   CHECK(strike->speed > 1.5 * c.navigator.planning.touch.touch_velocity);
-  const RunResult r = Simulator(randomScene(5010, rc), c).run();
+  const RunResult r = Simulator(enclosureScene(5010), c).run();
   CHECK(r.solid_tip_strikes == 0);
   CHECK(r.collisions == 0);
   CHECK(r.impacts == 0);
