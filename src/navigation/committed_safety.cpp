@@ -280,7 +280,8 @@ bool CommittedSafety::tipsSafe(const Eigen::Vector3d& p, double yaw,
     const Eigen::Vector3d w = tipAt(p, yaw, tips_[k]);
     if (map_.nearestOccupied(w, keep) < keep) {
       if (problem)
-        *problem = detail::concat("a module tip within ", keep, " m of a mapped obstacle at (", w.transpose(), ")");
+        *problem =
+            detail::concat("a module tip within ", keep, " m of a mapped obstacle at (", w.transpose(), ")");
       return false;
     }
   }

@@ -155,7 +155,8 @@ Navigator::Impl::Choice Navigator::Impl::chooseAim(double t, const VehicleState&
   // the centroid's segment met; one approach is planned, for the first aim that fits). A choice, or
   // nothing with `problem` and `no_approach` (a ready pose on this side that could be touched from but
   // has no path to it) set.
-  auto fromSide = [&](const Eigen::Vector3d& from, std::string& problem, bool& no_approach) -> std::optional<Choice> {
+  auto fromSide = [&](const Eigen::Vector3d& from, std::string& problem,
+                      bool& no_approach) -> std::optional<Choice> {
     bool unfit = true;  // every aim failed fitTouchEnd
     const auto decided = [&](const AimTry& found) -> std::optional<Choice> {
       if (found.outcome == Outcome::Braked) {
@@ -221,10 +222,10 @@ Navigator::Impl::Choice Navigator::Impl::chooseAim(double t, const VehicleState&
     const Plane plane = Plane::fromPointNormal(surface.centroid, surface.normal);
     std::string other;
     bool unused = false;
+    const Eigen::Vector3d mirrored =
+        state.position - 2.0 * plane.signedDistance(state.position) * plane.normal;
     try {
-      if (const std::optional<Choice> c =
-              fromSide(state.position - 2.0 * plane.signedDistance(state.position) * plane.normal, other, unused))
-        return *c;
+      if (const std::optional<Choice> c = fromSide(mirrored, other, unused)) return *c;
     } catch (const Error& e) {
       other = e.what();
     }

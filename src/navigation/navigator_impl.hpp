@@ -148,9 +148,10 @@ struct Navigator::Impl {
   ObstacleSet withAllActionable(ObstacleSet ids) const;
   /// `ids` plus every confirmed surface (non-degenerate) while the committed-safe rule is on: the rule
   /// keeps the swept volume surfaceClearance() from their framed polygons, so the plan to the goal (the
-  /// standard plan and its slower versions) must too. The map's glass layer alone lets a path pass a voxel-inflation away (the plane may cut a glass
-  /// voxel anywhere), nearer than the rule allows: each such plan then has no verified backup, and the
-  /// vehicle stalls beside the pane (held-out enclosure seed 5036, protocol glass-corridor_7003).
+  /// standard plan and its slower versions) must too. The map's glass layer alone lets a path pass a
+  /// voxel inflation away (the plane may cut a glass voxel anywhere), nearer than the rule allows: each
+  /// such plan then has no verified backup, and the vehicle stalls beside the pane (held-out enclosure
+  /// seed 5036).
   ObstacleSet withConfirmed(ObstacleSet ids) const;
   /// `ids` without the surfaces whose outline as the planner sees it (framedPolygon) the vehicle at
   /// `position` is within the planner's clearance of (it braked late in front of them and must be able

@@ -134,7 +134,8 @@ void RunLoop::senseContact(double t) {
     for (int m = 0; m < flex_.modules(); ++m) {
       const Penetration& p = flex_.penetration(m);
       if (p.depth <= 0 || p.kind == TruthKind::None) continue;
-      if (p.kind == TruthKind::Glass && !touching_glass) touching_glass = true, point = p.point, pane = p.index;
+      if (p.kind == TruthKind::Glass && !touching_glass)
+        touching_glass = true, point = p.point, pane = p.index;
       if (p.kind != TruthKind::Glass && !touching_solid) {
         touching_solid = true;
         solid = {t, p.point, p.index, speed, speed > config_.impact_speed_factor * v_touch_};

@@ -783,7 +783,8 @@ TEST_CASE("Past a pane it has confirmed the vehicle plans the rule's clearance f
   REQUIRE(!nav.stats().touches.empty());
   CHECK(nav.stats().touches.front().outcome == TouchOutcome::Confirmed);
   int unverified = 0;  // decisions that found no plan with a verified backup
-  for (const std::string& r : f.reasons) unverified += r.find("no plan with a verified backup") != std::string::npos;
+  for (const std::string& r : f.reasons)
+    unverified += r.find("no plan with a verified backup") != std::string::npos;
   INFO(lastReasons(f, 12));
   CHECK(unverified == 0);
   CHECK(f.min_glass_distance >= config.planning.vehicle_radius + config.safety.surface_margin - 0.02);

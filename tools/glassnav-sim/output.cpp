@@ -200,10 +200,11 @@ std::string runSummary(const RunResult& r) {
       r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0, r.peak_rss_mb);
   os << b;
   if (std::isfinite(r.min_clearance_m)) {
-    std::snprintf(b, sizeof b,
-                  "  min clearance %.3f m at %.2f m/s (t = %.1f s), last-resort stops %d, solid tip strikes %d\n",
-                  r.min_clearance_m, r.speed_at_min_clearance_mps, r.min_clearance_time_s, r.last_resort_stops,
-                  r.solid_tip_strikes);
+    std::snprintf(
+        b, sizeof b,
+        "  min clearance %.3f m at %.2f m/s (t = %.1f s), last-resort stops %d, solid tip strikes %d\n",
+        r.min_clearance_m, r.speed_at_min_clearance_mps, r.min_clearance_time_s, r.last_resort_stops,
+        r.solid_tip_strikes);
     os << b;
   }
   if (!r.error.empty()) os << "  ERROR: the run ended early: " << r.error << "\n";
